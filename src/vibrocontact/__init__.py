@@ -1,0 +1,7 @@
+"""vibrocontact: dynamics of elastic structures with contact, friction and impact.
+
+A small solver after R. Barauskas, "Direct numerical integration of the dynamics
+equations of elastic mechanical systems with unilateral kinematic constraints. III",
+Vibrotechnika 67 (Kaunas, 1992).
+"""
+__version__ = "0.1.0"
