@@ -1,0 +1,609 @@
+"""Compiled time loop of the constraint method (GN22 + Lagrange multipliers + active set).
+
+Everything here works in "row space": each pair j owns two rows of ``rows`` — ``2j`` its normal row
+(zero for a prescribed-force pair) and ``2j+1`` its tangent row (zero when absent). A vector ``g`` of
+length ``2c`` holds the contact multipliers in the paper's convention: the generalised contact force
+on the structure is ``-rows.T @ g`` (``g[2j] = lambda``, the normal force; ``g[2j+1] = mu``, minus
+the tangential force). Because the rows are fixed, every constraint-space matrix is a slice of the
+two Delassus matrices ``DA = rows A^-1 rows^T`` and ``DM = rows M^-1 rows^T``, computed once per dt,
+and the active-set iterations cost O(c^3) with no pass over the DOFs.
+
+Pair state codes: 0 open, 1 stick, 2 slip (``sign`` gives the slip direction).
+Status codes returned: 0 ok, 1 stopped at rest, 2 active-set cycling, 3 iteration cap,
+4 singular constraint system, 5 non-finite state.
+"""
+import numpy as np
+from numba import njit
+
+OPEN, STICK, SLIP = 0, 1, 2
+NORMAL, PRESCRIBED = 0, 1
+
+
+@njit(cache=True)
+def band_matvec_add(S, x, coef, out):
+    """out += coef * A @ x for symmetric A in lower band storage S[d, j] = A[j + d, j]."""
+    p = S.shape[0] - 1
+    n = x.shape[0]
+    for j in range(n):
+        out[j] += coef * S[0, j] * x[j]
+    for d in range(1, p + 1):
+        for j in range(n - d):
+            a = coef * S[d, j]
+            out[j + d] += a * x[j]
+            out[j] += a * x[j + d]
+
+
+@njit(cache=True)
+def band_cho_solve(L, b, out):
+    """Solve L L^T x = b with L lower-banded (LAPACK storage L[i - j, j])."""
+    p = L.shape[0] - 1
+    n = b.shape[0]
+    for i in range(n):
+        s = b[i]
+        for k in range(max(0, i - p), i):
+            s -= L[i - k, k] * out[k]
+        out[i] = s / L[0, i]
+    for i in range(n - 1, -1, -1):
+        s = out[i]
+        for k in range(i + 1, min(n - 1, i + p) + 1):
+            s -= L[k - i, i] * out[k]
+        out[i] = s / L[0, i]
+
+
+@njit(cache=True)
+def small_solve(W, rhs, m, x):
+    """Solve the m x m system W x = rhs by Gaussian elimination with complete pivoting.
+
+    Dependent rows (redundant constraints, e.g. two pairs on one DOF) get a zero multiplier when
+    their equation is consistent; returns False when the system is singular and inconsistent.
+    """
+    A = W[:m, :m].copy()
+    b = rhs[:m].copy()
+    perm = np.arange(m)
+    scale = 0.0
+    for i in range(m):
+        for j in range(m):
+            scale = max(scale, abs(A[i, j]))
+    tol = 1e-12 * scale
+    rank = m
+    for k in range(m):
+        # complete pivoting
+        best, bi, bj = -1.0, k, k
+        for i in range(k, m):
+            for j in range(k, m):
+                if abs(A[i, j]) > best:
+                    best, bi, bj = abs(A[i, j]), i, j
+        if best <= tol:
+            rank = k
+            break
+        if bi != k:
+            for j in range(m):
+                A[k, j], A[bi, j] = A[bi, j], A[k, j]
+            b[k], b[bi] = b[bi], b[k]
+        if bj != k:
+            for i in range(m):
+                A[i, k], A[i, bj] = A[i, bj], A[i, k]
+            perm[k], perm[bj] = perm[bj], perm[k]
+        for i in range(k + 1, m):
+            f = A[i, k] / A[k, k]
+            if f != 0.0:
+                for j in range(k, m):
+                    A[i, j] -= f * A[k, j]
+                b[i] -= f * b[k]
+    bscale = 0.0
+    for i in range(m):
+        bscale = max(bscale, abs(rhs[i]))
+    for i in range(rank, m):
+        if abs(b[i]) > 1e-9 * max(bscale, 1e-300) + 1e-300:
+            return False
+    y = np.zeros(m)
+    for k in range(rank - 1, -1, -1):
+        s = b[k]
+        for j in range(k + 1, rank):
+            s -= A[k, j] * y[j]
+        y[k] = s / A[k, k]
+    for k in range(m):
+        x[perm[k]] = y[k]
+    return True
+
+
+@njit(cache=True)
+def solve_level(D, st, sg, kind, kf, fn, base, target, g_known, g):
+    """Multipliers of one level for a given active set.
+
+    Unknowns: ``lambda`` of every closed normal pair and ``mu`` of every sticking pair. A slipping
+    normal pair's force direction is ``P_N + k_f s P_T`` (the paper's row replacement (10)-(11)), so
+    its column is ``D[:, 2j] + k_f s D[:, 2j+1]`` while its constraint row stays ``P_N``: the
+    system matrix is not symmetric. Solves ``sum_r' D[r, r'] g[r'] = base[r] - target[r]`` on the
+    active rows and writes the full ``g`` (known prescribed friction included).
+    Returns False on an inconsistent singular system.
+    """
+    c = st.shape[0]
+    rows_act = np.empty(2 * c, np.int64)
+    m = 0
+    for j in range(c):
+        if kind[j] == NORMAL and st[j] != OPEN:
+            rows_act[m] = 2 * j
+            m += 1
+        if st[j] == STICK:
+            rows_act[m] = 2 * j + 1
+            m += 1
+    W = np.zeros((m, m))
+    rhs = np.zeros(m)
+    for i in range(m):
+        r = rows_act[i]
+        acc = base[r] - target[r]
+        for rr in range(2 * c):
+            acc -= D[r, rr] * g_known[rr]
+        rhs[i] = acc
+        for i2 in range(m):
+            r2 = rows_act[i2]
+            col = D[r, r2]
+            j2 = r2 // 2
+            if r2 % 2 == 0 and st[j2] == SLIP:
+                col += kf[j2] * sg[j2] * D[r, r2 + 1]
+            W[i, i2] = col
+    x = np.zeros(m)
+    if m > 0:
+        if not small_solve(W, rhs, m, x):
+            return False
+    for r in range(2 * c):
+        g[r] = g_known[r]
+    for i in range(m):
+        r = rows_act[i]
+        g[r] += x[i]
+        j = r // 2
+        if r % 2 == 0 and st[j] == SLIP:
+            g[r + 1] += kf[j] * sg[j] * x[i]
+    return True
+
+
+@njit(cache=True)
+def known_friction(st, sg, kind, kf, fn, g_known):
+    """Friction of slipping prescribed-force pairs: ``mu = k_f s F_N`` (known, not an unknown)."""
+    c = st.shape[0]
+    for r in range(2 * c):
+        g_known[r] = 0.0
+    for j in range(c):
+        if kind[j] == PRESCRIBED and st[j] == SLIP:
+            g_known[2 * j + 1] = kf[j] * sg[j] * fn[j]
+
+
+@njit(cache=True)
+def same_state(a_st, a_sg, b_st, b_sg):
+    for j in range(a_st.shape[0]):
+        if a_st[j] != b_st[j]:
+            return False
+        if a_st[j] == SLIP and a_sg[j] != b_sg[j]:
+            return False
+    return True
+
+
+@njit(cache=True)
+def acceleration_level(DM, st_v, vslip, kind, kf, ks, has_t, fn, acc_free_rows, tol_v,
+                       max_iter, st, sg, g2):
+    """Contact forces at t_{n+1} consistent with the accelerations (the paper's lambda0 + lambda2).
+
+    Closed pairs keep ``P_N a = 0`` while ``F_N >= 0``, else they release (``F_N = 0``, separating
+    acceleration): releasing here keeps a vanished contact force out of ``a_n`` of the next step.
+    Pairs at zero slip velocity stick while ``|mu| <= k_s F_N``, else they slip in the direction the
+    force would push; pairs moving tangentially slip against their velocity.
+    Returns the number of iterations, or -1 on cycling / cap, -2 on a singular system.
+    """
+    c = st_v.shape[0]
+    moving = np.zeros(c, np.bool_)
+    for j in range(c):
+        st[j] = st_v[j]
+        sg[j] = 1.0
+        if st_v[j] != OPEN and has_t[j] and kf[j] > 0.0:
+            if abs(vslip[j]) > tol_v[j]:
+                moving[j] = True
+                st[j] = SLIP
+                sg[j] = 1.0 if vslip[j] > 0 else -1.0
+            else:
+                st[j] = STICK
+        elif st_v[j] != OPEN:
+            st[j] = SLIP  # frictionless: closed, never stuck
+        if kind[j] == PRESCRIBED and fn[j] <= 0.0:
+            st[j] = OPEN
+    g_known = np.zeros(2 * c)
+    target = np.zeros(2 * c)
+    hist_st = np.empty((max_iter + 1, c), np.int64)
+    hist_sg = np.empty((max_iter + 1, c))
+    for it in range(max_iter):
+        hist_st[it] = st
+        hist_sg[it] = sg
+        known_friction(st, sg, kind, kf, fn, g_known)
+        if not solve_level(DM, st, sg, kind, kf, fn, acc_free_rows, target, g_known, g2):
+            return -2
+        changed = False
+        fscale = 1e-300
+        for r in range(2 * c):
+            fscale = max(fscale, abs(g2[r]))
+        tol_f = 1e-11 * fscale
+        for j in range(c):
+            if kind[j] == NORMAL and st[j] != OPEN and g2[2 * j] < -tol_f:
+                st[j] = OPEN
+                changed = True
+            elif kind[j] == NORMAL and st[j] == OPEN and st_v[j] != OPEN:
+                # released pair must not accelerate into the obstacle
+                a_n = acc_free_rows[2 * j]
+                for rr in range(2 * c):
+                    a_n -= DM[2 * j, rr] * g2[rr]
+                if a_n > 1e-10 * (abs(acc_free_rows[2 * j]) + 1e-300):
+                    st[j] = STICK if (has_t[j] and kf[j] > 0 and not moving[j]) else SLIP
+                    changed = True
+        if not changed:
+            for j in range(c):
+                if st[j] == STICK:
+                    fnj = g2[2 * j] if kind[j] == NORMAL else fn[j]
+                    if abs(g2[2 * j + 1]) > ks[j] * fnj + tol_f:
+                        st[j] = SLIP
+                        sg[j] = 1.0 if g2[2 * j + 1] > 0 else -1.0
+                        changed = True
+                elif st[j] == SLIP and not moving[j] and has_t[j] and kf[j] > 0.0:
+                    a_t = acc_free_rows[2 * j + 1]
+                    for rr in range(2 * c):
+                        a_t -= DM[2 * j + 1, rr] * g2[rr]
+                    if sg[j] * a_t < -1e-12 * (abs(acc_free_rows[2 * j + 1]) + 1e-300):
+                        st[j] = STICK
+                        changed = True
+        if not changed:
+            return it + 1
+        for k in range(it + 1):
+            if same_state(hist_st[k], hist_sg[k], st, sg):
+                return -1
+    return -1
+
+
+@njit(cache=True)
+def run(Lfac, Lm, Ms, Cs, Ks, has_damping, rows, Y, Z, CZ, DA, DM, DCZ,
+        kind, has_t, kf, ks, gap, wsurf, fn_grid, load_grid, load_vecs, load_sig, load_mode,
+        dt, beta0, beta1, u0, v0, a0, g2_0, st0, sg0, rest_from, rest_tol, max_iter,
+        U, V, A, ST, SG, FN, FT, SN, STI, L0, L1, ITERS):
+    """Integrate from step 0 to the last row of U. Returns (status, last_step, info_pair)."""
+    nsteps = U.shape[0] - 1
+    n = U.shape[1]
+    c = kind.shape[0]
+    b0 = 0.5 * beta0 * dt * dt
+    b1 = beta1 * dt
+    gam = beta1
+    u = u0.copy()
+    v = v0.copy()
+    a = a0.copy()
+    U[0] = u
+    V[0] = v
+    A[0] = a
+    g2_prev = g2_0.copy()
+    st_prev = st0.copy()
+    sg_prev = sg0.copy()
+    fn_prev = np.zeros(c)
+    for j in range(c):
+        ST[0, j] = st0[j]
+        SG[0, j] = sg0[j]
+        fn_prev[j] = g2_0[2 * j] if kind[j] == NORMAL else fn_grid[0, j]
+        FN[0, j] = fn_prev[j]
+        FT[0, j] = -g2_0[2 * j + 1]
+    G = np.zeros(n)
+    d0 = np.zeros(n)
+    R = np.zeros(n)
+    q0 = np.zeros(n)
+    q1 = np.zeros(n)
+    st = np.zeros(c, np.int64)
+    sg = np.ones(c)
+    st_acc = np.zeros(c, np.int64)
+    sg_acc = np.ones(c)
+    g0 = np.zeros(2 * c)
+    g1 = np.zeros(2 * c)
+    g2 = np.zeros(2 * c)
+    g_known = np.zeros(2 * c)
+    zero2c = np.zeros(2 * c)
+    rfree = np.zeros(2 * c)
+    rq0 = np.zeros(2 * c)
+    rq1 = np.zeros(2 * c)
+    ra = np.zeros(2 * c)
+    rv = np.zeros(2 * c)
+    g1_known = np.zeros(2 * c)
+    target = np.zeros(2 * c)
+    vrow = np.zeros(2 * c)
+    vtarget = np.zeros(2 * c)
+    S = np.zeros(2 * c)
+    accrow = np.zeros(2 * c)
+    fn1 = np.zeros(c)
+    vslip = np.zeros(c)
+    tol_v = np.zeros(c)
+    hist_st = np.empty((max_iter + 1, c), np.int64)
+    hist_sg = np.empty((max_iter + 1, c))
+    rest_count = 0
+    vpeak = 0.0
+    rnorm = np.zeros(2 * c)
+    for r in range(2 * c):
+        for i in range(n):
+            rnorm[r] += abs(rows[r, i])
+    for k in range(nsteps):
+        t1 = (k + 1) * dt
+        # load at t_{n+1}
+        if load_mode == 1:
+            for i in range(n):
+                R[i] = load_grid[k + 1, i]
+        elif load_mode == 2:
+            for i in range(n):
+                s = 0.0
+                for q in range(load_vecs.shape[1]):
+                    s += load_vecs[i, q] * load_sig[k + 1, q]
+                R[i] = s
+        else:
+            for i in range(n):
+                R[i] = 0.0
+        for j in range(c):
+            fn1[j] = fn_grid[k + 1, j]
+        # predictors and the free acceleration increment: A' d0 = R - M a - C q1 - K q0
+        for i in range(n):
+            q0[i] = u[i] + dt * v[i] + 0.5 * dt * dt * a[i]
+            q1[i] = v[i] + dt * a[i]
+            G[i] = R[i]
+        band_matvec_add(Ms, a, -1.0, G)
+        if has_damping:
+            band_matvec_add(Cs, q1, -1.0, G)
+        band_matvec_add(Ks, q0, -1.0, G)
+        band_cho_solve(Lfac, G, d0)
+        umax = 0.0
+        for i in range(n):
+            umax = max(umax, abs(u[i]), abs(q0[i] - u[i]))
+        for r in range(2 * c):
+            s0 = 0.0
+            s1 = 0.0
+            s2 = 0.0
+            s3 = 0.0
+            s4 = 0.0
+            for i in range(n):
+                w_ri = rows[r, i]
+                if w_ri != 0.0:
+                    s0 += w_ri * d0[i]
+                    s1 += w_ri * q0[i]
+                    s2 += w_ri * q1[i]
+                    s3 += w_ri * a[i]
+                    s4 += w_ri * v[i]
+            rfree[r] = s0
+            rq0[r] = s1
+            rq1[r] = s2
+            ra[r] = s3
+            rv[r] = s4
+        # targets of the constraint rows (in acceleration-increment units)
+        for j in range(c):
+            target[2 * j] = (gap[j] - rq0[2 * j]) / b0 if b0 > 0.0 else 0.0
+            target[2 * j + 1] = (wsurf[j] - rq1[2 * j + 1]) / b1
+            vtarget[2 * j] = 0.0
+            vtarget[2 * j + 1] = wsurf[j]
+            tol_v[j] = 1e-10 * (abs(wsurf[j]) + abs(rq1[2 * j + 1]) + 1e-300)
+        # warm start from the state at t_n; open pairs that would penetrate are closed
+        for j in range(c):
+            st[j] = st_prev[j]
+            sg[j] = sg_prev[j]
+            if kind[j] == PRESCRIBED:
+                if fn1[j] <= 0.0 and fn_prev[j] <= 0.0:
+                    st[j] = OPEN
+                elif st[j] == OPEN:
+                    st[j] = STICK if kf[j] > 0.0 else SLIP
+            elif st[j] != OPEN and not (has_t[j] and kf[j] > 0.0):
+                st[j] = SLIP
+        for r in range(2 * c):
+            g1_known[r] = 0.0
+        status = 0
+        it = 0
+        converged = False
+        while it < max_iter:
+            for jj in range(c):
+                hist_st[it, jj] = st[jj]
+                hist_sg[it, jj] = sg[jj]
+            known_friction(st, sg, kind, kf, fn1, g_known)
+            ok = solve_level(DA, st, sg, kind, kf, fn1, rfree, target, g_known, g0)
+            if not ok:
+                status = 4
+                break
+            # velocity jump (plastic impact): V = V^- - M^-1 rows^T g1, rows V = vtarget on active rows
+            for r in range(2 * c):
+                s = 0.0
+                for rr in range(2 * c):
+                    s += DA[r, rr] * g0[rr]
+                vrow[r] = rq1[r] + b1 * (rfree[r] - s)
+            ok = solve_level(DM, st, sg, kind, kf, fn1, vrow, vtarget, g1_known, g1)
+            if not ok:
+                status = 4
+                break
+            for r in range(2 * c):
+                S[r] = dt * ((1.0 - gam) * g2_prev[r] + gam * g0[r]) + g1[r]
+            it += 1
+            changed = False
+            # normal set: release pulled pairs (lambda0 < 0 or S_N < 0), close penetrating ones
+            fscale = 1e-300
+            for r in range(2 * c):
+                fscale = max(fscale, abs(g0[r]), abs(g2_prev[r]))
+            for j in range(c):
+                if kind[j] != NORMAL:
+                    continue
+                if st[j] != OPEN:
+                    if g0[2 * j] < -1e-11 * fscale or S[2 * j] < -1e-11 * fscale * dt:
+                        st[j] = OPEN
+                        changed = True
+                else:
+                    s = 0.0
+                    for rr in range(2 * c):
+                        s += DA[2 * j, rr] * g0[rr]
+                    pos = rq0[2 * j] + b0 * (rfree[2 * j] - s)
+                    tol_x = 1e-10 * (abs(gap[j]) + umax * rnorm[2 * j]) + 1e-300
+                    if pos - gap[j] > tol_x:
+                        st[j] = STICK if (has_t[j] and kf[j] > 0.0) else SLIP
+                        sg[j] = 1.0
+                        changed = True
+            if not changed:
+                # friction: stick while the impulse over the step stays in the cone k |S_N|
+                for j in range(c):
+                    if st[j] == OPEN or not (has_t[j] and kf[j] > 0.0):
+                        continue
+                    if kind[j] == NORMAL:
+                        sn = S[2 * j]
+                    else:
+                        sn = dt * ((1.0 - gam) * fn_prev[j] + gam * fn1[j])
+                    if st[j] == STICK:
+                        kt = ks[j] if st_prev[j] == STICK else kf[j]
+                        st_imp = S[2 * j + 1]
+                        if abs(st_imp) > kt * abs(sn) + 1e-12 * (abs(st_imp) + 1e-300):
+                            st[j] = SLIP
+                            sg[j] = 1.0 if st_imp > 0 else -1.0
+                            changed = True
+                            g1_known[2 * j + 1] = 0.0
+                            fn_end = g0[2 * j] if kind[j] == NORMAL else fn1[j]
+                            h0 = abs(g2_prev[2 * j + 1]) - ks[j] * fn_prev[j]
+                            h1 = abs(g0[2 * j + 1]) - ks[j] * fn_end
+                            if st_prev[j] == STICK and h0 <= 1e-12 * ks[j] * fn_prev[j] and h1 > 0.0:
+                                # breakaway at theta*dt (holding force linear in time): the
+                                # friction impulse is the holding force's up to theta*dt and the
+                                # kinetic one after it, not the trapezoidal end-point average
+                                theta = min(max(-h0 / (h1 - h0), 0.0), 1.0)
+                                mu_n = g2_prev[2 * j + 1]
+                                exact_imp = (0.5 * theta * (mu_n + ks[j] * fn_end * sg[j])
+                                             + (1.0 - theta) * kf[j] * fn_end * sg[j])
+                                trap_imp = (1.0 - gam) * mu_n + gam * kf[j] * fn_end * sg[j]
+                                g1_known[2 * j + 1] = dt * (exact_imp - trap_imp)
+                    else:
+                        s = 0.0
+                        for rr in range(2 * c):
+                            s += DM[2 * j + 1, rr] * g1[rr]
+                        vs = vrow[2 * j + 1] - s - wsurf[j]
+                        if sg[j] * vs < -tol_v[j]:
+                            if st_prev[j] == SLIP and sg[j] == sg_prev[j]:
+                                # the slip reverses within the step (a turning point): slip the
+                                # other way, with the friction impulse of the old direction up to
+                                # the zero crossing theta*dt (linear in time) and of the new one
+                                # after it; the trapezoidal end-point average is corrected by a
+                                # tangential impulse, which keeps turning points second order.
+                                vs0 = rv[2 * j + 1] - wsurf[j]
+                                theta = vs0 / (vs0 - vs) if vs0 != vs else 0.5
+                                theta = min(max(theta, 0.0), 1.0)
+                                g1_known[2 * j + 1] = (kf[j] * fn_prev[j] * dt * 2.0 * sg[j]
+                                                       * (theta - (1.0 - gam)))
+                                sg[j] = -sg[j]
+                            else:
+                                st[j] = STICK
+                                g1_known[2 * j + 1] = 0.0
+                            changed = True
+            if not changed:
+                converged = True
+                break
+            for kk in range(it):
+                if same_state(hist_st[kk], hist_sg[kk], st, sg):
+                    status = 2
+                    break
+            if status != 0:
+                break
+        if status == 0 and not converged:
+            status = 3
+        if status != 0:
+            culprit = -1
+            for j in range(c):
+                if hist_st[max(it - 1, 0), j] != st[j]:
+                    culprit = j
+                    break
+            return status, k + 1, culprit
+        ITERS[k + 1] = it
+        # new state: U = q0 + b0 d, V = V^- - Z g1, a from the acceleration level
+        for sweep in range(2):
+            for r in range(2 * c):
+                s = 0.0
+                for rr in range(2 * c):
+                    s += DM[r, rr] * g0[rr] + DCZ[r, rr] * g1[rr] - DA[r, rr] * g0[rr]
+                accrow[r] = ra[r] + rfree[r] + s  # rows @ a_free
+            for j in range(c):
+                s = 0.0
+                for rr in range(2 * c):
+                    s += DM[2 * j + 1, rr] * g1[rr]
+                vslip[j] = vrow[2 * j + 1] - s - wsurf[j]
+            na = acceleration_level(DM, st, vslip, kind, kf, ks, has_t, fn1, accrow, tol_v,
+                                    max_iter, st_acc, sg_acc, g2)
+            if na == -2:
+                return 4, k + 1, -1
+            if na < 0:
+                return 2, k + 1, -1
+            if sweep == 1:
+                break
+            # breakaway inside the step: the holding force left the static cone at theta*dt
+            # (linear in time); from there the pair slid under kinetic friction. The missing
+            # impulse is applied as a tangential velocity jump, so the slip starts with the
+            # speed it has gained since theta*dt (second order instead of first).
+            broke = False
+            for j in range(c):
+                if st[j] == STICK and st_acc[j] == SLIP and abs(vslip[j]) <= tol_v[j]:
+                    fn_end = g0[2 * j] if kind[j] == NORMAL else fn1[j]
+                    h0 = abs(g2_prev[2 * j + 1]) - ks[j] * fn_prev[j]
+                    h1 = abs(g0[2 * j + 1]) - ks[j] * fn_end
+                    if h1 <= 0.0 or h0 > 1e-12 * ks[j] * fn_prev[j] or st_prev[j] != STICK:
+                        continue
+                    theta = min(max(-h0 / (h1 - h0), 0.0), 1.0)
+                    sgn = sg_acc[j]
+                    g1_known[2 * j + 1] = (1.0 - theta) * dt * (
+                        kf[j] * fn_end * sgn - 0.5 * (ks[j] * fn_end * sgn + g0[2 * j + 1]))
+                    st[j] = SLIP
+                    sg[j] = sgn
+                    broke = True
+            if not broke:
+                break
+            ok = solve_level(DM, st, sg, kind, kf, fn1, vrow, vtarget, g1_known, g1)
+            if not ok:
+                return 4, k + 1, -1
+            for r in range(2 * c):
+                S[r] = dt * ((1.0 - gam) * g2_prev[r] + gam * g0[r]) + g1[r]
+        finite = True
+        for i in range(n):
+            dd = d0[i]
+            for r in range(2 * c):
+                dd -= Y[i, r] * g0[r]
+            unew = q0[i] + b0 * dd
+            vnew = q1[i] + b1 * dd
+            anew = a[i] + dd
+            for r in range(2 * c):
+                vnew -= Z[i, r] * g1[r]
+                anew += Z[i, r] * (g0[r] - g2[r]) + CZ[i, r] * g1[r]
+            u[i] = unew
+            v[i] = vnew
+            a[i] = anew
+            if not (np.isfinite(unew) and np.isfinite(vnew) and np.isfinite(anew)):
+                finite = False
+        if not finite:
+            return 5, k + 1, -1
+        U[k + 1] = u
+        V[k + 1] = v
+        for i in range(n):
+            vpeak = max(vpeak, abs(v[i]))
+        A[k + 1] = a
+        for j in range(c):
+            ST[k + 1, j] = st_acc[j]
+            SG[k + 1, j] = sg_acc[j]
+            if kind[j] == NORMAL:
+                FN[k + 1, j] = g2[2 * j]
+                SN[k + 1, j] = S[2 * j]
+            else:
+                FN[k + 1, j] = fn1[j]
+                SN[k + 1, j] = dt * ((1.0 - gam) * fn_prev[j] + gam * fn1[j])
+            FT[k + 1, j] = -g2[2 * j + 1]
+            STI[k + 1, j] = -S[2 * j + 1]
+            fn_prev[j] = FN[k + 1, j]
+        for r in range(2 * c):
+            L0[k + 1, r] = g0[r]
+            L1[k + 1, r] = g1[r]
+            g2_prev[r] = g2[r]
+        for j in range(c):
+            st_prev[j] = st_acc[j]
+            sg_prev[j] = sg_acc[j]
+        if t1 >= rest_from:
+            vmax = 0.0
+            for i in range(n):
+                vmax = max(vmax, abs(v[i]))
+            resting = vmax <= (rest_tol if rest_tol > 0.0 else 1e-6 * vpeak)
+            for j in range(c):
+                if st_acc[j] == SLIP and has_t[j] and kf[j] > 0.0:
+                    resting = False
+            rest_count = rest_count + 1 if resting else 0
+            if rest_count >= 3:
+                return 1, k + 1, -1
+    return 0, nsteps, -1

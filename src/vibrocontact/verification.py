@@ -1,0 +1,162 @@
+"""The integrator against exact solutions: each case builds its model, runs, and measures its error.
+
+Every ``*_case`` function takes the time step (and case parameters), runs
+:func:`vibrocontact.integrate` and returns a dict with the computed value(s), the exact value(s)
+from :mod:`vibrocontact.exact`, and a scalar ``error`` (relative unless said otherwise), so the
+chapter and the tests share one definition. :func:`observed_order` fits the convergence order.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from . import exact
+from .fe import bar_model
+from .integrate import integrate
+from .model import Contact, Model, SeparableLoad
+
+
+def _ones(t):
+    return np.ones_like(t)
+
+
+def observed_order(dts, errors) -> float:
+    """Least-squares slope of ``log(error)`` against ``log(dt)``."""
+    dts, errors = np.asarray(dts, float), np.asarray(errors, float)
+    keep = errors > 0
+    if keep.sum() < 2:
+        return math.nan
+    return float(np.polyfit(np.log(dts[keep]), np.log(errors[keep]), 1)[0])
+
+
+def coulomb_oscillator_case(dt: float, x0: float = 1.0, f_over_k: float = 0.1, periods: float = 4.0):
+    """``x'' + x = -F sign(x')``, ``m = k = 1``: free decay from rest at ``x0``.
+
+    ``error``: max over the run of ``|x - x_exact| / x0``. Also the stop position and time.
+    """
+    model = Model([[1.0]], [[1.0]])
+    pair = Contact(tangent=[1.0], friction=f_over_k, normal_force=1.0)
+    res = integrate(model, [pair], [x0], [0.0], periods * 2 * math.pi, dt)
+    x = res.u[:, 0]
+    x_ex = exact.coulomb_oscillator_x(res.t, x0, 1.0, f_over_k)
+    _, t_stop, x_stop = exact.coulomb_oscillator(x0, 1.0, f_over_k)
+    moving = np.nonzero(res.state[:, 0] == 2)[0]
+    t_stop_num = res.t[moving[-1] + 1] if moving.size else 0.0
+    return dict(result=res, error=float(np.abs(x - x_ex).max() / abs(x0)),
+                stop_position=float(x[-1]), exact_stop_position=x_stop,
+                stop_time=float(t_stop_num), exact_stop_time=t_stop)
+
+
+def ramp_block_case(dt: float, rate: float = 1.0, kf_fn: float = 0.5, ks_fn: float | None = None,
+                    mass: float = 1.0, t_end: float = 2.0):
+    """Block under ``F = rate t``; ``error``: ``|x(t_end) - exact| / exact``.
+
+    Also the breakaway time (first time the pair is reported slipping), the push there, and the
+    largest displacement while sticking (creep).
+    """
+    ks_fn = kf_fn if ks_fn is None else ks_fn
+    model = Model([[mass]], [[0.0]], load=SeparableLoad([rate], lambda t: t))
+    pair = Contact(tangent=[1.0], friction=kf_fn, static_friction=ks_fn, normal_force=1.0)
+    res = integrate(model, [pair], [0.0], [0.0], t_end, dt)
+    x_ex, tb = exact.ramp_block(res.t, mass, rate, kf_fn, ks_fn)
+    first = int(np.argmax(res.state[:, 0] == 2))
+    return dict(result=res, error=float(abs(res.u[-1, 0] - x_ex[-1]) / x_ex[-1]),
+                breakaway_time=float(res.t[first]), exact_breakaway_time=tb,
+                push_before=float(rate * res.t[first - 1]), push_at=float(rate * res.t[first]),
+                creep=float(np.abs(res.u[:first, 0]).max()))
+
+
+def den_hartog_case(steps_per_period: int, frequency_ratio: float = 1.5,
+                    friction_ratio: float = 0.6, periods: int = 12):
+    """Forced Coulomb oscillator (``m = k = P = 1``) started on Den Hartog's periodic orbit.
+
+    ``error``: relative error of the amplitude over the last two forcing periods.
+    """
+    b, r = frequency_ratio, friction_ratio
+    X, phase = exact.den_hartog_orbit(b, r)
+    model = Model([[1.0]], [[1.0]], load=SeparableLoad([1.0], lambda t: np.cos(b * t + phase)))
+    pair = Contact(tangent=[1.0], friction=r, normal_force=1.0)
+    T = 2 * math.pi / b
+    dt = T / steps_per_period
+    res = integrate(model, [pair], [X], [0.0], periods * T, dt)
+    tail = res.t >= (periods - 2) * T
+    amp = float(np.abs(res.u[tail, 0]).max())
+    A = exact.den_hartog_amplitude(b, r)
+    return dict(result=res, error=abs(amp - A) / A, amplitude=amp, exact_amplitude=A,
+                orbit_amplitude=X, stuck=bool(np.any(res.state[1:, 0] == 1)))
+
+
+def oblique_impact_case(dt: float, v_tangent: float, v_normal: float = 1.0, friction: float = 0.5,
+                        height: float = 0.1, g: float = 9.81, t_end: float = 1.0):
+    """Point mass thrown at a floor (``y >= 0``): plastic impact with friction, slide to rest.
+
+    With ``g = 0`` the impact is pure and ``error`` is that of the tangential speed after impact
+    (it must vanish to round-off); otherwise ``error`` is the stop position's relative error.
+    """
+    load = SeparableLoad([0.0, -g], _ones) if g else None
+    model = Model(np.eye(2), np.zeros((2, 2)), load=load)
+    floor = Contact(tangent=[1.0, 0.0], normal=[0.0, -1.0], gap=0.0, friction=friction)
+    res = integrate(model, [floor], [0.0, height], [v_tangent, -v_normal], t_end, dt)
+    k = int(np.argmax(res.state[:, 0] > 0))
+    if g == 0:
+        v_after = exact.oblique_plastic_impact(v_tangent, v_normal, friction)
+        return dict(result=res, v_after=float(res.v[k, 0]), exact_v_after=v_after,
+                    error=abs(res.v[k, 0] - v_after) / abs(v_tangent))
+    ref = exact.drop_and_slide(height, v_tangent, v_normal, friction, g)
+    return dict(result=res, v_after=float(res.v[k, 0]), exact_v_after=ref["v_after"],
+                stop_position=float(res.u[-1, 0]), exact_stop_position=ref["x_stop"],
+                error=abs(res.u[-1, 0] - ref["x_stop"]) / abs(ref["x_stop"]))
+
+
+def bar_impact_case(n_elements: int, dt: float, speed: float = 1.0, t_end: float = 4.0):
+    """Free elastic bar (``L = EA = rhoA = 1``, ``c = 1``) hitting a rigid wall at its left end.
+
+    Returns the contact duration (first contact to release) and the rebound speed (momentum over
+    mass after release); continuum: ``2 L/c`` and the impact speed.
+    """
+    M, K = bar_model(n_elements)
+    n = M.shape[0]
+    wall = np.zeros(n)
+    wall[0] = -1.0  # u_0 >= 0
+    model = Model(M, K)
+    res = integrate(model, [Contact(normal=wall, gap=0.0)], np.zeros(n), np.full(n, -speed), t_end, dt)
+    closed = np.nonzero(res.state[:, 0] != 0)[0]
+    released = closed[-1] + 1 if closed.size and closed[-1] + 1 < res.t.size else None
+    duration = float(res.t[released]) if released is not None else math.inf
+    mass = M.sum()
+    rebound = float((M @ res.v[-1]).sum() / mass)
+    T, v_ex = exact.bar_wall_impact(1.0, 1.0, speed)
+    return dict(result=res, duration=duration, exact_duration=T, rebound=rebound,
+                exact_rebound=v_ex, error=abs(duration - T) / T)
+
+
+def belt_case(dt: float, kf_fn: float = 0.3, ks_fn: float = 0.5, belt_speed: float = 0.1,
+              cycles: int = 3):
+    """Mass-spring on a belt (``m = k = 1``): stick and slip durations of the limit cycle.
+
+    Starts at the beginning of a sticking phase. ``error``: the larger error of the last cycle's
+    extreme positions, relative to the cycle's span. The stick and slip durations
+    are returned too; they are read off the time grid, so they carry an error of up to ``dt``.
+    """
+    ref = exact.belt_stick_slip(1.0, 1.0, kf_fn, ks_fn, belt_speed)
+    period = ref["t_stick"] + ref["t_slip"]
+    model = Model([[1.0]], [[1.0]])
+    pair = Contact(tangent=[1.0], friction=kf_fn, static_friction=ks_fn, normal_force=1.0,
+                   surface_velocity=belt_speed)
+    res = integrate(model, [pair], [ref["x_stick"]], [belt_speed], (cycles + 0.5) * period, dt)
+    stick = res.state[:, 0] == 1
+    edges = np.nonzero(np.diff(stick.astype(int)))[0] + 1  # indices where stick flips
+    times = res.t[edges]
+    starts = times[~stick[edges - 1] & stick[edges]]  # slip -> stick
+    ends = times[stick[edges - 1] & ~stick[edges]]  # stick -> slip
+    t_stick = float(ends[-1] - starts[starts < ends[-1]][-1])
+    t_slip = float(starts[-1] - ends[ends < starts[-1]][-1])
+    # extreme positions of the last cycle: unlike the durations they are not rounded to the grid
+    last = res.t >= res.t[-1] - period
+    x_high, x_low = float(res.u[last, 0].max()), float(res.u[last, 0].min())
+    scale = ref["x_high"] - ref["x_low"]
+    err = max(abs(x_high - ref["x_high"]), abs(x_low - ref["x_low"])) / scale
+    return dict(result=res, t_stick=t_stick, exact_t_stick=ref["t_stick"], t_slip=t_slip,
+                exact_t_slip=ref["t_slip"], x_high=x_high, x_low=x_low,
+                exact_x_high=ref["x_high"], exact_x_low=ref["x_low"], error=err)
