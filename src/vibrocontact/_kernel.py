@@ -303,6 +303,7 @@ def run(Lfac, Lm, Ms, Cs, Ks, has_damping, rows, Y, Z, CZ, DA, DM, DCZ,
     rq1 = np.zeros(2 * c)
     ra = np.zeros(2 * c)
     rv = np.zeros(2 * c)
+    ru = np.zeros(2 * c)
     g1_known = np.zeros(2 * c)
     target = np.zeros(2 * c)
     vrow = np.zeros(2 * c)
@@ -356,6 +357,7 @@ def run(Lfac, Lm, Ms, Cs, Ks, has_damping, rows, Y, Z, CZ, DA, DM, DCZ,
             s2 = 0.0
             s3 = 0.0
             s4 = 0.0
+            s5 = 0.0
             for i in range(n):
                 w_ri = rows[r, i]
                 if w_ri != 0.0:
@@ -364,11 +366,13 @@ def run(Lfac, Lm, Ms, Cs, Ks, has_damping, rows, Y, Z, CZ, DA, DM, DCZ,
                     s2 += w_ri * q1[i]
                     s3 += w_ri * a[i]
                     s4 += w_ri * v[i]
+                    s5 += w_ri * u[i]
             rfree[r] = s0
             rq0[r] = s1
             rq1[r] = s2
             ra[r] = s3
             rv[r] = s4
+            ru[r] = s5
         # targets of the constraint rows (in acceleration-increment units)
         for j in range(c):
             target[2 * j] = (gap[j] - rq0[2 * j]) / b0 if b0 > 0.0 else 0.0
@@ -436,6 +440,14 @@ def run(Lfac, Lm, Ms, Cs, Ks, has_damping, rows, Y, Z, CZ, DA, DM, DCZ,
                         st[j] = STICK if (has_t[j] and kf[j] > 0.0) else SLIP
                         sg[j] = 1.0
                         changed = True
+                        # impact inside the step at theta*dt (free-flight gap linear in time): a
+                        # sticking pair keeps the tangential travel of the flight before it
+                        free = rq0[2 * j] + b0 * rfree[2 * j]
+                        gap_n = gap[j] - ru[2 * j]
+                        theta = gap_n / (free - ru[2 * j]) if free > ru[2 * j] else 0.0
+                        theta = min(max(theta, 0.0), 1.0)
+                        target[2 * j + 1] = (ru[2 * j + 1] + theta * dt * rv[2 * j + 1]
+                                             + (1.0 - theta) * dt * wsurf[j] - rq0[2 * j + 1]) / b0
             if not changed:
                 # friction: stick while the impulse over the step stays in the cone k |S_N|
                 for j in range(c):

@@ -317,7 +317,7 @@ def integrate(model: Model, contacts, u0, v0, t_end, dt, *, beta0: float = 1.0,
     res = Result(
         t=t[sl], u=U[sl], v=V[sl], a=A[sl], state=ST[sl], slip_sign=SG[sl],
         normal_force=FN[sl], tangent_force=FT[sl], normal_impulse=SN[sl],
-        tangent_impulse=STI[sl], lambda0=L0[sl].reshape(-1, c, 2), lambda1=L1[sl].reshape(-1, c, 2),
+        tangent_impulse=STI[sl], lambda0=L0[sl].reshape(last + 1, c, 2), lambda1=L1[sl].reshape(last + 1, c, 2),
         iterations=ITERS[sl], status=int(status), message=_STATUS[int(status)])
     res.stats = dict(steps=int(last), active_set_iterations=int(ITERS[sl].sum()),
                      wall_time=wall, setup_time=setup_time,
