@@ -343,3 +343,28 @@ def test_exact_module_values():
     assert t_stop == pytest.approx(5 * math.pi)
     belt = exact.belt_stick_slip(1.0, 1.0, 0.3, 0.5, 0.1)
     assert belt["t_stick"] == pytest.approx(4.0)
+
+
+@pytest.mark.parametrize("gamma", [0.0, 20.0, 60.0])
+def test_continuous_friction_part_of_family_20(gamma):
+    """A block sliding to rest under (20): m v' = -k_f F_N [1 + gamma phi(|v|)] against solve_ivp."""
+    from scipy.integrate import solve_ivp
+    a, b, beta = 3 / 7, 4 / 7, 10.0
+    kf_fn = 0.5
+
+    def rhs(t, y):
+        v = y[1]
+        return [v, -kf_fn * (1 + gamma * (1 - a * np.exp(beta * abs(v)) - b * np.exp(-beta * abs(v))))]
+
+    stop = lambda t, y: y[1]
+    stop.terminal = True
+    ref = solve_ivp(rhs, (0, 10), [0.0, 0.03], events=stop, rtol=1e-12, atol=1e-14)
+    t_stop, x_stop = ref.t_events[0][0], ref.y_events[0][0][0]
+    pair = Contact(tangent=[1.0], friction=kf_fn, normal_force=1.0, friction_gamma=gamma,
+                   friction_curve=(a, b, beta))
+    res = integrate(Model([[1.0]], [[0.0]]), [pair], [0.0], [0.03], 2 * t_stop, t_stop / 400)
+    assert res.u[-1, 0] == pytest.approx(x_stop, rel=2e-4)
+    slipping = res.state[:, 0] == 2
+    v = res.v[slipping, 0]
+    coeff = 1 + gamma * (1 - a * np.exp(beta * np.abs(v)) - b * np.exp(-beta * np.abs(v)))
+    assert np.allclose(-res.tangent_force[slipping, 0], kf_fn * coeff, rtol=1e-9)

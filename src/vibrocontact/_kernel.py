@@ -170,6 +170,19 @@ def known_friction(st, sg, kind, kf, fn, g_known):
 
 
 @njit(cache=True)
+def sliding_coefficient(kf, gamma, ca, cb, cbeta, v):
+    """Friction coefficient of a slipping pair with the continuous part of (20).
+
+    ``k_f (1 + gamma (1 - a e^{beta|v|} - b e^{-beta|v|}))``: the Coulomb part (kept as a
+    constraint while sticking) plus the continuous function of slip speed of eq. (13)/(20).
+    """
+    if gamma == 0.0:
+        return kf
+    x = min(cbeta * abs(v), 700.0)
+    return kf * (1.0 + gamma * (1.0 - ca * np.exp(x) - cb * np.exp(-x)))
+
+
+@njit(cache=True)
 def same_state(a_st, a_sg, b_st, b_sg):
     for j in range(a_st.shape[0]):
         if a_st[j] != b_st[j]:
@@ -258,8 +271,8 @@ def acceleration_level(DM, st_v, vslip, kind, kf, ks, has_t, fn, acc_free_rows, 
 
 @njit(cache=True)
 def run(Lfac, Lm, Ms, Cs, Ks, has_damping, rows, Y, Z, CZ, DA, DM, DCZ,
-        kind, has_t, kf, ks, gap, wsurf, fn_grid, load_grid, load_vecs, load_sig, load_mode,
-        dt, beta0, beta1, u0, v0, a0, g2_0, st0, sg0, rest_from, rest_tol, max_iter,
+        kind, has_t, kf, ks, gap, wsurf, cgamma, ca, cb, cbeta, fn_grid, load_grid, load_vecs,
+        load_sig, load_mode, dt, beta0, beta1, u0, v0, a0, g2_0, st0, sg0, rest_from, rest_tol, max_iter,
         U, V, A, ST, SG, FN, FT, SN, STI, L0, L1, ITERS):
     """Integrate from step 0 to the last row of U. Returns (status, last_step, info_pair)."""
     nsteps = U.shape[0] - 1
@@ -311,6 +324,8 @@ def run(Lfac, Lm, Ms, Cs, Ks, has_damping, rows, Y, Z, CZ, DA, DM, DCZ,
     S = np.zeros(2 * c)
     accrow = np.zeros(2 * c)
     fn1 = np.zeros(c)
+    kfe = kf.copy()  # sliding coefficients with the continuous part, at the current slip speed
+    kfe_n = kf.copy()  # the same at t_n
     vslip = np.zeros(c)
     tol_v = np.zeros(c)
     hist_st = np.empty((max_iter + 1, c), np.int64)
@@ -393,6 +408,10 @@ def run(Lfac, Lm, Ms, Cs, Ks, has_damping, rows, Y, Z, CZ, DA, DM, DCZ,
                 st[j] = SLIP
         for r in range(2 * c):
             g1_known[r] = 0.0
+        for j in range(c):
+            kfe[j] = sliding_coefficient(kf[j], cgamma[j], ca[j], cb[j], cbeta[j],
+                                         rv[2 * j + 1] - wsurf[j])
+            kfe_n[j] = kfe[j]
         status = 0
         it = 0
         converged = False
@@ -400,8 +419,8 @@ def run(Lfac, Lm, Ms, Cs, Ks, has_damping, rows, Y, Z, CZ, DA, DM, DCZ,
             for jj in range(c):
                 hist_st[it, jj] = st[jj]
                 hist_sg[it, jj] = sg[jj]
-            known_friction(st, sg, kind, kf, fn1, g_known)
-            ok = solve_level(DA, st, sg, kind, kf, fn1, rfree, target, g_known, g0)
+            known_friction(st, sg, kind, kfe, fn1, g_known)
+            ok = solve_level(DA, st, sg, kind, kfe, fn1, rfree, target, g_known, g0)
             if not ok:
                 status = 4
                 break
@@ -411,13 +430,29 @@ def run(Lfac, Lm, Ms, Cs, Ks, has_damping, rows, Y, Z, CZ, DA, DM, DCZ,
                 for rr in range(2 * c):
                     s += DA[r, rr] * g0[rr]
                 vrow[r] = rq1[r] + b1 * (rfree[r] - s)
-            ok = solve_level(DM, st, sg, kind, kf, fn1, vrow, vtarget, g1_known, g1)
+            ok = solve_level(DM, st, sg, kind, kfe, fn1, vrow, vtarget, g1_known, g1)
             if not ok:
                 status = 4
                 break
             for r in range(2 * c):
                 S[r] = dt * ((1.0 - gam) * g2_prev[r] + gam * g0[r]) + g1[r]
             it += 1
+            # continuous friction part (13)/(20): fixed point on the end-of-step slip speed,
+            # settled for the current active set before that set is judged
+            moved = False
+            for j in range(c):
+                if st[j] != SLIP or cgamma[j] == 0.0:
+                    continue
+                s = 0.0
+                for rr in range(2 * c):
+                    s += DM[2 * j + 1, rr] * g1[rr]
+                k_new = sliding_coefficient(kf[j], cgamma[j], ca[j], cb[j], cbeta[j],
+                                            vrow[2 * j + 1] - s - wsurf[j])
+                if abs(k_new - kfe[j]) > 1e-12 * (abs(kf[j]) + abs(k_new)):
+                    kfe[j] = k_new
+                    moved = True
+            if moved:
+                continue
             changed = False
             # normal set: release pulled pairs (lambda0 < 0 or S_N < 0), close penetrating ones
             fscale = 1e-300
@@ -458,7 +493,12 @@ def run(Lfac, Lm, Ms, Cs, Ks, has_damping, rows, Y, Z, CZ, DA, DM, DCZ,
                     else:
                         sn = dt * ((1.0 - gam) * fn_prev[j] + gam * fn1[j])
                     if st[j] == STICK:
-                        kt = ks[j] if st_prev[j] == STICK else kf[j]
+                        # a pair stuck at t_n holds up to k_s; a moving one can be stopped by the
+                        # friction impulse of the step: k_f at the stop, k_f(v_n) (eq. 20) before
+                        if st_prev[j] == STICK:
+                            kt = ks[j]
+                        else:
+                            kt = max(kf[j], (1.0 - gam) * kfe_n[j] + gam * kf[j])
                         st_imp = S[2 * j + 1]
                         if abs(st_imp) > kt * abs(sn) + 1e-12 * (abs(st_imp) + 1e-300):
                             st[j] = SLIP
@@ -531,7 +571,9 @@ def run(Lfac, Lm, Ms, Cs, Ks, has_damping, rows, Y, Z, CZ, DA, DM, DCZ,
                 for rr in range(2 * c):
                     s += DM[2 * j + 1, rr] * g1[rr]
                 vslip[j] = vrow[2 * j + 1] - s - wsurf[j]
-            na = acceleration_level(DM, st, vslip, kind, kf, ks, has_t, fn1, accrow, tol_v,
+            for j in range(c):
+                kfe[j] = sliding_coefficient(kf[j], cgamma[j], ca[j], cb[j], cbeta[j], vslip[j])
+            na = acceleration_level(DM, st, vslip, kind, kfe, ks, has_t, fn1, accrow, tol_v,
                                     max_iter, st_acc, sg_acc, g2)
             if na == -2:
                 return 4, k + 1, -1
@@ -560,7 +602,7 @@ def run(Lfac, Lm, Ms, Cs, Ks, has_damping, rows, Y, Z, CZ, DA, DM, DCZ,
                     broke = True
             if not broke:
                 break
-            ok = solve_level(DM, st, sg, kind, kf, fn1, vrow, vtarget, g1_known, g1)
+            ok = solve_level(DM, st, sg, kind, kfe, fn1, vrow, vtarget, g1_known, g1)
             if not ok:
                 return 4, k + 1, -1
             for r in range(2 * c):

@@ -194,7 +194,10 @@ def integrate(model: Model, contacts, u0, v0, t_end, dt, *, beta0: float = 1.0,
     ks = np.zeros(c)
     gap = np.zeros(c)
     wsurf = np.zeros(c)
+    cgamma, ca, cb, cbeta = (np.zeros(c) for _ in range(4))
     for j, pair in enumerate(contacts):
+        cgamma[j] = pair.friction_gamma
+        ca[j], cb[j], cbeta[j] = pair.friction_curve
         for name, r, k in (("normal", pair.normal, 0), ("tangent", pair.tangent, 1)):
             if r is not None:
                 if r.size != n:
@@ -275,7 +278,9 @@ def integrate(model: Model, contacts, u0, v0, t_end, dt, *, beta0: float = 1.0,
     sg0 = np.ones(c)
     g2_0 = np.zeros(2 * c)
     if c:
-        na = _kernel.acceleration_level(DM, st_v, vslip, kind, kf, ks, has_t, fn_grid[0],
+        kfe0 = np.array([_kernel.sliding_coefficient(kf[j], cgamma[j], ca[j], cb[j], cbeta[j],
+                                                     vslip[j]) for j in range(c)])
+        na = _kernel.acceleration_level(DM, st_v, vslip, kind, kfe0, ks, has_t, fn_grid[0],
                                         rows @ a_free, tol_v, int(max_iterations), st0, sg0, g2_0)
         if na < 0:
             raise ContactSolverError("the initial contact forces could not be found "
@@ -296,8 +301,8 @@ def integrate(model: Model, contacts, u0, v0, t_end, dt, *, beta0: float = 1.0,
     t_run = time.perf_counter()
     status, last, culprit = _kernel.run(
         Lfac, Lm, Ms, Cs, Ks, has_damping, rows, Y, Z, CZ, DA, DM, DCZ,
-        kind, has_t, kf, ks, gap, wsurf, fn_grid, load_grid, load_vecs, load_sig, load_mode,
-        dt, beta0, beta1, u0, v0, a0, g2_0, st0, sg0, rest_from, rest_tol, int(max_iterations),
+        kind, has_t, kf, ks, gap, wsurf, cgamma, ca, cb, cbeta, fn_grid, load_grid, load_vecs,
+        load_sig, load_mode, dt, beta0, beta1, u0, v0, a0, g2_0, st0, sg0, rest_from, rest_tol, int(max_iterations),
         U, V, A, ST, SG, FN, FT, SN, STI, L0, L1, ITERS)
     wall = time.perf_counter() - t_run
     if status >= 2:

@@ -178,6 +178,12 @@ class Contact:
         accepts one, else per step), or an array on the time grid.
     surface_velocity : float
         Tangential velocity of the counter-surface (a belt), in the ``+tau`` direction.
+    friction_gamma, friction_curve : float, (a, b, beta)
+        The continuous part of the paper's friction family (20), added to Coulomb while slipping:
+        ``|F_T| = k_f F_N [1 + gamma (1 - a e^{beta |v|} - b e^{-beta |v|})]`` with ``v`` the slip
+        velocity (``beta`` in 1/velocity units: the paper does not give its velocity scale).
+        Default ``gamma = 0``: plain Coulomb. ``(a, b, beta) = (3/7, 4/7, 10)`` as in Fig. 3.
+        Sticking is still decided by the Coulomb coefficients (the constraint part, eq. 13).
 
     Exactly one of ``normal`` and ``normal_force`` must be given.
     """
@@ -189,16 +195,26 @@ class Contact:
     static_friction: float | None = None
     normal_force: float | Callable | np.ndarray | None = None
     surface_velocity: float = 0.0
+    friction_gamma: float = 0.0
+    friction_curve: tuple = (3 / 7, 4 / 7, 10.0)
 
     def __post_init__(self):
         self.tangent = _row("tangent", self.tangent, None)
         self.normal = _row("normal", self.normal, None)
-        for name in ("gap", "friction", "surface_velocity"):
+        for name in ("gap", "friction", "surface_velocity", "friction_gamma"):
             val = getattr(self, name)
             if not isinstance(val, numbers.Real) or not np.isfinite(val):
                 raise ValueError(f"Contact {name} must be a finite number, got {val!r}")
         if self.friction < 0:
             raise ValueError(f"friction must be >= 0, got {self.friction}")
+        if self.friction_gamma < 0:
+            raise ValueError(f"friction_gamma must be >= 0, got {self.friction_gamma}")
+        curve = tuple(float(x) for x in self.friction_curve)
+        if len(curve) != 3 or not all(np.isfinite(curve)) or curve[0] < 0 or curve[1] < 0 \
+                or curve[2] < 0:
+            raise ValueError(f"friction_curve must be (a, b, beta) with a, b, beta >= 0, "
+                             f"got {self.friction_curve!r}")
+        self.friction_curve = curve
         if self.static_friction is None:
             self.static_friction = self.friction
         elif not np.isfinite(self.static_friction) or self.static_friction < self.friction:

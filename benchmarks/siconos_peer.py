@@ -1,0 +1,377 @@
+#!/usr/bin/python3
+"""Siconos peer for the vibrocontact benchmarks.
+
+Run with the *system* interpreter (Debian's ``python3-siconos`` is not in the venv)::
+
+    /usr/bin/python3 benchmarks/siconos_peer.py --case bar --dofs 21 --dt 1e-3 --t-end 4 --repeat 3
+    /usr/bin/python3 benchmarks/siconos_peer.py --case coulomb --dt 1e-3 --t-end 20
+
+Prints ONE JSON object on stdout and exits 0.  If siconos cannot be imported it prints
+``{"available": false, "reason": ...}`` (still exit 0).  Bad arguments: exit 2.
+
+Cases (see benchmarks/README.md):
+
+* ``bar``: linear FE bar (N nodes, N-1 two-node elements, consistent mass, L = EA = rhoA = 1)
+  moving rigidly at v0 = -1 onto a rigid wall at x = 0 touching its left node at t = 0;
+  unilateral constraint u_left >= 0, NewtonImpactNSL(e = 0), MoreauJeanOSI(theta = 0.5), LCP
+  (Lemke), dense matrices in a LagrangianLinearTIDS.  N = 1 is a single rigid mass.
+* ``coulomb``: 1-DOF oscillator m = k = 1 with Coulomb friction of prescribed magnitude
+  F = mu*N (default 0.1), x(0) = x0 (default 1), v(0) = 0.  Friction is a velocity-level
+  RelayNSL on y' = v with bounds +-F*dt (MoreauJeanOSI multipliers are impulses over a
+  step) solved as a Relay one-step problem.  See ``_coulomb_model`` for the activation
+  work-around (a constant offset in the relation).
+
+Timing: one untimed warm-up/measurement run records the physical outputs; then ``--repeat``
+fresh models are built (setup timed separately) and, for each, the first step (which does
+Siconos' lazy initialisation, e.g. the factorisation of the iteration matrix W) is timed
+separately and the remaining ``while hasNextEvent(): computeOneStep(); nextStep()`` loop is
+timed with nothing else inside it (gc disabled).  ``time_per_step_s`` is the median over the
+repeats of (loop time) / (steps - 1).
+"""
+from __future__ import annotations
+
+import argparse
+import gc
+import json
+import math
+import os
+import statistics
+import subprocess
+import sys
+import time
+
+
+def _emit(obj, code=0):
+    sys.stdout.write(json.dumps(obj) + "\n")
+    sys.stdout.flush()
+    sys.exit(code)
+
+
+def _parse(argv):
+    p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    p.add_argument("--case", required=True, choices=["bar", "coulomb"])
+    p.add_argument("--dofs", type=int, default=None,
+                   help="bar: number of nodes N >= 1 (default 21); coulomb: must be 1")
+    p.add_argument("--dt", type=float, default=1e-3)
+    p.add_argument("--t-end", type=float, default=None,
+                   help="default 4 (= 4L/c) for bar, 20 for coulomb")
+    p.add_argument("--repeat", type=int, default=3)
+    p.add_argument("--theta", type=float, default=0.5)
+    p.add_argument("--threads", type=int, default=None,
+                   help="set OPENBLAS_NUM_THREADS/OMP_NUM_THREADS before loading "
+                        "siconos (default: inherit the environment)")
+    # coulomb parameters (defaults = the benchmark case)
+    p.add_argument("--friction", type=float, default=0.1, help="coulomb: F = mu*N")
+    p.add_argument("--x0", type=float, default=1.0, help="coulomb: initial position")
+    a = p.parse_args(argv)
+    if a.dt <= 0 or a.repeat < 1:
+        p.error("need dt > 0 and repeat >= 1")
+    if a.case == "bar":
+        a.dofs = 21 if a.dofs is None else a.dofs
+        a.t_end = 4.0 if a.t_end is None else a.t_end
+        if a.dofs < 1:
+            p.error("bar needs --dofs >= 1")
+    else:
+        a.dofs = 1 if a.dofs is None else a.dofs
+        a.t_end = 20.0 if a.t_end is None else a.t_end
+        if a.dofs != 1:
+            p.error("coulomb is a 1-DOF case: --dofs must be 1")
+        if a.friction < 0:
+            p.error("--friction must be >= 0")
+    if a.t_end <= a.dt:
+        p.error("need t_end > dt")
+    return a
+
+
+# ----------------------------------------------------------------------------- versions
+def _versions(siconos):
+    out = {"siconos_version": getattr(siconos, "version", None)}
+    try:
+        r = subprocess.run(["dpkg-query", "-W", "-f=${Version}", "python3-siconos"],
+                           capture_output=True, text=True, timeout=10)
+        if r.returncode == 0 and r.stdout.strip():
+            out["siconos_package_version"] = r.stdout.strip()
+    except Exception:  # pragma: no cover - dpkg missing is fine
+        pass
+    return out
+
+
+# ----------------------------------------------------------------------------- bar
+def bar_matrices(n, length=1.0, ea=1.0, rhoa=1.0):
+    """Consistent mass and stiffness of an n-node linear bar (n = 1: a rigid mass)."""
+    import numpy as np
+    if n == 1:
+        return np.array([[rhoa * length]]), np.zeros((1, 1))
+    h = length / (n - 1)
+    ke = ea / h * np.array([[1.0, -1.0], [-1.0, 1.0]])
+    me = rhoa * h / 6.0 * np.array([[2.0, 1.0], [1.0, 2.0]])
+    M = np.zeros((n, n))
+    K = np.zeros((n, n))
+    for e in range(n - 1):
+        M[e:e + 2, e:e + 2] += me
+        K[e:e + 2, e:e + 2] += ke
+    return M, K
+
+
+def _bar_model(sk, a, M, K, v0):
+    import numpy as np
+    n = a.dofs
+    ds = sk.LagrangianLinearTIDS(np.zeros(n), np.full(n, v0), M)
+    if n > 1:
+        ds.setKPtr(K)
+    H = np.zeros((1, n))
+    H[0, 0] = 1.0  # y = u_left >= 0 (wall at x = 0, gap 0 at t = 0)
+    inter = sk.Interaction(sk.NewtonImpactNSL(0.0), sk.LagrangianLinearTIR(H))
+    nsds = sk.NonSmoothDynamicalSystem(0.0, a.t_end)
+    nsds.insertDynamicalSystem(ds)
+    nsds.link(inter, ds)
+    osi = sk.MoreauJeanOSI(a.theta)
+    td = sk.TimeDiscretisation(0.0, a.dt)
+    osnspb = sk.LCP()  # default solver: Lemke (pivoting, exact zeros when inactive)
+    sim = sk.TimeStepping(nsds, td, osi, osnspb)
+    sim.initialize()
+    return sim, ds, inter, osnspb
+
+
+def _bar_physics(sk, a):
+    """Warm-up run that records the physical outputs."""
+    import numpy as np
+    v0 = -1.0
+    M, K = bar_matrices(a.dofs)
+    mrow = M.sum(axis=0)          # total momentum = mrow @ v
+    mtot = float(M.sum())
+    sim, ds, inter, _ = _bar_model(sk, a, M, K, v0)
+    times, lam, mom, yl, vl = [], [], [], [], []
+    while sim.hasNextEvent():
+        sim.computeOneStep()
+        times.append(sim.nextTime())
+        lam.append(float(inter.lambda_(1)[0]))       # contact impulse over the step
+        mom.append(float(mrow @ np.asarray(ds.velocity())))
+        yl.append(float(inter.y(0)[0]))               # u_left (gap)
+        vl.append(float(inter.y(1)[0]))               # left-node velocity
+        sim.nextStep()
+    times = np.array(times)
+    lam = np.array(lam)
+    mom = np.array(mom)
+    yl = np.array(yl)
+    vl = np.array(vl)
+    steps = len(times)
+    # an impulse is "nonzero" above 1e-12 of the impact momentum |m v0| (Lemke returns
+    # exact zeros for an inactive contact; active impulses are ~ rhoA c |v0| dt >> this)
+    tol = 1e-12 * mtot * abs(v0)
+    active = lam > tol
+    idx = np.nonzero(active)[0]
+    out = {"steps": steps, "total_impulse": float(lam.sum()),
+           "max_penetration": float(max(0.0, -yl.min())) if steps else 0.0}
+    if idx.size == 0:
+        out.update(first_contact_time=None, lift_off_time=None, lifted_off=False,
+                   contact_duration=None, rebound_velocity=float(mom[-1] / mtot),
+                   contact_episodes=0)
+        return out, steps
+    # step k covers [times[k]-dt, times[k]]; its impulse acts over that step
+    t_first = float(times[idx[0]] - a.dt)
+    last = int(idx[-1])
+    # lift-off = the impulses stop AND the node then moves away from the wall (a rigid
+    # mass, N = 1, is stopped by one impulse and then rests on the wall for good)
+    lifted = last < steps - 1 and bool(np.any(vl[last + 1:] > 1e-9 * abs(v0)))
+    episodes = int(1 + np.count_nonzero(np.diff(idx) > 1))
+    out.update(first_contact_time=t_first,
+               lift_off_time=float(times[last]) if lifted else None,
+               lifted_off=bool(lifted),
+               contact_duration=float(times[last] - t_first) if lifted else None,
+               contact_episodes=episodes,
+               contact_steps=int(idx.size))
+    if lifted:
+        # free flight after lift-off: momentum is conserved, read it right after
+        out["rebound_velocity"] = float(mom[last + 1] / mtot)
+        out["rebound_velocity_at_t_end"] = float(mom[-1] / mtot)
+    else:
+        # never lifted off (e.g. N = 1: a rigid mass sticks to the wall for good)
+        out["rebound_velocity"] = float(mom[-1] / mtot)
+        out["contact_until_t_end"] = True
+    return out, steps
+
+
+def _bar_exact(n):
+    if n == 1:
+        return {"contact_duration": None, "rebound_velocity": 0.0,
+                "note": "single rigid mass, plastic impact: sticks for good, v = 0"}
+    return {"contact_duration": 2.0, "rebound_velocity": 1.0,
+            "note": "continuum bar: 2L/c and +|v0|; the FE model with a plastic "
+                    "impact of the contact node approaches them as the mesh refines"}
+
+
+# ----------------------------------------------------------------------------- coulomb
+def coulomb_exact(x0, F, m=1.0, k=1.0):
+    """Exact stop of a Coulomb-damped oscillator released from rest at x0.
+
+    Each half-cycle (duration pi*sqrt(m/k)) is a harmonic swing about the
+    equilibrium +-F/k on the side the mass moves away from, so the turning-point
+    magnitude drops by 2F/k; the mass stops at the first turning point with
+    |x| <= F/k (static friction holds the spring force k|x| <= F).
+    """
+    half = math.pi * math.sqrt(m / k)
+    x = x0
+    n = 0
+    while abs(x) > F / k:
+        s = math.copysign(1.0, x)
+        x = -s * (abs(x) - 2.0 * F / k)
+        n += 1
+        if n > 10 ** 7:  # F = 0 never stops
+            return {"stop_time": None, "stop_position": None, "half_cycles": None}
+    return {"stop_time": n * half, "stop_position": x, "half_cycles": n}
+
+
+def _coulomb_model(sk, a):
+    import numpy as np
+    m, k = 1.0, 1.0
+    ds = sk.LagrangianLinearTIDS(np.array([a.x0]), np.array([0.0]), np.array([[m]]))
+    ds.setKPtr(np.array([[k]]))
+    # Relay at velocity level: y' = v, lambda (an impulse in MoreauJeanOSI) in
+    # [-F dt, F dt], -y' in N_[lb,ub](lambda)  => lambda = -F dt sign(v) when sliding.
+    # MoreauJeanOSI::addInteractionInIndexSet activates an interaction only when the
+    # predicted *position-level* output y + h/2 y' <= 0, whatever the nonsmooth law, so
+    # with y = x the friction would switch off whenever x > 0.  A constant offset
+    # e << 0 in y = H q + e keeps the relay always active; the velocity-level output
+    # y' = H v does not see it.
+    offset = -1.0e3 * (abs(a.x0) + 1.0)
+    rel = sk.LagrangianLinearTIR(np.array([[1.0]]), np.array([offset]))
+    nsl = sk.RelayNSL(1, -a.friction * a.dt, a.friction * a.dt)
+    inter = sk.Interaction(nsl, rel)
+    nsds = sk.NonSmoothDynamicalSystem(0.0, a.t_end)
+    nsds.insertDynamicalSystem(ds)
+    nsds.link(inter, ds)
+    osi = sk.MoreauJeanOSI(a.theta)
+    td = sk.TimeDiscretisation(0.0, a.dt)
+    osnspb = sk.Relay()
+    sim = sk.TimeStepping(nsds, td, osi, osnspb)
+    sim.initialize()
+    return sim, ds, inter, osnspb
+
+
+def _coulomb_physics(sk, a):
+    import numpy as np
+    sim, ds, inter, _ = _coulomb_model(sk, a)
+    times, xs, vs, lam = [0.0], [a.x0], [0.0], [0.0]
+    while sim.hasNextEvent():
+        sim.computeOneStep()
+        times.append(sim.nextTime())
+        xs.append(float(ds.q()[0]))
+        vs.append(float(ds.velocity()[0]))
+        lam.append(float(inter.lambda_(1)[0]))
+        sim.nextStep()
+    times = np.array(times)
+    xs = np.array(xs)
+    vs = np.array(vs)
+    lam = np.array(lam)
+    steps = len(times) - 1
+    # "at rest": |v| below 1e-10 of the velocity scale w*|x0| (at rest the relay gives
+    # v ~ 1e-19; a moving mass near its stop has |v| ~ F dt / m >= 1e-6 here)
+    tol = 1e-10 * max(abs(a.x0), 1e-300)
+    moving = np.nonzero(np.abs(vs) > tol)[0]
+    out = {"steps": steps,
+           "friction_impulse_bound": a.friction * a.dt,
+           "max_abs_relay_impulse": float(np.abs(lam).max())}
+    if moving.size == 0:
+        out.update(stopped=True, stop_time=0.0, stop_position=float(xs[0]))
+    elif moving[-1] == len(times) - 1:
+        out.update(stopped=False, stop_time=None, stop_position=None,
+                   position_at_t_end=float(xs[-1]))
+    else:
+        i = int(moving[-1]) + 1        # first sample of the final rest
+        out.update(stopped=True, stop_time=float(times[i]), stop_position=float(xs[i]),
+                   position_at_t_end=float(xs[-1]))
+    # turning points (velocity sign changes), for the amplitude-decay check
+    sgn = np.sign(np.where(np.abs(vs) > tol, vs, 0.0))
+    nz = np.nonzero(sgn)[0]
+    tp = [float(xs[nz[j]]) for j in range(1, nz.size) if sgn[nz[j]] != sgn[nz[j - 1]]]
+    out["turning_points"] = tp
+    return out, steps
+
+
+# ----------------------------------------------------------------------------- timing
+def _timed_runs(build, repeat):
+    setups, firsts, per_step, loops, nsteps = [], [], [], [], None
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        sim = build()[0]
+        t1 = time.perf_counter()
+        setups.append(t1 - t0)
+        # first step outside the timed loop (lazy init in Siconos, e.g. W factorisation)
+        t0 = time.perf_counter()
+        sim.computeOneStep()
+        sim.nextStep()
+        firsts.append(time.perf_counter() - t0)
+        n = 1
+        gc_was = gc.isenabled()
+        gc.disable()
+        has, step, nxt = sim.hasNextEvent, sim.computeOneStep, sim.nextStep
+        t0 = time.perf_counter()
+        while has():
+            step()
+            nxt()
+            n += 1
+        t1 = time.perf_counter()
+        if gc_was:
+            gc.enable()
+        loops.append(t1 - t0)
+        per_step.append((t1 - t0) / max(n - 1, 1))
+        nsteps = n
+        del sim
+    return {
+        "steps": nsteps,
+        "time_per_step_s": statistics.median(per_step),
+        "time_per_step_all_s": per_step,
+        "time_per_step_min_s": min(per_step),
+        "setup_time_s": statistics.median(setups),
+        "first_step_time_s": statistics.median(firsts),
+        "loop_time_s": statistics.median(loops),
+    }
+
+
+def main(argv=None):
+    a = _parse(sys.argv[1:] if argv is None else argv)
+    if a.threads is not None:  # must happen before numpy/siconos load OpenBLAS
+        for var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+            os.environ[var] = str(a.threads)
+    try:
+        import numpy as np  # noqa: F401
+        import siconos
+        import siconos.kernel as sk
+    except Exception as exc:  # ImportError, or a broken install
+        _emit({"available": False, "reason": f"{type(exc).__name__}: {exc}",
+               "python": sys.executable, "case": a.case})
+
+    res = {"available": True, "case": a.case, "dofs": a.dofs, "dt": a.dt,
+           "t_end": a.t_end, "repeat": a.repeat, "theta": a.theta,
+           "python": sys.executable,
+           "blas_threads_env": {v: os.environ.get(v) for v in
+                                ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS")}}
+    res.update(_versions(siconos))
+    if a.case == "bar":
+        res["formulation"] = ("LagrangianLinearTIDS (dense consistent M, K), "
+                              "LagrangianLinearTIR y = u_left, NewtonImpactNSL(0.0), "
+                              f"MoreauJeanOSI({a.theta}), TimeStepping, LCP (Lemke)")
+        phys, steps = _bar_physics(sk, a)
+        res["exact"] = _bar_exact(a.dofs)
+        M, K = bar_matrices(a.dofs)
+        timing = _timed_runs(lambda: _bar_model(sk, a, M, K, -1.0), a.repeat)
+    else:
+        res["formulation"] = ("LagrangianLinearTIDS m=k=1, LagrangianLinearTIR y = x + e "
+                              "(constant offset e << 0 keeps the interaction active), "
+                              "RelayNSL bounds +-F*dt on the velocity-level impulse, "
+                              f"MoreauJeanOSI({a.theta}), TimeStepping, Relay")
+        res["friction"] = a.friction
+        res["x0"] = a.x0
+        phys, steps = _coulomb_physics(sk, a)
+        res["exact"] = coulomb_exact(a.x0, a.friction)
+        timing = _timed_runs(lambda: _coulomb_model(sk, a), a.repeat)
+    if timing["steps"] != steps:
+        res["warning"] = f"timed runs took {timing['steps']} steps, physics run {steps}"
+    res.update(timing)
+    res["outputs"] = phys
+    _emit(res)
+
+
+if __name__ == "__main__":
+    main()

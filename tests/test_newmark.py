@@ -1,0 +1,227 @@
+"""GN22 (vibrocontact.newmark) against the sympy derivation (vibrocontact.derived), and the
+derived constrained step (12) and sliding jump (10)-(11) against direct numeric solves."""
+import math
+
+import numpy as np
+import pytest
+import sympy as sp
+from hypothesis import given, settings, strategies as st
+
+from vibrocontact import derived, newmark
+
+
+@pytest.fixture(scope="module")
+def scheme():
+    return derived.gn22_scheme(2)
+
+
+@pytest.fixture(scope="module")
+def amplification():
+    return derived.gn22_amplification_function()
+
+
+def spectral_radius(matrix, omega_dt):
+    """Spectral radius, computed for the balanced state (x, v/omega): same eigenvalues, but
+    the entries stay O(1) at large omega dt, so round-off does not fake an amplification."""
+    scale = np.diag([1.0, max(omega_dt, 1e-300)])
+    return float(np.max(np.abs(np.linalg.eigvals(np.linalg.solve(scale, matrix @ scale)))))
+
+
+# --------------------------------------------------------- predictors and coefficients
+
+
+def test_symbolic_predictors_and_coefficients_match_the_code(scheme):
+    values = {scheme["dt"]: 0.013, scheme["beta"][0]: 0.61, scheme["beta"][1]: 0.55,
+              scheme["U"][0]: 0.3, scheme["U"][1]: -1.7, scheme["U"][2]: 42.0}
+    num = lambda expr: float(sp.sympify(expr).subs(values))  # noqa: E731
+    q = newmark.predictors(0.3, -1.7, 42.0, 0.013)
+    b = newmark.coefficients(0.013, 0.61, 0.55)
+    np.testing.assert_allclose([num(e) for e in scheme["q"]], q, rtol=1e-14)
+    np.testing.assert_allclose([num(e) for e in scheme["b"]], b, rtol=1e-14)
+    (b1s, b2s), (q1s, q2s) = newmark.normalised(0.013, 0.61, 0.55, 0.3, -1.7, 42.0)
+    np.testing.assert_allclose([num(e) for e in scheme["b_star"]], [1.0, b1s, b2s], rtol=1e-13)
+    np.testing.assert_allclose([num(e) for e in scheme["q_star"]], [0.0, q1s, q2s], rtol=1e-12)
+
+
+def test_gn22_is_classical_newmark_with_beta0_2beta_and_beta1_gamma(scheme):
+    dt, (beta0, beta1, _), (u, v, a) = scheme["dt"], scheme["beta"], scheme["U"]
+    a_new, beta, gamma = sp.symbols("a_new beta gamma")
+    delta = a_new - a
+    u_new = scheme["q"][0] + scheme["b"][0] * delta
+    v_new = scheme["q"][1] + scheme["b"][1] * delta
+    newmark_u = u + dt * v + dt**2 * ((sp.Rational(1, 2) - beta) * a + beta * a_new)
+    newmark_v = v + dt * ((1 - gamma) * a + gamma * a_new)
+    sub = {beta0: 2 * beta, beta1: gamma}
+    assert sp.expand(u_new.subs(sub) - newmark_u) == 0
+    assert sp.expand(v_new.subs(sub) - newmark_v) == 0
+
+
+def test_normalised_form_needs_positive_beta0():
+    with pytest.raises(ValueError):
+        newmark.normalised(0.1, 0.0, 0.5, 0.0, 0.0, 0.0)
+
+
+# ---------------------------------------------------------------- amplification matrix
+
+
+@settings(max_examples=40, deadline=None)
+@given(omega_dt=st.floats(0.0, 50.0), beta0=st.floats(0.0, 2.0), beta1=st.floats(0.0, 2.0),
+       zeta=st.floats(0.0, 1.0))
+def test_sympy_amplification_matrix_equals_the_code(amplification, omega_dt, beta0, beta1, zeta):
+    expected = newmark.amplification_matrix(omega_dt, beta0, beta1, zeta)
+    np.testing.assert_allclose(amplification(omega_dt, beta0, beta1, zeta), expected,
+                               rtol=1e-9, atol=1e-9)
+
+
+def test_amplification_reproduces_a_free_vibration_step():
+    # One GN22 step of x'' + w^2 x = 0 done by hand with the module's own predictors.
+    omega, dt, beta0, beta1 = 3.0, 0.2, 0.5, 0.5
+    x, v = 1.0, 0.4
+    a = -omega**2 * x
+    q0, q1, q2 = newmark.predictors(x, v, a, dt)
+    b0, b1, b2 = newmark.coefficients(dt, beta0, beta1)
+    delta = -(q2 + omega**2 * q0) / (b2 + omega**2 * b0)
+    new = newmark.amplification_matrix(omega * dt, beta0, beta1) @ np.array([x, dt * v])
+    np.testing.assert_allclose(new, [q0 + b0 * delta, dt * (q1 + b1 * delta)], rtol=1e-13)
+
+
+def test_bilinear_coefficients_give_the_stability_region():
+    coefficients, _, (Omega, beta0, beta1, _) = derived.gn22_bilinear_coefficients()
+    c2, c1, c0 = coefficients
+    assert sp.expand(c2 - 4 * (2 + (beta0 - beta1) * Omega**2)) == 0
+    assert sp.expand(c1 - 2 * (2 * beta1 - 1) * Omega**2) == 0
+    assert sp.expand(c0 - 2 * Omega**2) == 0
+    # c2 = 0 is the conditional limit of the code
+    roots = [float(r.subs({beta0: 0.1, beta1: 0.6})) for r in sp.solve(c2, Omega)]
+    (value,) = [r for r in roots if r > 0]
+    assert value == pytest.approx(newmark.stability_limit(0.1, 0.6), rel=1e-12)
+
+
+@pytest.mark.parametrize("beta0, beta1", [(0.5, 0.5), (1.0, 0.75), (0.605, 0.6), (2.0, 0.5)])
+def test_unconditionally_stable_settings_never_amplify(beta0, beta1):
+    assert newmark.is_unconditionally_stable(beta0, beta1)
+    assert newmark.stability_limit(beta0, beta1) == math.inf
+    for omega_dt in np.geomspace(1e-3, 1e3, 60):
+        assert spectral_radius(newmark.amplification_matrix(omega_dt, beta0, beta1), omega_dt) <= 1 + 1e-9  # |lambda| = 1 for beta1 = 1/2: round-off only
+
+
+@pytest.mark.parametrize("beta0, beta1", [(0.0, 0.5), (1 / 6, 0.5), (0.3, 0.7), (0.0, 0.9)])
+def test_conditional_limit_separates_stable_from_unstable(beta0, beta1):
+    assert not newmark.is_unconditionally_stable(beta0, beta1)
+    limit = newmark.stability_limit(beta0, beta1)
+    assert limit == pytest.approx(math.sqrt(2 / (beta1 - beta0)))
+    for omega_dt in np.linspace(0.01, 0.999, 40) * limit:
+        assert spectral_radius(newmark.amplification_matrix(omega_dt, beta0, beta1), omega_dt) <= 1 + 1e-9
+    assert spectral_radius(newmark.amplification_matrix(1.001 * limit, beta0, beta1), 1.001 * limit) > 1 + 1e-3
+
+
+@pytest.mark.parametrize("beta0, beta1", [(0.5, 0.45), (1.0, 0.3), (0.0, 0.4)])
+def test_beta1_below_one_half_amplifies_every_mode(beta0, beta1):
+    assert newmark.stability_limit(beta0, beta1) == 0.0
+    for omega_dt in (1e-2, 0.3, 1.0, 5.0):
+        assert spectral_radius(newmark.amplification_matrix(omega_dt, beta0, beta1), omega_dt) > 1
+
+
+# ----------------------------------------------------------- constrained step (12), derived
+
+
+@pytest.fixture(scope="module")
+def step():
+    return derived.constrained_step_function()
+
+
+def three_dof_chain():
+    M = np.diag([1.0, 2.0, 1.5])
+    K = np.array([[3.0, -1.0, 0.0], [-1.0, 2.5, -1.5], [0.0, -1.5, 1.5]])
+    C = 0.05 * M + 0.01 * K
+    return M, C, K
+
+
+@pytest.mark.parametrize("beta0, beta1", [(0.5, 0.5), (0.6, 0.55)])
+def test_derived_step_solves_the_kkt_system_and_the_equation_of_motion(step, beta0, beta1):
+    M, C, K = three_dof_chain()
+    P_N = np.array([[0.0, 0.3, 1.0], [1.0, 0.0, -0.5]])
+    d0 = np.array([0.02, -0.01])
+    u, v, a = np.array([0.01, 0.0, 0.01]), np.array([0.2, -0.1, 0.5]), np.array([1.0, 0.0, -2.0])
+    R, dt = np.array([0.5, -0.2, 1.0]), 0.05
+    U, lambda0, lambda1 = step(M, C, K, R, P_N, d0, u, v, a, dt, beta0, beta1)
+    # independent: the lead's normalised form and a direct KKT solve
+    (b1s, b2s), (q1s, q2s) = newmark.normalised(dt, beta0, beta1, u, v, a)
+    A = b2s * M + b1s * C + K
+    G = R - (M @ q2s + C @ q1s)
+    kkt = np.block([[A, P_N.T], [P_N, np.zeros((2, 2))]])
+    solution = np.linalg.solve(kkt, np.concatenate([G, d0]))
+    np.testing.assert_allclose(U, solution[:3], rtol=1e-10, atol=1e-13)
+    np.testing.assert_allclose(lambda0, solution[3:], rtol=1e-10, atol=1e-13)
+    # (7) at t + dt with the Newmark velocity and acceleration
+    v_new, a_new = q1s + b1s * U, q2s + b2s * U
+    np.testing.assert_allclose(M @ a_new + C @ v_new + K @ U + P_N.T @ lambda0, R, atol=1e-10)
+    # the jump impulse removes the normal velocity: P_N (v- - M^-1 P_N^T lambda1) = 0
+    v_plus = v_new - np.linalg.solve(M, P_N.T @ lambda1)
+    np.testing.assert_allclose(P_N @ v_plus, 0.0, atol=1e-12)
+    assert np.all(np.abs(P_N @ v_new) > 1e-6)  # the test is not vacuous
+
+
+def test_derived_step_on_a_mass_hitting_a_wall(step):
+    # One mass moving at v towards a wall at gap d0: after the step it sits at the wall and
+    # the impulse lambda1 takes the Newmark velocity m v- away (plastic impact).
+    m, k, dt = 2.0, 0.0, 0.1
+    M, C, K = np.array([[m]]), np.array([[0.0]]), np.array([[k]])
+    U, lambda0, lambda1 = step(M, C, K, [0.0], [[1.0]], [0.05], [0.0], [1.0], [0.0], dt, 0.5, 0.5)
+    assert U[0] == pytest.approx(0.05)
+    # free flight would reach 0.1: lambda0 is the force that stops it over the step
+    (b1s, b2s), (q1s, q2s) = newmark.normalised(dt, 0.5, 0.5, 0.0, 1.0, 0.0)
+    assert lambda0[0] == pytest.approx(-m * (q2s + b2s * 0.05), rel=1e-12)
+    assert lambda0[0] > 0
+    assert lambda1[0] == pytest.approx(m * (q1s + b1s * 0.05), rel=1e-12)
+
+
+# ------------------------------------------------------------- sliding jump (10)-(11)
+
+
+def test_sliding_jump_keeps_the_normal_row_and_puts_friction_in_the_force():
+    jump = derived.sliding_jump_function()
+    M = np.diag([2.0, 3.0, 0.5])
+    P_N, P_T = np.array([[0.3, -1.0, 0.4]]), np.array([[1.0, 0.2, 0.0]])
+    U_minus = np.array([0.7, 0.9, 0.1])
+    k_f, s = 0.3, 1.0
+    lam, mu, U_plus = jump(M, P_N, P_T, k_f, s, U_minus)
+    np.testing.assert_allclose(P_N @ U_plus, 0.0, atol=1e-13)
+    assert abs(mu[0]) == pytest.approx(k_f * abs(lam[0]))
+    # (10) directly: M dU + P_N^T lambda + P_T^T mu = 0
+    np.testing.assert_allclose(M @ (U_plus - U_minus) + P_N.T @ lam + P_T.T @ mu, 0.0, atol=1e-13)
+    # with k_f = 0 it is the frictionless projection
+    lam0, _, _ = jump(M, P_N, P_T, 0.0, s, U_minus)
+    expected = (P_N @ U_minus) / (P_N @ np.linalg.solve(M, P_N.T))
+    np.testing.assert_allclose(lam0, expected.ravel(), rtol=1e-12)
+    assert lam0[0] != pytest.approx(lam[0])
+
+
+def test_delassus_matrix_with_a_sliding_pair_is_not_symmetric():
+    M, P_N, P_T, (m, J, l) = derived.rigid_bar_on_two_supports()
+    k_f = sp.Symbol("k_f", positive=True)
+    stick = derived.sliding_delassus(M, P_N, P_T, k_f, [])
+    assert sp.simplify(stick - stick.T) == sp.zeros(4, 4)
+    slide = derived.sliding_delassus(M, P_N, P_T, k_f, [(0, 1)])
+    asymmetry = sp.simplify(slide - slide.T)
+    assert asymmetry != sp.zeros(3, 3)
+    assert sp.simplify(asymmetry.subs(k_f, 0)) == sp.zeros(3, 3)
+
+
+@pytest.mark.parametrize("beta0, beta1", [(0.5, 0.5), (0.7, 0.6)])
+def test_step_impulse_closes_the_momentum_balance_at_an_impact(step, beta0, beta1):
+    M, C, K = three_dof_chain()
+    wall, gap = np.array([[0.0, 0.0, 1.0]]), np.array([0.01])
+    u, v = np.zeros(3), np.array([0.0, 0.1, 0.5])
+    normal_force_start = np.array([0.3])  # a pair already pressed at t
+    a = np.linalg.solve(M, -(C @ v + K @ u + wall.T @ normal_force_start))
+    dt = 0.05
+    U, lambda0, lambda1 = step(M, C, K, np.zeros(3), wall, gap, u, v, a, dt, beta0, beta1)
+    (b1s, _), (q1s, _) = newmark.normalised(dt, beta0, beta1, u, v, a)
+    v_minus = q1s + b1s * U
+    v_plus = v_minus - np.linalg.solve(M, wall.T @ lambda1)
+    impulse = derived.normal_impulse_of_step(normal_force_start, lambda0, lambda1, dt, beta1)
+    elastic_start, elastic_end = -(C @ v + K @ u), -(C @ v_minus + K @ U)
+    balance = M @ (v_plus - v) - dt * ((1 - beta1) * elastic_start + beta1 * elastic_end)
+    np.testing.assert_allclose(balance, -wall.T @ impulse, atol=1e-12)
+    assert lambda1[0] < 0 < impulse[0]  # the jump alone has the wrong sign here
