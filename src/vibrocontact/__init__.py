@@ -4,7 +4,8 @@ A small solver after R. Barauskas, "Direct numerical integration of the dynamics
 equations of elastic mechanical systems with unilateral kinematic constraints. III",
 Vibrotechnika 67 (Kaunas, 1992).
 """
-from .integrate import ContactSolverError, Result, StabilityWarning, integrate
+from .integrate import integrate
+from .result import ContactSolverError, Result, StabilityWarning
 from .model import Contact, Model, SeparableLoad
 
 __version__ = "0.1.0"

@@ -1,0 +1,129 @@
+"""Family 1, the paper's constraint method: GN22 + Lagrange multipliers + active set."""
+from __future__ import annotations
+
+import math
+import time
+import warnings
+
+import numpy as np
+import scipy.linalg as sla
+
+from .. import _kernel
+from ..newmark import is_unconditionally_stable, stability_limit
+from ..problem import Problem, band, check_scalar
+from ..result import STATUS_MESSAGES, ContactSolverError, Result, StabilityWarning
+
+
+def check_newmark(problem: Problem, beta0, beta1, stacklevel: int = 4) -> tuple[float, float]:
+    """Validate GN22's parameters; warn with the model's step limit when only conditionally stable."""
+    beta0, beta1 = check_scalar("beta0", beta0), check_scalar("beta1", beta1)
+    if beta1 < 0.5:
+        raise ValueError(f"beta1 = {beta1} < 1/2 amplifies every mode (GN22 needs beta1 >= 1/2)")
+    if beta0 < 0:
+        raise ValueError(f"beta0 must be >= 0, got {beta0}")
+    if not is_unconditionally_stable(beta0, beta1):
+        model, dt = problem.model, problem.dt
+        limit = stability_limit(beta0, beta1)
+        w_max = float(np.sqrt(max(sla.eigh(model.K, model.M, eigvals_only=True)[-1], 0.0)))
+        where = "within" if w_max * dt <= limit else "BEYOND"
+        warnings.warn(
+            f"GN22 with beta0={beta0:g}, beta1={beta1:g} is only conditionally stable: "
+            f"omega_max*dt <= {limit:.4g}, i.e. dt <= {limit / w_max if w_max > 0 else math.inf:.4g} "
+            f"for this model (omega_max = {w_max:.4g}); dt = {dt:.4g} is {where} the limit",
+            StabilityWarning, stacklevel=stacklevel)
+    return beta0, beta1
+
+
+def run(problem: Problem, *, beta0: float = 1.0, beta1: float = 0.5,
+        stop_at_rest: float | None = None, rest_velocity: float | None = None,
+        max_iterations: int = 50) -> Result:
+    """Run the constraint method on a prepared problem (see :func:`vibrocontact.integrate`)."""
+    t_setup = time.perf_counter()
+    beta0, beta1 = check_newmark(problem, beta0, beta1)
+    if int(max_iterations) < 1:
+        raise ValueError("max_iterations must be >= 1")
+    if beta0 == 0 and np.any(problem.kind == _kernel.NORMAL):
+        raise ValueError("beta0 = 0 (explicit) cannot place closed normal pairs at t + dt; "
+                         "use beta0 > 0")
+    P = problem
+    n, c, dt = P.n, P.pairs, P.dt
+    M, C = P.model.M, P.model.C
+    b0, b1 = 0.5 * beta0 * dt * dt, beta1 * dt
+    # the step matrix and the constraint-space (Delassus) matrices, once per dt
+    try:
+        Lfac = sla.cholesky_banded(band(M + b1 * C + b0 * P.model.K, P.p), lower=True)
+    except np.linalg.LinAlgError:
+        raise ValueError("the step matrix M + b1 C + b0 K is not positive definite "
+                         "(K strongly indefinite for this dt?)") from None
+    rows = P.rows
+    if c:
+        Y = sla.cho_solve_banded((Lfac, True), rows.T)
+        Z = P.solve_mass(rows.T)
+        CZ = P.solve_mass(C @ Z)
+    else:
+        Y = Z = CZ = np.zeros((n, 0))
+    Y, Z, CZ = (np.ascontiguousarray(x) for x in (Y, Z, CZ))
+    DA, DM, DCZ = rows @ Y, rows @ Z, rows @ CZ
+
+    # initial state: consistent accelerations and the contact forces the initial state needs
+    u0, v0 = P.u0, P.v0
+    a_free = P.solve_mass(P.load_at(0) - C @ v0 - P.model.K @ u0)
+    closed = P.initially_closed()
+    st_v = np.where(closed, _kernel.STICK, _kernel.OPEN).astype(np.int64)
+    vslip = rows[1::2] @ v0 - P.wsurf
+    tol_v = 1e-10 * (np.abs(P.wsurf) + np.abs(rows[1::2] @ v0) + 1e-300)
+    st0, sg0, g2_0 = np.zeros(c, np.int64), np.ones(c), np.zeros(2 * c)
+    if c:
+        kfe0 = np.array([_kernel.sliding_coefficient(P.kf[j], P.cgamma[j], P.ca[j], P.cb[j],
+                                                     P.cbeta[j], vslip[j]) for j in range(c)])
+        na = _kernel.acceleration_level(DM, st_v, vslip, P.kind, kfe0, P.ks, P.has_t,
+                                        P.fn_grid[0], rows @ a_free, tol_v, int(max_iterations),
+                                        st0, sg0, g2_0)
+        if na < 0:
+            raise ContactSolverError("the initial contact forces could not be found "
+                                     "(redundant or inconsistent constraints at t = 0)")
+    a0 = a_free - Z @ g2_0
+
+    N1 = P.nsteps + 1
+    U, V, A = np.zeros((N1, n)), np.zeros((N1, n)), np.zeros((N1, n))
+    ST, SG = np.zeros((N1, c), np.int64), np.ones((N1, c))
+    FN, FT, SN, STI = (np.zeros((N1, c)) for _ in range(4))
+    L0, L1 = np.zeros((N1, 2 * c)), np.zeros((N1, 2 * c))
+    ITERS = np.zeros(N1, np.int64)
+    rest_from = math.inf if stop_at_rest is None else check_scalar("stop_at_rest", stop_at_rest)
+    rest_tol = -1.0 if rest_velocity is None else check_scalar("rest_velocity", rest_velocity)
+    setup_time = time.perf_counter() - t_setup
+
+    t_run = time.perf_counter()
+    status, last, culprit = _kernel.run(
+        Lfac, P.Lm, P.Ms, P.Cs, P.Ks, P.has_damping, rows, Y, Z, CZ, DA, DM, DCZ,
+        P.kind, P.has_t, P.kf, P.ks, P.gap, P.wsurf, P.cgamma, P.ca, P.cb, P.cbeta, P.fn_grid,
+        P.load_grid, P.load_vecs, P.load_sig, P.load_mode, dt, beta0, beta1, u0, v0, a0, g2_0,
+        st0, sg0, rest_from, rest_tol, int(max_iterations),
+        U, V, A, ST, SG, FN, FT, SN, STI, L0, L1, ITERS)
+    wall = time.perf_counter() - t_run
+    if status >= 2:
+        where = f"step {last} (t = {last * dt:.6g})"
+        who = f", pair {culprit}" if culprit >= 0 else ""
+        if status == 2:
+            raise ContactSolverError(f"active-set loop cycled at {where}{who}: the stick/slip or "
+                                     "open/closed decision alternates; try a smaller dt")
+        if status == 3:
+            raise ContactSolverError(f"active-set loop hit max_iterations = {max_iterations} at "
+                                     f"{where}{who} (a continuous friction part (20) whose fixed "
+                                     "point does not settle also ends here: try a smaller dt)")
+        if status == 4:
+            raise ContactSolverError(f"singular, inconsistent constraint system at {where}: "
+                                     "contradictory constraints")
+        raise FloatingPointError(f"the solution became non-finite at {where}")
+    sl = slice(0, last + 1)
+    res = Result(
+        t=P.t[sl], u=U[sl], v=V[sl], a=A[sl], state=ST[sl], slip_sign=SG[sl],
+        normal_force=FN[sl], tangent_force=FT[sl], normal_impulse=SN[sl], tangent_impulse=STI[sl],
+        lambda0=L0[sl].reshape(last + 1, c, 2), lambda1=L1[sl].reshape(last + 1, c, 2),
+        iterations=ITERS[sl], status=int(status), message=STATUS_MESSAGES[int(status)])
+    res.stats = dict(method="constraint", steps=int(last),
+                     active_set_iterations=int(ITERS[sl].sum()), wall_time=wall,
+                     setup_time=setup_time, us_per_step=1e6 * wall / max(last, 1),
+                     bandwidth=P.p)
+    return res

@@ -1,0 +1,62 @@
+"""The plain result object every method returns, and the solver's exceptions."""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+
+class ContactSolverError(RuntimeError):
+    """The contact problem of a step could not be solved (cycling, iteration cap, singular)."""
+
+
+class StabilityWarning(UserWarning):
+    """The chosen GN22 parameters are only conditionally stable for this model."""
+
+
+@dataclass
+class Result:
+    """What :func:`integrate` returns. Arrays have one row per saved time.
+
+    Attributes
+    ----------
+    t : (N+1,) grid times. u, v, a : (N+1, n) displacements, velocities, accelerations.
+    state : (N+1, pairs) int: 0 open, 1 stick, 2 slip (state at each time, after the step).
+    slip_sign : (N+1, pairs) +1/-1: slip direction along the tangent row (where state == 2).
+    normal_force : (N+1, pairs) ``F_N >= 0`` at each time (compression positive).
+    tangent_force : (N+1, pairs) friction on the structure along ``+tangent`` (opposes slip).
+    normal_impulse, tangent_impulse : (N+1, pairs) impulses transmitted during the step that ends
+        at each time (row 0 is zero); they include the velocity jumps of impacts.
+    lambda0, lambda1 : (N+1, pairs, 2) the paper's multipliers of each step, ``[..., 0]`` normal,
+        ``[..., 1]`` tangential (paper convention: force on the structure ``-P^T lambda``):
+        ``lambda0`` the forces at ``t + dt`` that place closed pairs exactly (position level),
+        ``lambda1`` the impulses of the velocity jump (plastic impact).
+    iterations : (N+1,) active-set iterations of each step.
+    stats : dict with ``steps``, ``active_set_iterations``, ``wall_time`` (s), ``setup_time`` (s),
+        ``us_per_step``, ``bandwidth``.
+    status : 0 reached ``t_end``, 1 stopped at rest (see ``stop_at_rest``).
+    message : str
+    """
+
+    t: np.ndarray
+    u: np.ndarray
+    v: np.ndarray
+    a: np.ndarray
+    state: np.ndarray
+    slip_sign: np.ndarray
+    normal_force: np.ndarray
+    tangent_force: np.ndarray
+    normal_impulse: np.ndarray
+    tangent_impulse: np.ndarray
+    lambda0: np.ndarray
+    lambda1: np.ndarray
+    iterations: np.ndarray
+    stats: dict = field(default_factory=dict)
+    status: int = 0
+    message: str = ""
+
+
+STATUS_MESSAGES = {
+    0: "reached t_end",
+    1: "stopped: the structure came to rest",
+}
