@@ -51,15 +51,18 @@ def band_cho_solve(L, b, out):
 
 
 @njit(cache=True)
-def small_solve(W, rhs, m, x):
-    """Solve the m x m system W x = rhs by Gaussian elimination with complete pivoting.
+def small_solve(A, b, m, x, perm, y):
+    """Solve the m x m system A x = b in place by Gaussian elimination with complete pivoting.
 
+    ``A`` and ``b`` are overwritten; ``perm`` (int) and ``y`` are scratch of length >= m.
     Dependent rows (redundant constraints, e.g. two pairs on one DOF) get a zero multiplier when
     their equation is consistent; returns False when the system is singular and inconsistent.
     """
-    A = W[:m, :m].copy()
-    b = rhs[:m].copy()
-    perm = np.arange(m)
+    for i in range(m):
+        perm[i] = i
+    bscale = 0.0
+    for i in range(m):
+        bscale = max(bscale, abs(b[i]))
     scale = 0.0
     for i in range(m):
         for j in range(m):
@@ -90,13 +93,11 @@ def small_solve(W, rhs, m, x):
                 for j in range(k, m):
                     A[i, j] -= f * A[k, j]
                 b[i] -= f * b[k]
-    bscale = 0.0
-    for i in range(m):
-        bscale = max(bscale, abs(rhs[i]))
     for i in range(rank, m):
         if abs(b[i]) > 1e-9 * max(bscale, 1e-300) + 1e-300:
             return False
-    y = np.zeros(m)
+    for k in range(m):
+        y[k] = 0.0
     for k in range(rank - 1, -1, -1):
         s = b[k]
         for j in range(k + 1, rank):
@@ -108,7 +109,7 @@ def small_solve(W, rhs, m, x):
 
 
 @njit(cache=True)
-def solve_level(D, st, sg, kind, kf, fn, base, target, g_known, g):
+def solve_level(D, st, sg, kind, kf, fn, base, target, g_known, g, wsf, wsi):
     """Multipliers of one level for a given active set.
 
     Unknowns: ``lambda`` of every closed normal pair and ``mu`` of every sticking pair. A slipping
@@ -116,10 +117,11 @@ def solve_level(D, st, sg, kind, kf, fn, base, target, g_known, g):
     its column is ``D[:, 2j] + k_f s D[:, 2j+1]`` while its constraint row stays ``P_N``: the
     system matrix is not symmetric. Solves ``sum_r' D[r, r'] g[r'] = base[r] - target[r]`` on the
     active rows and writes the full ``g`` (known prescribed friction included).
-    Returns False on an inconsistent singular system.
+    Returns False on an inconsistent singular system. ``wsf`` (2c + 3, 2c) and ``wsi`` (2, 2c)
+    are scratch space, so that a step allocates nothing.
     """
     c = st.shape[0]
-    rows_act = np.empty(2 * c, np.int64)
+    rows_act = wsi[0]
     m = 0
     for j in range(c):
         if kind[j] == NORMAL and st[j] != OPEN:
@@ -128,8 +130,9 @@ def solve_level(D, st, sg, kind, kf, fn, base, target, g_known, g):
         if st[j] == STICK:
             rows_act[m] = 2 * j + 1
             m += 1
-    W = np.zeros((m, m))
-    rhs = np.zeros(m)
+    W = wsf[: 2 * c]
+    rhs = wsf[2 * c]
+    x = wsf[2 * c + 1]
     for i in range(m):
         r = rows_act[i]
         acc = base[r] - target[r]
@@ -143,9 +146,8 @@ def solve_level(D, st, sg, kind, kf, fn, base, target, g_known, g):
             if r2 % 2 == 0 and st[j2] == SLIP:
                 col += kf[j2] * sg[j2] * D[r, r2 + 1]
             W[i, i2] = col
-    x = np.zeros(m)
     if m > 0:
-        if not small_solve(W, rhs, m, x):
+        if not small_solve(W, rhs, m, x, wsi[1], wsf[2 * c + 2]):
             return False
     for r in range(2 * c):
         g[r] = g_known[r]
@@ -194,7 +196,7 @@ def same_state(a_st, a_sg, b_st, b_sg):
 
 @njit(cache=True)
 def acceleration_level(DM, st_v, vslip, kind, kf, ks, has_t, fn, acc_free_rows, tol_v,
-                       max_iter, st, sg, g2):
+                       max_iter, st, sg, g2, wsf, wsi, moving, g_known, target, hist_st, hist_sg):
     """Contact forces at t_{n+1} consistent with the accelerations (the paper's lambda0 + lambda2).
 
     Closed pairs keep ``P_N a = 0`` while ``F_N >= 0``, else they release (``F_N = 0``, separating
@@ -202,10 +204,13 @@ def acceleration_level(DM, st_v, vslip, kind, kf, ks, has_t, fn, acc_free_rows, 
     Pairs at zero slip velocity stick while ``|mu| <= k_s F_N``, else they slip in the direction the
     force would push; pairs moving tangentially slip against their velocity.
     Returns the number of iterations, or -1 on cycling / cap, -2 on a singular system.
+    ``wsf``, ``wsi``, ``moving`` .. ``hist_sg`` are scratch (see :func:`acceleration_workspace`).
     """
     c = st_v.shape[0]
-    moving = np.zeros(c, np.bool_)
     for j in range(c):
+        moving[j] = False
+        target[j] = 0.0
+        target[c + j] = 0.0
         st[j] = st_v[j]
         sg[j] = 1.0
         if st_v[j] != OPEN and has_t[j] and kf[j] > 0.0:
@@ -219,15 +224,11 @@ def acceleration_level(DM, st_v, vslip, kind, kf, ks, has_t, fn, acc_free_rows, 
             st[j] = SLIP  # frictionless: closed, never stuck
         if kind[j] == PRESCRIBED and fn[j] <= 0.0:
             st[j] = OPEN
-    g_known = np.zeros(2 * c)
-    target = np.zeros(2 * c)
-    hist_st = np.empty((max_iter + 1, c), np.int64)
-    hist_sg = np.empty((max_iter + 1, c))
     for it in range(max_iter):
         hist_st[it] = st
         hist_sg[it] = sg
         known_friction(st, sg, kind, kf, fn, g_known)
-        if not solve_level(DM, st, sg, kind, kf, fn, acc_free_rows, target, g_known, g2):
+        if not solve_level(DM, st, sg, kind, kf, fn, acc_free_rows, target, g_known, g2, wsf, wsi):
             return -2
         changed = False
         fscale = 1e-300
@@ -267,6 +268,14 @@ def acceleration_level(DM, st_v, vslip, kind, kf, ks, has_t, fn, acc_free_rows, 
             if same_state(hist_st[k], hist_sg[k], st, sg):
                 return -1
     return -1
+
+
+@njit(cache=True)
+def acceleration_workspace(c, max_iter):
+    """Scratch arrays of :func:`solve_level` and :func:`acceleration_level` for c pairs."""
+    return (np.zeros((2 * c + 3, 2 * c)), np.zeros((2, 2 * c), np.int64), np.zeros(c, np.bool_),
+            np.zeros(2 * c), np.zeros(2 * c), np.empty((max_iter + 1, c), np.int64),
+            np.empty((max_iter + 1, c)))
 
 
 @njit(cache=True)
@@ -330,6 +339,8 @@ def run(Lfac, Lm, Ms, Cs, Ks, has_damping, rows, Y, Z, CZ, DA, DM, DCZ,
     tol_v = np.zeros(c)
     hist_st = np.empty((max_iter + 1, c), np.int64)
     hist_sg = np.empty((max_iter + 1, c))
+    wsf, wsi, moving, acc_known, acc_target, acc_hist_st, acc_hist_sg = acceleration_workspace(
+        c, max_iter)
     rest_count = 0
     vpeak = 0.0
     rnorm = np.zeros(2 * c)
@@ -420,7 +431,7 @@ def run(Lfac, Lm, Ms, Cs, Ks, has_damping, rows, Y, Z, CZ, DA, DM, DCZ,
                 hist_st[it, jj] = st[jj]
                 hist_sg[it, jj] = sg[jj]
             known_friction(st, sg, kind, kfe, fn1, g_known)
-            ok = solve_level(DA, st, sg, kind, kfe, fn1, rfree, target, g_known, g0)
+            ok = solve_level(DA, st, sg, kind, kfe, fn1, rfree, target, g_known, g0, wsf, wsi)
             if not ok:
                 status = 4
                 break
@@ -430,7 +441,7 @@ def run(Lfac, Lm, Ms, Cs, Ks, has_damping, rows, Y, Z, CZ, DA, DM, DCZ,
                 for rr in range(2 * c):
                     s += DA[r, rr] * g0[rr]
                 vrow[r] = rq1[r] + b1 * (rfree[r] - s)
-            ok = solve_level(DM, st, sg, kind, kfe, fn1, vrow, vtarget, g1_known, g1)
+            ok = solve_level(DM, st, sg, kind, kfe, fn1, vrow, vtarget, g1_known, g1, wsf, wsi)
             if not ok:
                 status = 4
                 break
@@ -574,7 +585,8 @@ def run(Lfac, Lm, Ms, Cs, Ks, has_damping, rows, Y, Z, CZ, DA, DM, DCZ,
             for j in range(c):
                 kfe[j] = sliding_coefficient(kf[j], cgamma[j], ca[j], cb[j], cbeta[j], vslip[j])
             na = acceleration_level(DM, st, vslip, kind, kfe, ks, has_t, fn1, accrow, tol_v,
-                                    max_iter, st_acc, sg_acc, g2)
+                                    max_iter, st_acc, sg_acc, g2, wsf, wsi, moving, acc_known,
+                                    acc_target, acc_hist_st, acc_hist_sg)
             if na == -2:
                 return 4, k + 1, -1
             if na < 0:
@@ -602,7 +614,7 @@ def run(Lfac, Lm, Ms, Cs, Ks, has_damping, rows, Y, Z, CZ, DA, DM, DCZ,
                     broke = True
             if not broke:
                 break
-            ok = solve_level(DM, st, sg, kind, kfe, fn1, vrow, vtarget, g1_known, g1)
+            ok = solve_level(DM, st, sg, kind, kfe, fn1, vrow, vtarget, g1_known, g1, wsf, wsi)
             if not ok:
                 return 4, k + 1, -1
             for r in range(2 * c):

@@ -160,3 +160,9 @@ def belt_case(dt: float, kf_fn: float = 0.3, ks_fn: float = 0.5, belt_speed: flo
     return dict(result=res, t_stick=t_stick, exact_t_stick=ref["t_stick"], t_slip=t_slip,
                 exact_t_slip=ref["t_slip"], x_high=x_high, x_low=x_low,
                 exact_x_high=ref["x_high"], exact_x_low=ref["x_low"], error=err)
+
+
+def convergence_study(case, steps, **params):
+    """Run ``case(step, **params)`` for each step size; return (steps, errors, observed order)."""
+    errors = [case(s, **params)["error"] for s in steps]
+    return np.asarray(steps, float), np.asarray(errors), observed_order(steps, errors)

@@ -78,7 +78,8 @@ def run(problem: Problem, *, beta0: float = 1.0, beta1: float = 0.5,
                                                      P.cbeta[j], vslip[j]) for j in range(c)])
         na = _kernel.acceleration_level(DM, st_v, vslip, P.kind, kfe0, P.ks, P.has_t,
                                         P.fn_grid[0], rows @ a_free, tol_v, int(max_iterations),
-                                        st0, sg0, g2_0)
+                                        st0, sg0, g2_0,
+                                        *_kernel.acceleration_workspace(c, int(max_iterations)))
         if na < 0:
             raise ContactSolverError("the initial contact forces could not be found "
                                      "(redundant or inconsistent constraints at t = 0)")

@@ -1,0 +1,157 @@
+"""Cost per step of the constraint method on an impacting bar, beside Siconos 4.4 (Moreau–Jean).
+
+    .venv/bin/python benchmarks/run.py [--quick] [--no-siconos] [--targets]
+
+Prints one table: for 1, 10, 20, 100 and 1000 DOF (a free bar, one unilateral contact at its
+left end, hitting a rigid wall at unit speed), our microseconds per step (median of repeats, all
+in this run), the cost per DOF relative to the 20-DOF case (linear cost keeps it near or below
+1), and Siconos' Moreau–Jean on the same bar (``benchmarks/siconos_peer.py`` in a
+``/usr/bin/python3`` subprocess; skipped with a message if Siconos is absent). Then the first-call
+costs of the compiled kernel: loading it from numba's on-disk cache and compiling it from scratch
+(each in a fresh interpreter). ``--targets`` also prints the speed-target table of
+``benchmarks/targets.py`` when that file exists.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import platform
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+HERE = Path(__file__).resolve().parent
+SIZES = (1, 10, 20, 100, 1000)
+TARGET_US_AT_20 = 2.0
+
+
+def bar_problem(dofs: int):
+    """Model, contact and initial state of the impacting bar with ``dofs`` axial DOFs."""
+    from vibrocontact import Contact, Model
+    from vibrocontact.fe import bar_model
+
+    if dofs == 1:
+        M, K = np.array([[1.0]]), np.array([[0.0]])
+    else:
+        M, K = bar_model(dofs - 1)
+    wall = np.zeros(dofs)
+    wall[0] = -1.0  # u_0 >= 0
+    return Model(M, K), [Contact(normal=wall, gap=0.0)], np.zeros(dofs), np.full(dofs, -1.0)
+
+
+def our_cost(dofs: int, dt: float, t_end: float, repeat: int) -> float:
+    """Median microseconds per step of ``integrate`` (kernel loop only, warm)."""
+    from vibrocontact import integrate
+
+    model, contacts, u0, v0 = bar_problem(dofs)
+    integrate(model, contacts, u0, v0, 10 * dt, dt)  # warm-up (compiled kernel loaded)
+    samples = [integrate(model, contacts, u0, v0, t_end, dt).stats["us_per_step"]
+               for _ in range(repeat)]
+    return statistics.median(samples)
+
+
+def siconos_cost(dofs: int, dt: float, t_end: float, repeat: int):
+    """Siconos Moreau–Jean microseconds per step on the same bar, or (None, reason)."""
+    python = "/usr/bin/python3"
+    if not os.path.exists(python):
+        return None, "no /usr/bin/python3"
+    cmd = [python, str(HERE / "siconos_peer.py"), "--case", "bar", "--dofs", str(dofs),
+           "--dt", repr(dt), "--t-end", repr(t_end), "--repeat", str(repeat)]
+    try:
+        out = subprocess.run(cmd, capture_output=True, text=True, timeout=900, check=False)
+    except subprocess.TimeoutExpired:
+        return None, "timed out"
+    try:
+        data = json.loads(out.stdout.strip().splitlines()[-1])
+    except (json.JSONDecodeError, IndexError):
+        return None, f"no JSON from siconos_peer.py (exit {out.returncode}): {out.stderr[-200:]}"
+    if not data.get("available", True):
+        return None, data.get("reason", "siconos unavailable")
+    return 1e6 * data["time_per_step_s"], data.get("siconos_package_version", "")
+
+
+def first_call_cost(fresh_cache: bool) -> float:
+    """Seconds for the first integrate call in a new interpreter (cache load or full compile)."""
+    code = ("import time; t=time.perf_counter(); import numpy as np; "
+            "from vibrocontact import Model, Contact, integrate; "
+            "integrate(Model([[1.0]], [[1.0]]), [Contact(normal=[1.0], tangent=[1.0], friction=0.1)],"
+            " [0.0], [1.0], 0.1, 0.01); print(time.perf_counter()-t)")
+    env = dict(os.environ)
+    with tempfile.TemporaryDirectory() as tmp:
+        if fresh_cache:
+            env["NUMBA_CACHE_DIR"] = tmp
+        out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env,
+                             check=True)
+    return float(out.stdout.strip().splitlines()[-1])
+
+
+def cpu_name() -> str:
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return platform.processor() or "unknown CPU"
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--quick", action="store_true", help="fewer steps and repeats")
+    ap.add_argument("--no-siconos", action="store_true")
+    ap.add_argument("--targets", action="store_true", help="also print benchmarks/targets.py")
+    args = ap.parse_args(argv)
+    repeat = 3 if args.quick else 7
+    dt = 1e-3
+    print(f"machine: {cpu_name()}, {os.cpu_count()} cores, Python {platform.python_version()}, "
+          f"{platform.system()} {platform.release()}")
+    print(f"case: free bar hitting a rigid wall (plastic, one contact), dt = {dt:g}")
+    print()
+    header = (f"{'DOF':>5} {'steps':>6} {'ours us/step':>13} {'per DOF vs 20':>14} "
+              f"{'Siconos us/step':>16} {'Siconos/ours':>13}")
+    print(header)
+    print("-" * len(header))
+    ours = {}
+    for dofs in SIZES:
+        t_end = (0.2 if args.quick else 1.0) if dofs >= 1000 else (1.0 if args.quick else 4.0)
+        ours[dofs] = our_cost(dofs, dt, t_end, repeat)
+    rows = []
+    for dofs in SIZES:
+        t_end = 0.2 if dofs >= 100 else (1.0 if args.quick else 4.0)
+        sic, note = (None, "skipped (--no-siconos)") if args.no_siconos else \
+            siconos_cost(dofs, dt, t_end, 3 if dofs < 1000 else 1)
+        per_dof = (ours[dofs] / dofs) / (ours[20] / 20)
+        steps = int(round((0.2 if args.quick else 1.0) / dt)) if dofs >= 1000 else \
+            int(round((1.0 if args.quick else 4.0) / dt))
+        sic_txt = f"{sic:16.2f}" if sic is not None else f"{'—':>16}"
+        ratio = f"{sic / ours[dofs]:13.1f}" if sic is not None else f"{'—':>13}"
+        print(f"{dofs:5d} {steps:6d} {ours[dofs]:13.2f} {per_dof:14.2f} {sic_txt} {ratio}")
+        rows.append((dofs, sic, note))
+    missing = {note for _, sic, note in rows if sic is None}
+    for note in missing:
+        print(f"  Siconos: {note}")
+    verdict = "met" if ours[20] <= TARGET_US_AT_20 else "NOT met"
+    print()
+    print(f"target: <= {TARGET_US_AT_20:g} us/step at 20 DOF: {ours[20]:.2f} us ({verdict}); "
+          f"cost per step 1000 DOF / 20 DOF = {ours[1000] / ours[20]:.1f} "
+          f"(linear: {1000 / 20:.0f})")
+    print(f"first call (fresh interpreter): {first_call_cost(False):.2f} s with numba's cache, "
+          f"{first_call_cost(True):.2f} s compiling from scratch")
+    if args.targets and (HERE / "targets.py").exists():
+        print()
+        subprocess.run([sys.executable, str(HERE / "targets.py")] + (["--quick"] if args.quick else []),
+                       check=False)
+    return 0
+
+
+if __name__ == "__main__":
+    t0 = time.perf_counter()
+    code = main()
+    print(f"(benchmark took {time.perf_counter() - t0:.0f} s)")
+    sys.exit(code)
