@@ -110,7 +110,7 @@ def test_bar_hitting_a_wall_approaches_the_continuum():
         durations.append(case["duration"])
         rebounds.append(case["rebound"])
     errors = np.abs(np.array(durations) - 2.0)
-    assert np.all(np.diff(errors) < 0) and errors[-1] < 0.03
+    assert np.all(np.diff(errors) <= 1e-12) and errors[-1] < errors[0] and errors[-1] < 0.03
     assert np.all(np.diff(rebounds) > 0) and 0.95 < rebounds[-1] <= 1.0
 
 

@@ -185,6 +185,45 @@ def sliding_coefficient(kf, gamma, ca, cb, cbeta, v):
 
 
 @njit(cache=True)
+def state_options(j, kind, has_t, kf, closable, active, opt_st, opt_sg):
+    """The states pair j may take in an exhaustive search: writes them to opt_st/opt_sg[j].
+
+    ``closable``: a constraint pair may be open; ``active``: it may carry force at all
+    (a prescribed-force pair with F_N = 0 may not). Returns the number of options.
+    """
+    m = 0
+    if kind[j] == NORMAL and closable:
+        opt_st[j, m] = OPEN
+        opt_sg[j, m] = 1.0
+        m += 1
+    if active:
+        if has_t[j] and kf[j] > 0.0:
+            for code, sgn in ((STICK, 1.0), (SLIP, 1.0), (SLIP, -1.0)):
+                opt_st[j, m] = code
+                opt_sg[j, m] = sgn
+                m += 1
+        else:
+            opt_st[j, m] = SLIP
+            opt_sg[j, m] = 1.0
+            m += 1
+    if m == 0:
+        opt_st[j, 0] = OPEN
+        opt_sg[j, 0] = 1.0
+        m = 1
+    return m
+
+
+@njit(cache=True)
+def set_combination(index, nopt, opt_st, opt_sg, st, sg):
+    """Decode a mixed-radix combination index into the pair states."""
+    for j in range(st.shape[0]):
+        i = index % nopt[j]
+        index //= nopt[j]
+        st[j] = opt_st[j, i]
+        sg[j] = opt_sg[j, i]
+
+
+@njit(cache=True)
 def same_state(a_st, a_sg, b_st, b_sg):
     for j in range(a_st.shape[0]):
         if a_st[j] != b_st[j]:
@@ -224,9 +263,18 @@ def acceleration_level(DM, st_v, vslip, kind, kf, ks, has_t, fn, acc_free_rows, 
             st[j] = SLIP  # frictionless: closed, never stuck
         if kind[j] == PRESCRIBED and fn[j] <= 0.0:
             st[j] = OPEN
-    for it in range(max_iter):
-        hist_st[it] = st
-        hist_sg[it] = sg
+    opt_st = np.zeros((c, 4), np.int64)
+    opt_sg = np.ones((c, 4))
+    nopt = np.ones(c, np.int64)
+    searching = False
+    combo = 0
+    combos = 1
+    for it in range(max_iter + 4 ** min(c, 6)):
+        if searching:
+            set_combination(combo, nopt, opt_st, opt_sg, st, sg)
+        elif it < max_iter:
+            hist_st[it] = st
+            hist_sg[it] = sg
         known_friction(st, sg, kind, kf, fn, g_known)
         if not solve_level(DM, st, sg, kind, kf, fn, acc_free_rows, target, g_known, g2, wsf, wsi):
             return -2
@@ -264,9 +312,34 @@ def acceleration_level(DM, st_v, vslip, kind, kf, ks, has_t, fn, acc_free_rows, 
                         changed = True
         if not changed:
             return it + 1
+        if searching:
+            combo += 1
+            if combo >= combos:
+                return -1  # no consistent state
+            continue
+        cycled = it + 1 >= max_iter
         for k in range(it + 1):
             if same_state(hist_st[k], hist_sg[k], st, sg):
-                return -1
+                cycled = True
+        if cycled:
+            # the iteration cycles: search every combination of pair states for a consistent one
+            searching = True
+            combos = 1
+            for j in range(c):
+                fixed_slip = moving[j]
+                nopt[j] = state_options(j, kind, has_t, kf, st_v[j] != OPEN,
+                                        st_v[j] != OPEN and not (kind[j] == PRESCRIBED and fn[j] <= 0.0),
+                                        opt_st, opt_sg)
+                if fixed_slip:  # a pair sliding at t_{n+1} keeps its direction (or releases)
+                    m = 0
+                    if kind[j] == NORMAL:
+                        opt_st[j, m] = OPEN
+                        m += 1
+                    opt_st[j, m] = SLIP
+                    opt_sg[j, m] = 1.0 if vslip[j] > 0 else -1.0
+                    nopt[j] = m + 1
+                combos *= nopt[j]
+            combo = 0
     return -1
 
 
@@ -341,6 +414,9 @@ def run(Lfac, Lm, Ms, Cs, Ks, has_damping, rows, Y, Z, CZ, DA, DM, DCZ,
     hist_sg = np.empty((max_iter + 1, c))
     wsf, wsi, moving, acc_known, acc_target, acc_hist_st, acc_hist_sg = acceleration_workspace(
         c, max_iter)
+    opt_st = np.zeros((c, 4), np.int64)
+    opt_sg = np.ones((c, 4))
+    nopt = np.ones(c, np.int64)
     rest_count = 0
     vpeak = 0.0
     rnorm = np.zeros(2 * c)
@@ -406,6 +482,16 @@ def run(Lfac, Lm, Ms, Cs, Ks, has_damping, rows, Y, Z, CZ, DA, DM, DCZ,
             vtarget[2 * j] = 0.0
             vtarget[2 * j + 1] = wsurf[j]
             tol_v[j] = 1e-10 * (abs(wsurf[j]) + abs(rq1[2 * j + 1]) + 1e-300)
+        # a pair open at t_n that closes in this step, at theta*dt (free-flight gap linear in
+        # time): if it sticks, it keeps the tangential travel of the flight before the impact
+        for j in range(c):
+            if kind[j] == NORMAL and st_prev[j] == OPEN and b0 > 0.0:
+                free = rq0[2 * j] + b0 * rfree[2 * j]
+                gap_n = gap[j] - ru[2 * j]
+                theta = gap_n / (free - ru[2 * j]) if free > ru[2 * j] else 0.0
+                theta = min(max(theta, 0.0), 1.0)
+                target[2 * j + 1] = (ru[2 * j + 1] + theta * dt * rv[2 * j + 1]
+                                     + (1.0 - theta) * dt * wsurf[j] - rq0[2 * j + 1]) / b0
         # warm start from the state at t_n; open pairs that would penetrate are closed
         for j in range(c):
             st[j] = st_prev[j]
@@ -426,10 +512,18 @@ def run(Lfac, Lm, Ms, Cs, Ks, has_damping, rows, Y, Z, CZ, DA, DM, DCZ,
         status = 0
         it = 0
         converged = False
-        while it < max_iter:
-            for jj in range(c):
-                hist_st[it, jj] = st[jj]
-                hist_sg[it, jj] = sg[jj]
+        searching = False
+        combo = 0
+        combos = 1
+        while it < max_iter + 20 * combos:
+            if searching:
+                set_combination(combo, nopt, opt_st, opt_sg, st, sg)
+                for r in range(2 * c):
+                    g1_known[r] = 0.0
+            elif it < max_iter:
+                for jj in range(c):
+                    hist_st[it, jj] = st[jj]
+                    hist_sg[it, jj] = sg[jj]
             known_friction(st, sg, kind, kfe, fn1, g_known)
             ok = solve_level(DA, st, sg, kind, kfe, fn1, rfree, target, g_known, g0, wsf, wsi)
             if not ok:
@@ -486,14 +580,6 @@ def run(Lfac, Lm, Ms, Cs, Ks, has_damping, rows, Y, Z, CZ, DA, DM, DCZ,
                         st[j] = STICK if (has_t[j] and kf[j] > 0.0) else SLIP
                         sg[j] = 1.0
                         changed = True
-                        # impact inside the step at theta*dt (free-flight gap linear in time): a
-                        # sticking pair keeps the tangential travel of the flight before it
-                        free = rq0[2 * j] + b0 * rfree[2 * j]
-                        gap_n = gap[j] - ru[2 * j]
-                        theta = gap_n / (free - ru[2 * j]) if free > ru[2 * j] else 0.0
-                        theta = min(max(theta, 0.0), 1.0)
-                        target[2 * j + 1] = (ru[2 * j + 1] + theta * dt * rv[2 * j + 1]
-                                             + (1.0 - theta) * dt * wsurf[j] - rq0[2 * j + 1]) / b0
             if not changed:
                 # friction: stick while the impulse over the step stays in the cone k |S_N|
                 for j in range(c):
@@ -554,14 +640,27 @@ def run(Lfac, Lm, Ms, Cs, Ks, has_damping, rows, Y, Z, CZ, DA, DM, DCZ,
             if not changed:
                 converged = True
                 break
-            for kk in range(it):
-                if same_state(hist_st[kk], hist_sg[kk], st, sg):
-                    status = 2
+            if searching:
+                combo += 1
+                if combo >= combos:
+                    status = 2  # no consistent combination of pair states
                     break
-            if status != 0:
-                break
+                continue
+            cycled = it >= max_iter
+            for kk in range(min(it, max_iter)):
+                if same_state(hist_st[kk], hist_sg[kk], st, sg):
+                    cycled = True
+            if cycled:
+                # the active-set iteration cycles: search all combinations of pair states
+                searching = True
+                combos = 1
+                for j in range(c):
+                    active = not (kind[j] == PRESCRIBED and fn1[j] <= 0.0 and fn_prev[j] <= 0.0)
+                    nopt[j] = state_options(j, kind, has_t, kf, True, active, opt_st, opt_sg)
+                    combos *= nopt[j]
+                combo = 0
         if status == 0 and not converged:
-            status = 3
+            status = 3 if not searching else 2
         if status != 0:
             culprit = -1
             for j in range(c):

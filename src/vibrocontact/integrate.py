@@ -34,9 +34,10 @@ def integrate(model, contacts, u0, v0, t_end, dt, *, method: str = "constraint",
     **options : the method's own keywords. For ``"constraint"``:
 
         beta0, beta1 : GN22 parameters (``beta0 = 2 beta``, ``beta1 = gamma`` of classical
-            Newmark). Default ``(1, 1/2)``, the trapezoidal rule: second order, unconditionally
-            stable, no numerical damping of the structure's modes (the plastic impacts and the
-            acceleration-level contact forces need none). Unconditionally stable iff
+            Newmark). Default ``(1/2, 1/2)``, i.e. ``beta = 1/4, gamma = 1/2``: the trapezoidal
+            rule (average acceleration), second order, unconditionally stable, conserving the
+            energy of the free structure exactly, with no numerical damping of its modes (the
+            plastic impacts and the acceleration-level contact forces need none). Unconditionally stable iff
             ``beta0 >= beta1 >= 1/2``; otherwise a :class:`StabilityWarning` gives the limit
             ``omega_max dt <= sqrt(2/(beta1 - beta0))`` for the model.
         stop_at_rest : time after which the run stops once the structure is at rest (all

@@ -34,7 +34,7 @@ def check_newmark(problem: Problem, beta0, beta1, stacklevel: int = 4) -> tuple[
     return beta0, beta1
 
 
-def run(problem: Problem, *, beta0: float = 1.0, beta1: float = 0.5,
+def run(problem: Problem, *, beta0: float = 0.5, beta1: float = 0.5,
         stop_at_rest: float | None = None, rest_velocity: float | None = None,
         max_iterations: int = 50) -> Result:
     """Run the constraint method on a prepared problem (see :func:`vibrocontact.integrate`)."""
