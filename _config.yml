@@ -1,0 +1,103 @@
+# Jupyter Book 1.x configuration. The book must build offline: nothing here may
+# point at a CDN or a launch service (Binder, Thebe, Colab, repository buttons).
+title: "Contact, friction and impact in elastic structures"
+author: "The vibrocontact authors, after R. Barauskas (Vibrotechnika 67, 1992)"
+copyright: "2024"
+logo: ""
+
+# Only files in _toc.yml are built; the rest of the repository is not a book.
+only_build_toc_files: true
+exclude_patterns:
+  - src/*
+  - tests/*
+  - .venv/*
+  - _build/*
+  - benchmarks/*
+  - tools/*
+  - .ci/*
+  - .git/*
+  - .pytest_cache/*
+  - .hypothesis/*
+  - .cache/*
+  - "**.ipynb_checkpoints"
+  - README.md
+
+execute:
+  # Every build re-runs every notebook: the cache hashes code cells only, so a
+  # change in src/ would otherwise go unseen.
+  execute_notebooks: force
+  timeout: 600
+  allow_errors: false
+  stderr_output: show
+
+parse:
+  myst_enable_extensions:
+    - dollarmath
+    - amsmath
+    - colon_fence
+    - deflist
+
+html:
+  use_repository_button: false
+  use_issues_button: false
+  use_edit_page_button: false
+  use_download_button: false
+  use_multitoc_numbering: true
+  home_page_in_navbar: true
+  comments:
+    hypothesis: false
+    utterances: false
+
+launch_buttons:
+  notebook_interface: classic
+  binderhub_url: ""
+  jupyterhub_url: ""
+  thebe: false
+  colab_url: ""
+  deepnote_url: ""
+
+latex:
+  latex_documents:
+    targetname: book.tex
+
+sphinx:
+  config:
+    # Jupyter Book's default extensions without sphinx_thebe, plus the offline
+    # MathJax. sphinx_thebe would put a CDN URL (unpkg) in every page, and in
+    # this Sphinx it is set up twice ("THEBE_JS_URL has already been declared").
+    # This list replaces the defaults, so sphinx.extra_extensions would be
+    # ignored: add any new extension here.
+    extensions:
+      - sphinx_togglebutton
+      - sphinx_copybutton
+      - myst_nb
+      - jupyter_book
+      - sphinx_comments
+      - sphinx_external_toc
+      - sphinx.ext.intersphinx
+      - sphinx_design
+      - sphinx_book_theme
+      # Serves MathJax 3 from _static/mathjax instead of a CDN.
+      - sphinx-mathjax-offline
+    numfig: true
+    math_numfig: true
+    math_eqref_format: "({number})"
+    numfig_secnum_depth: 1
+    # myst-nb would load require.js and the widget html-manager from CDNs on any
+    # page with widget state; display.interact keeps widgets out of the built
+    # pages, and this keeps the CDN scripts out even if one slips through.
+    nb_ipywidgets_js: {}
+    nb_merge_streams: true
+    html_show_sourcelink: false
+    # pydata-sphinx-theme reads the colour mode from the page context; left
+    # empty, its script logs "Got invalid theme mode" as a console error
+    html_context:
+      default_mode: light
+    html_theme_options:
+      use_download_button: false
+      use_fullscreen_button: true
+      use_repository_button: false
+      use_issues_button: false
+      use_edit_page_button: false
+      launch_buttons: {}
+      search_bar_text: "Search the book..."
