@@ -5,9 +5,9 @@ equations of elastic mechanical systems with unilateral kinematic constraints. I
 Vibrotechnika 67 (Kaunas, 1992).
 """
 from .integrate import integrate
-from .result import ContactSolverError, Result, StabilityWarning
+from .result import ContactSolverError, ContactWarning, Result, StabilityWarning
 from .model import Contact, Model, SeparableLoad
 
 __version__ = "0.1.0"
 __all__ = ["Model", "Contact", "SeparableLoad", "integrate", "Result",
-           "ContactSolverError", "StabilityWarning"]
+           "ContactSolverError", "ContactWarning", "StabilityWarning"]

@@ -356,7 +356,9 @@ def run(Lfac, Lm, Ms, Cs, Ks, has_damping, rows, Y, Z, CZ, DA, DM, DCZ,
         kind, has_t, kf, ks, gap, wsurf, cgamma, ca, cb, cbeta, fn_grid, load_grid, load_vecs,
         load_sig, load_mode, dt, beta0, beta1, u0, v0, a0, g2_0, st0, sg0, rest_from, rest_tol, max_iter,
         U, V, A, ST, SG, FN, FT, SN, STI, L0, L1, ITERS):
-    """Integrate from step 0 to the last row of U. Returns (status, last_step, info_pair)."""
+    """Integrate from step 0 to the last row of U.
+
+    Returns (status, last_step, info_pair, steps_with_forced_stick)."""
     nsteps = U.shape[0] - 1
     n = U.shape[1]
     c = kind.shape[0]
@@ -417,6 +419,7 @@ def run(Lfac, Lm, Ms, Cs, Ks, has_damping, rows, Y, Z, CZ, DA, DM, DCZ,
     opt_st = np.zeros((c, 4), np.int64)
     opt_sg = np.ones((c, 4))
     nopt = np.ones(c, np.int64)
+    forced = 0
     rest_count = 0
     vpeak = 0.0
     rnorm = np.zeros(2 * c)
@@ -440,234 +443,267 @@ def run(Lfac, Lm, Ms, Cs, Ks, has_damping, rows, Y, Z, CZ, DA, DM, DCZ,
                 R[i] = 0.0
         for j in range(c):
             fn1[j] = fn_grid[k + 1, j]
-        # predictors and the free acceleration increment: A' d0 = R - M a - C q1 - K q0
-        for i in range(n):
-            q0[i] = u[i] + dt * v[i] + 0.5 * dt * dt * a[i]
-            q1[i] = v[i] + dt * a[i]
-            G[i] = R[i]
-        band_matvec_add(Ms, a, -1.0, G)
-        if has_damping:
-            band_matvec_add(Cs, q1, -1.0, G)
-        band_matvec_add(Ks, q0, -1.0, G)
-        band_cho_solve(Lfac, G, d0)
-        umax = 0.0
-        for i in range(n):
-            umax = max(umax, abs(u[i]), abs(q0[i] - u[i]))
-        for r in range(2 * c):
-            s0 = 0.0
-            s1 = 0.0
-            s2 = 0.0
-            s3 = 0.0
-            s4 = 0.0
-            s5 = 0.0
+        for attempt in range(2):
+            # predictors and the free acceleration increment: A' d0 = R - M a - C q1 - K q0
             for i in range(n):
-                w_ri = rows[r, i]
-                if w_ri != 0.0:
-                    s0 += w_ri * d0[i]
-                    s1 += w_ri * q0[i]
-                    s2 += w_ri * q1[i]
-                    s3 += w_ri * a[i]
-                    s4 += w_ri * v[i]
-                    s5 += w_ri * u[i]
-            rfree[r] = s0
-            rq0[r] = s1
-            rq1[r] = s2
-            ra[r] = s3
-            rv[r] = s4
-            ru[r] = s5
-        # targets of the constraint rows (in acceleration-increment units)
-        for j in range(c):
-            target[2 * j] = (gap[j] - rq0[2 * j]) / b0 if b0 > 0.0 else 0.0
-            target[2 * j + 1] = (wsurf[j] - rq1[2 * j + 1]) / b1
-            vtarget[2 * j] = 0.0
-            vtarget[2 * j + 1] = wsurf[j]
-            tol_v[j] = 1e-10 * (abs(wsurf[j]) + abs(rq1[2 * j + 1]) + 1e-300)
-        # a pair open at t_n that closes in this step, at theta*dt (free-flight gap linear in
-        # time): if it sticks, it keeps the tangential travel of the flight before the impact
-        for j in range(c):
-            if kind[j] == NORMAL and st_prev[j] == OPEN and b0 > 0.0:
-                free = rq0[2 * j] + b0 * rfree[2 * j]
-                gap_n = gap[j] - ru[2 * j]
-                theta = gap_n / (free - ru[2 * j]) if free > ru[2 * j] else 0.0
-                theta = min(max(theta, 0.0), 1.0)
-                target[2 * j + 1] = (ru[2 * j + 1] + theta * dt * rv[2 * j + 1]
-                                     + (1.0 - theta) * dt * wsurf[j] - rq0[2 * j + 1]) / b0
-        # warm start from the state at t_n; open pairs that would penetrate are closed
-        for j in range(c):
-            st[j] = st_prev[j]
-            sg[j] = sg_prev[j]
-            if kind[j] == PRESCRIBED:
-                if fn1[j] <= 0.0 and fn_prev[j] <= 0.0:
-                    st[j] = OPEN
-                elif st[j] == OPEN:
-                    st[j] = STICK if kf[j] > 0.0 else SLIP
-            elif st[j] != OPEN and not (has_t[j] and kf[j] > 0.0):
-                st[j] = SLIP
-        for r in range(2 * c):
-            g1_known[r] = 0.0
-        for j in range(c):
-            kfe[j] = sliding_coefficient(kf[j], cgamma[j], ca[j], cb[j], cbeta[j],
-                                         rv[2 * j + 1] - wsurf[j])
-            kfe_n[j] = kfe[j]
-        status = 0
-        it = 0
-        converged = False
-        searching = False
-        combo = 0
-        combos = 1
-        while it < max_iter + 20 * combos:
-            if searching:
-                set_combination(combo, nopt, opt_st, opt_sg, st, sg)
-                for r in range(2 * c):
-                    g1_known[r] = 0.0
-            elif it < max_iter:
-                for jj in range(c):
-                    hist_st[it, jj] = st[jj]
-                    hist_sg[it, jj] = sg[jj]
-            known_friction(st, sg, kind, kfe, fn1, g_known)
-            ok = solve_level(DA, st, sg, kind, kfe, fn1, rfree, target, g_known, g0, wsf, wsi)
-            if not ok:
-                status = 4
-                break
-            # velocity jump (plastic impact): V = V^- - M^-1 rows^T g1, rows V = vtarget on active rows
+                q0[i] = u[i] + dt * v[i] + 0.5 * dt * dt * a[i]
+                q1[i] = v[i] + dt * a[i]
+                G[i] = R[i]
+            band_matvec_add(Ms, a, -1.0, G)
+            if has_damping:
+                band_matvec_add(Cs, q1, -1.0, G)
+            band_matvec_add(Ks, q0, -1.0, G)
+            band_cho_solve(Lfac, G, d0)
+            umax = 0.0
+            for i in range(n):
+                umax = max(umax, abs(u[i]), abs(q0[i] - u[i]))
             for r in range(2 * c):
-                s = 0.0
-                for rr in range(2 * c):
-                    s += DA[r, rr] * g0[rr]
-                vrow[r] = rq1[r] + b1 * (rfree[r] - s)
-            ok = solve_level(DM, st, sg, kind, kfe, fn1, vrow, vtarget, g1_known, g1, wsf, wsi)
-            if not ok:
-                status = 4
-                break
-            for r in range(2 * c):
-                S[r] = dt * ((1.0 - gam) * g2_prev[r] + gam * g0[r]) + g1[r]
-            it += 1
-            # continuous friction part (13)/(20): fixed point on the end-of-step slip speed,
-            # settled for the current active set before that set is judged
-            moved = False
+                s0 = 0.0
+                s1 = 0.0
+                s2 = 0.0
+                s3 = 0.0
+                s4 = 0.0
+                s5 = 0.0
+                for i in range(n):
+                    w_ri = rows[r, i]
+                    if w_ri != 0.0:
+                        s0 += w_ri * d0[i]
+                        s1 += w_ri * q0[i]
+                        s2 += w_ri * q1[i]
+                        s3 += w_ri * a[i]
+                        s4 += w_ri * v[i]
+                        s5 += w_ri * u[i]
+                rfree[r] = s0
+                rq0[r] = s1
+                rq1[r] = s2
+                ra[r] = s3
+                rv[r] = s4
+                ru[r] = s5
+            # targets of the constraint rows (in acceleration-increment units)
             for j in range(c):
-                if st[j] != SLIP or cgamma[j] == 0.0:
-                    continue
-                s = 0.0
-                for rr in range(2 * c):
-                    s += DM[2 * j + 1, rr] * g1[rr]
-                k_new = sliding_coefficient(kf[j], cgamma[j], ca[j], cb[j], cbeta[j],
-                                            vrow[2 * j + 1] - s - wsurf[j])
-                if abs(k_new - kfe[j]) > 1e-12 * (abs(kf[j]) + abs(k_new)):
-                    kfe[j] = k_new
-                    moved = True
-            if moved:
-                continue
-            changed = False
-            # normal set: release pulled pairs (lambda0 < 0 or S_N < 0), close penetrating ones
-            fscale = 1e-300
-            for r in range(2 * c):
-                fscale = max(fscale, abs(g0[r]), abs(g2_prev[r]))
+                target[2 * j] = (gap[j] - rq0[2 * j]) / b0 if b0 > 0.0 else 0.0
+                target[2 * j + 1] = (wsurf[j] - rq1[2 * j + 1]) / b1
+                vtarget[2 * j] = 0.0
+                vtarget[2 * j + 1] = wsurf[j]
+                tol_v[j] = 1e-10 * (abs(wsurf[j]) + abs(rq1[2 * j + 1]) + 1e-300)
+            # a pair open at t_n that closes in this step, at theta*dt (free-flight gap linear in
+            # time): if it sticks, it keeps the tangential travel of the flight before the impact
             for j in range(c):
-                if kind[j] != NORMAL:
-                    continue
-                if st[j] != OPEN:
-                    if g0[2 * j] < -1e-11 * fscale or S[2 * j] < -1e-11 * fscale * dt:
+                if kind[j] == NORMAL and st_prev[j] == OPEN and b0 > 0.0:
+                    free = rq0[2 * j] + b0 * rfree[2 * j]
+                    gap_n = gap[j] - ru[2 * j]
+                    theta = gap_n / (free - ru[2 * j]) if free > ru[2 * j] else 0.0
+                    theta = min(max(theta, 0.0), 1.0)
+                    target[2 * j + 1] = (ru[2 * j + 1] + theta * dt * rv[2 * j + 1]
+                                         + (1.0 - theta) * dt * wsurf[j] - rq0[2 * j + 1]) / b0
+            # warm start from the state at t_n; open pairs that would penetrate are closed
+            for j in range(c):
+                st[j] = st_prev[j]
+                sg[j] = sg_prev[j]
+                if kind[j] == PRESCRIBED:
+                    if fn1[j] <= 0.0 and fn_prev[j] <= 0.0:
                         st[j] = OPEN
-                        changed = True
-                else:
+                    elif st[j] == OPEN:
+                        st[j] = STICK if kf[j] > 0.0 else SLIP
+                elif st[j] != OPEN and not (has_t[j] and kf[j] > 0.0):
+                    st[j] = SLIP
+            for r in range(2 * c):
+                g1_known[r] = 0.0
+            for j in range(c):
+                kfe[j] = sliding_coefficient(kf[j], cgamma[j], ca[j], cb[j], cbeta[j],
+                                             rv[2 * j + 1] - wsurf[j])
+                kfe_n[j] = kfe[j]
+            status = 0
+            it = 0
+            converged = False
+            searching = False
+            forcing = False  # no state satisfies Coulomb: hold the closed pairs stuck
+            combo = 0
+            combos = 1
+            while it < 2 * max_iter + 20 * combos:
+                if searching:
+                    set_combination(combo, nopt, opt_st, opt_sg, st, sg)
+                    for r in range(2 * c):
+                        g1_known[r] = 0.0
+                elif it < max_iter:
+                    for jj in range(c):
+                        hist_st[it, jj] = st[jj]
+                        hist_sg[it, jj] = sg[jj]
+                known_friction(st, sg, kind, kfe, fn1, g_known)
+                ok = solve_level(DA, st, sg, kind, kfe, fn1, rfree, target, g_known, g0, wsf, wsi)
+                if not ok:
+                    status = 4
+                    break
+                # velocity jump (plastic impact): V = V^- - M^-1 rows^T g1, rows V = vtarget on active rows
+                for r in range(2 * c):
                     s = 0.0
                     for rr in range(2 * c):
-                        s += DA[2 * j, rr] * g0[rr]
-                    pos = rq0[2 * j] + b0 * (rfree[2 * j] - s)
-                    tol_x = 1e-10 * (abs(gap[j]) + umax * rnorm[2 * j]) + 1e-300
-                    if pos - gap[j] > tol_x:
-                        st[j] = STICK if (has_t[j] and kf[j] > 0.0) else SLIP
-                        sg[j] = 1.0
-                        changed = True
-            if not changed:
-                # friction: stick while the impulse over the step stays in the cone k |S_N|
+                        s += DA[r, rr] * g0[rr]
+                    vrow[r] = rq1[r] + b1 * (rfree[r] - s)
+                ok = solve_level(DM, st, sg, kind, kfe, fn1, vrow, vtarget, g1_known, g1, wsf, wsi)
+                if not ok:
+                    status = 4
+                    break
+                for r in range(2 * c):
+                    S[r] = dt * ((1.0 - gam) * g2_prev[r] + gam * g0[r]) + g1[r]
+                it += 1
+                # continuous friction part (13)/(20): fixed point on the end-of-step slip speed,
+                # settled for the current active set before that set is judged
+                moved = False
                 for j in range(c):
-                    if st[j] == OPEN or not (has_t[j] and kf[j] > 0.0):
+                    if st[j] != SLIP or cgamma[j] == 0.0:
                         continue
-                    if kind[j] == NORMAL:
-                        sn = S[2 * j]
-                    else:
-                        sn = dt * ((1.0 - gam) * fn_prev[j] + gam * fn1[j])
-                    if st[j] == STICK:
-                        # a pair stuck at t_n holds up to k_s; a moving one can be stopped by the
-                        # friction impulse of the step: k_f at the stop, k_f(v_n) (eq. 20) before
-                        if st_prev[j] == STICK:
-                            kt = ks[j]
-                        else:
-                            kt = max(kf[j], (1.0 - gam) * kfe_n[j] + gam * kf[j])
-                        st_imp = S[2 * j + 1]
-                        if abs(st_imp) > kt * abs(sn) + 1e-12 * (abs(st_imp) + 1e-300):
-                            st[j] = SLIP
-                            sg[j] = 1.0 if st_imp > 0 else -1.0
+                    s = 0.0
+                    for rr in range(2 * c):
+                        s += DM[2 * j + 1, rr] * g1[rr]
+                    k_new = sliding_coefficient(kf[j], cgamma[j], ca[j], cb[j], cbeta[j],
+                                                vrow[2 * j + 1] - s - wsurf[j])
+                    if abs(k_new - kfe[j]) > 1e-12 * (abs(kf[j]) + abs(k_new)):
+                        kfe[j] = k_new
+                        moved = True
+                if moved:
+                    continue
+                changed = False
+                # normal set: release pulled pairs (lambda0 < 0 or S_N < 0), close penetrating ones
+                fscale = 1e-300
+                for r in range(2 * c):
+                    fscale = max(fscale, abs(g0[r]), abs(g2_prev[r]))
+                for j in range(c):
+                    if kind[j] != NORMAL:
+                        continue
+                    if st[j] != OPEN:
+                        if g0[2 * j] < -1e-11 * fscale or S[2 * j] < -1e-11 * fscale * dt:
+                            st[j] = OPEN
                             changed = True
-                            g1_known[2 * j + 1] = 0.0
-                            fn_end = g0[2 * j] if kind[j] == NORMAL else fn1[j]
-                            h0 = abs(g2_prev[2 * j + 1]) - ks[j] * fn_prev[j]
-                            h1 = abs(g0[2 * j + 1]) - ks[j] * fn_end
-                            if st_prev[j] == STICK and h0 <= 1e-12 * ks[j] * fn_prev[j] and h1 > 0.0:
-                                # breakaway at theta*dt (holding force linear in time): the
-                                # friction impulse is the holding force's up to theta*dt and the
-                                # kinetic one after it, not the trapezoidal end-point average
-                                theta = min(max(-h0 / (h1 - h0), 0.0), 1.0)
-                                mu_n = g2_prev[2 * j + 1]
-                                exact_imp = (0.5 * theta * (mu_n + ks[j] * fn_end * sg[j])
-                                             + (1.0 - theta) * kf[j] * fn_end * sg[j])
-                                trap_imp = (1.0 - gam) * mu_n + gam * kf[j] * fn_end * sg[j]
-                                g1_known[2 * j + 1] = dt * (exact_imp - trap_imp)
                     else:
                         s = 0.0
                         for rr in range(2 * c):
-                            s += DM[2 * j + 1, rr] * g1[rr]
-                        vs = vrow[2 * j + 1] - s - wsurf[j]
-                        if sg[j] * vs < -tol_v[j]:
-                            if st_prev[j] == SLIP and sg[j] == sg_prev[j]:
-                                # the slip reverses within the step (a turning point): slip the
-                                # other way, with the friction impulse of the old direction up to
-                                # the zero crossing theta*dt (linear in time) and of the new one
-                                # after it; the trapezoidal end-point average is corrected by a
-                                # tangential impulse, which keeps turning points second order.
-                                vs0 = rv[2 * j + 1] - wsurf[j]
-                                theta = vs0 / (vs0 - vs) if vs0 != vs else 0.5
-                                theta = min(max(theta, 0.0), 1.0)
-                                g1_known[2 * j + 1] = (kf[j] * fn_prev[j] * dt * 2.0 * sg[j]
-                                                       * (theta - (1.0 - gam)))
-                                sg[j] = -sg[j]
-                            else:
-                                st[j] = STICK
-                                g1_known[2 * j + 1] = 0.0
+                            s += DA[2 * j, rr] * g0[rr]
+                        pos = rq0[2 * j] + b0 * (rfree[2 * j] - s)
+                        tol_x = 1e-10 * (abs(gap[j]) + umax * rnorm[2 * j]) + 1e-300
+                        if pos - gap[j] > tol_x:
+                            st[j] = STICK if (has_t[j] and kf[j] > 0.0) else SLIP
+                            sg[j] = 1.0
                             changed = True
-            if not changed:
-                converged = True
-                break
-            if searching:
-                combo += 1
-                if combo >= combos:
-                    status = 2  # no consistent combination of pair states
+                if forcing:
+                    if not changed:
+                        converged = True
+                        forced += 1
+                        break
+                    continue
+                if not changed:
+                    # friction: stick while the impulse over the step stays in the cone k |S_N|
+                    for j in range(c):
+                        if st[j] == OPEN or not (has_t[j] and kf[j] > 0.0):
+                            continue
+                        if kind[j] == NORMAL:
+                            sn = S[2 * j]
+                        else:
+                            sn = dt * ((1.0 - gam) * fn_prev[j] + gam * fn1[j])
+                        if st[j] == STICK:
+                            # a pair stuck at t_n holds up to k_s; a moving one can be stopped by the
+                            # friction impulse of the step: k_f at the stop, k_f(v_n) (eq. 20) before
+                            if st_prev[j] == STICK:
+                                kt = ks[j]
+                            else:
+                                kt = max(kf[j], (1.0 - gam) * kfe_n[j] + gam * kf[j])
+                            st_imp = S[2 * j + 1]
+                            if abs(st_imp) > kt * abs(sn) + 1e-12 * (abs(st_imp) + 1e-300):
+                                st[j] = SLIP
+                                sg[j] = 1.0 if st_imp > 0 else -1.0
+                                changed = True
+                                g1_known[2 * j + 1] = 0.0
+                                fn_end = g0[2 * j] if kind[j] == NORMAL else fn1[j]
+                                h0 = abs(g2_prev[2 * j + 1]) - ks[j] * fn_prev[j]
+                                h1 = abs(g0[2 * j + 1]) - ks[j] * fn_end
+                                if st_prev[j] == STICK and h0 <= 1e-12 * ks[j] * fn_prev[j] and h1 > 0.0:
+                                    # breakaway at theta*dt (holding force linear in time): the
+                                    # friction impulse is the holding force's up to theta*dt and the
+                                    # kinetic one after it, not the trapezoidal end-point average
+                                    theta = min(max(-h0 / (h1 - h0), 0.0), 1.0)
+                                    mu_n = g2_prev[2 * j + 1]
+                                    exact_imp = (0.5 * theta * (mu_n + ks[j] * fn_end * sg[j])
+                                                 + (1.0 - theta) * kf[j] * fn_end * sg[j])
+                                    trap_imp = (1.0 - gam) * mu_n + gam * kf[j] * fn_end * sg[j]
+                                    g1_known[2 * j + 1] = dt * (exact_imp - trap_imp)
+                        else:
+                            s = 0.0
+                            for rr in range(2 * c):
+                                s += DM[2 * j + 1, rr] * g1[rr]
+                            vs = vrow[2 * j + 1] - s - wsurf[j]
+                            if sg[j] * vs < -tol_v[j]:
+                                if st_prev[j] == SLIP and sg[j] == sg_prev[j]:
+                                    # the slip reverses within the step (a turning point): slip the
+                                    # other way, with the friction impulse of the old direction up to
+                                    # the zero crossing theta*dt (linear in time) and of the new one
+                                    # after it; the trapezoidal end-point average is corrected by a
+                                    # tangential impulse, which keeps turning points second order.
+                                    vs0 = rv[2 * j + 1] - wsurf[j]
+                                    theta = vs0 / (vs0 - vs) if vs0 != vs else 0.5
+                                    theta = min(max(theta, 0.0), 1.0)
+                                    g1_known[2 * j + 1] = (kf[j] * fn_prev[j] * dt * 2.0 * sg[j]
+                                                           * (theta - (1.0 - gam)))
+                                    sg[j] = -sg[j]
+                                else:
+                                    st[j] = STICK
+                                    g1_known[2 * j + 1] = 0.0
+                                changed = True
+                if not changed:
+                    converged = True
                     break
-                continue
-            cycled = it >= max_iter
-            for kk in range(min(it, max_iter)):
-                if same_state(hist_st[kk], hist_sg[kk], st, sg):
-                    cycled = True
-            if cycled:
-                # the active-set iteration cycles: search all combinations of pair states
-                searching = True
-                combos = 1
+                if searching:
+                    combo += 1
+                    if combo >= combos:
+                        # no combination of pair states satisfies Coulomb's law with this step (a
+                        # Painleve-type inconsistency): hold the closed friction pairs stuck, which
+                        # dissipates, decide only the normal set, and report it (stats, warning)
+                        searching = False
+                        forcing = True
+                        for j in range(c):
+                            st[j] = hist_st[0, j]
+                            sg[j] = hist_sg[0, j]
+                            if st[j] == SLIP and has_t[j] and kf[j] > 0.0:
+                                st[j] = STICK
+                    continue
+                cycled = it >= max_iter
+                for kk in range(min(it, max_iter)):
+                    if same_state(hist_st[kk], hist_sg[kk], st, sg):
+                        cycled = True
+                if cycled:
+                    # the active-set iteration cycles: search all combinations of pair states
+                    searching = True
+                    combos = 1
+                    for j in range(c):
+                        active = not (kind[j] == PRESCRIBED and fn1[j] <= 0.0 and fn_prev[j] <= 0.0)
+                        nopt[j] = state_options(j, kind, has_t, kf, True, active, opt_st, opt_sg)
+                        combos *= nopt[j]
+                    combo = 0
+            if status == 0 and not converged:
+                status = 3 if not searching else 2
+            if status != 0:
+                culprit = -1
                 for j in range(c):
-                    active = not (kind[j] == PRESCRIBED and fn1[j] <= 0.0 and fn_prev[j] <= 0.0)
-                    nopt[j] = state_options(j, kind, has_t, kf, True, active, opt_st, opt_sg)
-                    combos *= nopt[j]
-                combo = 0
-        if status == 0 and not converged:
-            status = 3 if not searching else 2
-        if status != 0:
-            culprit = -1
-            for j in range(c):
-                if hist_st[max(it - 1, 0), j] != st[j]:
-                    culprit = j
-                    break
-            return status, k + 1, culprit
+                    if hist_st[max(it - 1, 0), j] != st[j]:
+                        culprit = j
+                        break
+                return status, k + 1, culprit, forced
+            # a pair that carried force at t_n and opens in this step: its force, still in a_n,
+            # would push for half a step after the release and feed energy in (METHOD.md sec. 4).
+            # Redo the step with the release at t_n: that force removed from a_n.
+            released = False
+            if attempt == 0:
+                for j in range(c):
+                    if (kind[j] == NORMAL and st[j] == OPEN and st_prev[j] != OPEN
+                            and g2_prev[2 * j] > 0.0):
+                        for i in range(n):
+                            a[i] += Z[i, 2 * j] * g2_prev[2 * j] + Z[i, 2 * j + 1] * g2_prev[2 * j + 1]
+                        g2_prev[2 * j] = 0.0
+                        g2_prev[2 * j + 1] = 0.0
+                        fn_prev[j] = 0.0
+                        st_prev[j] = OPEN
+                        released = True
+            if not released:
+                break
         ITERS[k + 1] = it
         # new state: U = q0 + b0 d, V = V^- - Z g1, a from the acceleration level
         for sweep in range(2):
@@ -687,9 +723,9 @@ def run(Lfac, Lm, Ms, Cs, Ks, has_damping, rows, Y, Z, CZ, DA, DM, DCZ,
                                     max_iter, st_acc, sg_acc, g2, wsf, wsi, moving, acc_known,
                                     acc_target, acc_hist_st, acc_hist_sg)
             if na == -2:
-                return 4, k + 1, -1
+                return 4, k + 1, -1, forced
             if na < 0:
-                return 2, k + 1, -1
+                return 2, k + 1, -1, forced
             if sweep == 1:
                 break
             # breakaway inside the step: the holding force left the static cone at theta*dt
@@ -715,7 +751,7 @@ def run(Lfac, Lm, Ms, Cs, Ks, has_damping, rows, Y, Z, CZ, DA, DM, DCZ,
                 break
             ok = solve_level(DM, st, sg, kind, kfe, fn1, vrow, vtarget, g1_known, g1, wsf, wsi)
             if not ok:
-                return 4, k + 1, -1
+                return 4, k + 1, -1, forced
             for r in range(2 * c):
                 S[r] = dt * ((1.0 - gam) * g2_prev[r] + gam * g0[r]) + g1[r]
         finite = True
@@ -735,7 +771,7 @@ def run(Lfac, Lm, Ms, Cs, Ks, has_damping, rows, Y, Z, CZ, DA, DM, DCZ,
             if not (np.isfinite(unew) and np.isfinite(vnew) and np.isfinite(anew)):
                 finite = False
         if not finite:
-            return 5, k + 1, -1
+            return 5, k + 1, -1, forced
         U[k + 1] = u
         V[k + 1] = v
         for i in range(n):
@@ -770,5 +806,5 @@ def run(Lfac, Lm, Ms, Cs, Ks, has_damping, rows, Y, Z, CZ, DA, DM, DCZ,
                     resting = False
             rest_count = rest_count + 1 if resting else 0
             if rest_count >= 3:
-                return 1, k + 1, -1
-    return 0, nsteps, -1
+                return 1, k + 1, -1, forced
+    return 0, nsteps, -1, forced

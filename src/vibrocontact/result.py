@@ -10,6 +10,10 @@ class ContactSolverError(RuntimeError):
     """The contact problem of a step could not be solved (cycling, iteration cap, singular)."""
 
 
+class ContactWarning(UserWarning):
+    """The contact problem was solved only approximately at some steps (see the message)."""
+
+
 class StabilityWarning(UserWarning):
     """The chosen GN22 parameters are only conditionally stable for this model."""
 

@@ -11,7 +11,7 @@ import scipy.linalg as sla
 from .. import _kernel
 from ..newmark import is_unconditionally_stable, stability_limit
 from ..problem import Problem, band, check_scalar
-from ..result import STATUS_MESSAGES, ContactSolverError, Result, StabilityWarning
+from ..result import STATUS_MESSAGES, ContactSolverError, ContactWarning, Result, StabilityWarning
 
 
 def check_newmark(problem: Problem, beta0, beta1, stacklevel: int = 4) -> tuple[float, float]:
@@ -96,7 +96,7 @@ def run(problem: Problem, *, beta0: float = 0.5, beta1: float = 0.5,
     setup_time = time.perf_counter() - t_setup
 
     t_run = time.perf_counter()
-    status, last, culprit = _kernel.run(
+    status, last, culprit, forced = _kernel.run(
         Lfac, P.Lm, P.Ms, P.Cs, P.Ks, P.has_damping, rows, Y, Z, CZ, DA, DM, DCZ,
         P.kind, P.has_t, P.kf, P.ks, P.gap, P.wsurf, P.cgamma, P.ca, P.cb, P.cbeta, P.fn_grid,
         P.load_grid, P.load_vecs, P.load_sig, P.load_mode, dt, beta0, beta1, u0, v0, a0, g2_0,
@@ -117,6 +117,11 @@ def run(problem: Problem, *, beta0: float = 0.5, beta1: float = 0.5,
             raise ContactSolverError(f"singular, inconsistent constraint system at {where}: "
                                      "contradictory constraints")
         raise FloatingPointError(f"the solution became non-finite at {where}")
+    if forced:
+        warnings.warn(f"at {forced} step(s) no stick/slip state of the pairs satisfied Coulomb's law "
+                      "for this time step (a Painleve-type inconsistency of frictional contact): "
+                      "the closed pairs were held stuck there; a smaller dt usually removes it",
+                      ContactWarning, stacklevel=3)
     sl = slice(0, last + 1)
     res = Result(
         t=P.t[sl], u=U[sl], v=V[sl], a=A[sl], state=ST[sl], slip_sign=SG[sl],
@@ -126,5 +131,5 @@ def run(problem: Problem, *, beta0: float = 0.5, beta1: float = 0.5,
     res.stats = dict(method="constraint", steps=int(last),
                      active_set_iterations=int(ITERS[sl].sum()), wall_time=wall,
                      setup_time=setup_time, us_per_step=1e6 * wall / max(last, 1),
-                     bandwidth=P.p)
+                     bandwidth=P.p, forced_stick_steps=int(forced))
     return res

@@ -1,0 +1,477 @@
+"""Scene B: free motion of an impact vibromotor (Barauskas 1992, section 2, eqs. 21-22, Figs. 5-7).
+
+A rod transducer, clamped at its left end, touches with its right end (the tip, the contact
+point) a rigid output link of mass ``m0`` that can move only along the contact surface. At
+``t < 0`` the tip is compressed by a longitudinal force ``F_x`` and pressed onto the link by a
+transverse force ``F_y``; the contact is closed and sticking. At ``t = 0`` ``F_x`` is removed
+(``F_y`` stays), the rod vibrates and, through the normal and friction forces of the pair, pushes
+the link one step; when the rod's vibration has died out the link stops.
+
+Units and scaling. Everything is dimensionless: rod length ``L = 1``, rod mass ``m = 1``,
+longitudinal stiffness ``k_l = EA/L = 1``, ``F_x = 1``. Results are given in the paper's scaling:
+displacements over ``u_p`` (the absolute initial longitudinal displacement of the tip), impulses
+over ``k_l u_p``, time over ``T`` (the period of the transducer's first free longitudinal
+vibration, of the model in use), forces over ``F_x`` (``F_y~ = F_y/F_x``).
+
+Geometry and signs (our reading of (21)-(22); see :func:`contact_rows`). ``x`` runs along the
+rod from the clamp to the tip, ``y`` is the transverse direction (the frame elements' ``v``,
+positive to the left of the axis, "up"). The contact plane through the tip is inclined at the
+angle ``phi`` (counter-clockwise from ``x``). The rows (22) on the DOFs ``(u, v, theta)`` of the
+tip and the link DOF ``u0`` are
+
+    P_N = [0 ... 0,  sin phi, -cos phi, 0,  0]       (22)
+    P_T = [0 ... 0, -cos phi, -sin phi, 0, -1]
+
+With the admissible set ``P_N U <= d0`` of (2a), ``n = (sin phi, -cos phi)`` is the outward
+normal of the admissible region: the link lies on the ``-y`` side of the tip (below it at
+``phi = 0``), and a closed pair pushes the tip with ``-n F_N``, i.e. away from the link. The
+force that presses the tip onto the link must therefore have a component along ``+n``; at
+``phi = 0`` it is ``-y``. The paper's (21) prints ``+F_y`` in the ``v`` row; with (2a) and (22)
+that force would pull the tip off the link (the static preload has ``F_N < 0`` for every
+``|phi| < 82 deg`` at ``k_s/k_l = 0.01``), so we apply ``F_y`` towards the link: the load vector
+is ``[0 ... -F_x(t), -F_y, 0, 0]``.
+The tangent row measures ``u_T = t . (u, v)`` with ``t = (-cos phi, -sin phi)`` and its slip
+``P_T U' = u_T' - u0'``: a sticking pair moves the link with the tip's tangential motion, so
+``u0`` is measured along ``t`` too, pointing back towards the clamp at ``phi = 0``. When the
+tip springs out (``u' > 0``) it drags the link *forward*, which is ``u0 < 0`` in (22)'s sign. We
+keep (22) as printed and report ``u0`` and ``u_T`` with its sign; the link step of the paper's
+motor is therefore negative here.
+The friction force on the structure is ``+P_T F_T`` (package convention): ``-F_T`` along ``t`` on
+the tip and ``-F_T`` on the link, equal and opposite along the surface, as they must be.
+
+Defaults that the paper does not give (stated in the book, all adjustable): ``phi = 0``,
+``k_s/k_l = 0.01``, Rayleigh damping with ratio 0.2 on the first longitudinal and the first
+bending mode, the 500 steps spread over ``span = 10 T``, contact gap ``d0 = 0``.
+"""
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .. import fe
+from ..geometry import plane_rows
+from ..integrate import ContactSolverError, Result, integrate
+from ..model import Contact, Model, SeparableLoad
+
+#: Rod length, mass, longitudinal stiffness and released force: the scaling units.
+LENGTH, MASS, K_LONGITUDINAL, FORCE_X = 1.0, 1.0, 1.0, 1.0
+
+#: Default model size, the smallest within 1 % of the converged link step (see the book's
+#: "Model no more than the scene needs"; checked by tests/test_scene_vibromotor.py).
+DEFAULT_ELEMENTS = 6
+
+
+def contact_rows(phi: float, n_dofs: int, tip_u: int, tip_v: int, link: int):
+    """The contact rows (22) ``(P_N, P_T)`` of the tip/link pair, each of length ``n_dofs``.
+
+    ``phi`` [rad] is the angle of the contact plane, counter-clockwise from the rod axis;
+    ``tip_u``, ``tip_v`` the tip's longitudinal and transverse DOFs, ``link`` the link's DOF.
+    ``P_N U <= d0`` is the admissible side (the link lies along ``+P_N`` from the tip);
+    ``P_T U'`` is the slip velocity of the tip over the link, both measured along
+    ``t = (-cos phi, -sin phi)``.
+    """
+    return plane_rows(n_dofs, (tip_u, tip_v), phi, link=link)
+
+
+def transducer_matrices(elements: int, ks_over_kl: float):
+    """Mass and stiffness of the transducer (no link, no damping) and its tip DOFs.
+
+    ``elements = 0``: the paper's simplest model, a point mass ``m`` on a longitudinal spring
+    ``k_l`` and a transverse spring ``k_s`` (DOFs ``u, v``). ``elements >= 1``: a clamped-free
+    planar frame (bar + Euler-Bernoulli beam, DOFs ``u, v, theta`` per node) of total mass ``m``,
+    with ``EA = k_l L`` and ``EI = k_s L^3/3`` (``k_s`` = static tip stiffness of the cantilever).
+    Returns ``(M, K, tip_u, tip_v)``.
+    """
+    if int(elements) != elements or elements < 0:
+        raise ValueError(f"elements must be an integer >= 0, got {elements!r}")
+    if not ks_over_kl > 0:
+        raise ValueError(f"ks_over_kl must be > 0, got {ks_over_kl!r}")
+    k_s = ks_over_kl * K_LONGITUDINAL
+    if elements == 0:
+        return np.diag([MASS, MASS]), np.diag([K_LONGITUDINAL, k_s]), 0, 1
+    M, K, dofs = fe.frame_model(int(elements), LENGTH, EA=K_LONGITUDINAL * LENGTH,
+                                EI=k_s * LENGTH**3 / 3.0, rhoA=MASS / LENGTH)
+    return M, K, int(dofs[-1][0]), int(dofs[-1][1])
+
+
+def _first_modes(M, K, elements):
+    """Angular frequencies of the first longitudinal and first bending mode [rad per unit time].
+
+    A mode is longitudinal when most of its kinetic energy (M-norm) sits in the ``u`` DOFs.
+    """
+    omega, shapes = fe.natural_modes(M, K)
+    is_u = np.zeros(M.shape[0], bool)
+    is_u[0::3 if elements else 2] = True  # u DOFs of every node (node by node: u, v, theta)
+    Mu = M[np.ix_(is_u, is_u)]
+    axial_share = np.einsum("ji,jk,ki->i", shapes[is_u], Mu, shapes[is_u])
+    return float(omega[axial_share > 0.5][0]), float(omega[axial_share <= 0.5][0])
+
+
+def _damping_matrix(M, K, zeta, omega_l, omega_b):
+    """Rayleigh damping with ratio ``zeta`` on the first longitudinal and first bending mode."""
+    if zeta == 0:
+        return np.zeros_like(M)
+    if math.isclose(omega_l, omega_b, rel_tol=1e-6):
+        return fe.stiffness_damping(K, 2 * zeta / omega_l)
+    return fe.rayleigh_damping(M, K, (omega_l, zeta), (omega_b, zeta))
+
+
+@dataclass
+class VibromotorSetup:
+    """The assembled scene (eq. 21) before the run.
+
+    ``model``: :class:`~vibrocontact.Model` with DOFs ``[transducer..., u0]`` and load ``F_y``
+    (towards the link) only; ``contact``: the pair (22); ``u_static``: the preloaded state
+    (:func:`static_preload`); ``normal_force0``: its ``F_N``; ``period``: ``T``; ``u_p``;
+    ``preload``: the load vector under ``F_x`` and ``F_y``; ``press``: the ``F_y`` vector.
+    """
+
+    model: Model
+    contact: Contact
+    u_static: np.ndarray
+    normal_force0: float
+    period: float
+    u_p: float
+    press: np.ndarray
+    preload: np.ndarray
+    tip_u: int
+    tip_v: int
+    link: int
+    omega_longitudinal: float
+    omega_bending: float
+    params: dict
+
+
+def static_preload(K, normal, tangent, load, gap, link):
+    """Static equilibrium under ``load`` with the pair closed and sticking (KKT system).
+
+    Solves ``K U = load - normal F_N + tangent F_T``, ``normal @ U = gap`` and the datum
+    ``U[link] = 0`` (the link is free: its equilibrium row ``0 = -F_T`` forces ``F_T = 0``, so no
+    friction is needed to hold the preload). Returns ``(U, F_N, F_T)``. Raises ``ValueError`` if
+    the preload does not press the tip onto the link (``F_N < 0``).
+    """
+    n = K.shape[0]
+    A = np.zeros((n + 2, n + 2))
+    A[:n, :n] = K
+    A[:n, n] = normal           # contact force -normal F_N moved to the left
+    A[:n, n + 1] = -tangent     # friction +tangent F_T moved to the left
+    A[n, :n] = normal           # closed: normal @ U = gap
+    A[n + 1, link] = 1.0        # datum of the free link
+    sol = np.linalg.solve(A, np.concatenate([load, [gap, 0.0]]))
+    U, F_N, F_T = sol[:n], float(sol[n]), float(sol[n + 1])
+    if F_N < 0:
+        raise ValueError(f"the preload does not press the tip onto the link (F_N = {F_N:.4g} < 0): "
+                         "the contact would open; reduce |phi| or raise F_y")
+    return U, F_N, F_T
+
+
+def setup(elements: int = DEFAULT_ELEMENTS, fy_ratio: float = 0.075, kf: float = 0.5,
+          phi: float = 0.0, ks_over_kl: float = 0.01, mass_ratio: float = 1.0,
+          damping: float = 0.2, gap: float = 0.0) -> VibromotorSetup:
+    """Assemble eq. (21) with the pair (22) and the static preload; see :func:`vibromotor`."""
+    for name, value in (("fy_ratio", fy_ratio), ("mass_ratio", mass_ratio)):
+        if not value > 0:
+            raise ValueError(f"{name} must be > 0, got {value!r}")
+    if kf < 0 or damping < 0:
+        raise ValueError(f"kf and damping must be >= 0, got kf={kf!r}, damping={damping!r}")
+    if not abs(phi) < math.pi / 2:
+        raise ValueError(f"phi must lie in (-pi/2, pi/2) rad, got {phi!r}")
+    M_t, K_t, tip_u, tip_v = transducer_matrices(elements, ks_over_kl)
+    omega_l, omega_b = _first_modes(M_t, K_t, elements)
+    C_t = _damping_matrix(M_t, K_t, damping, omega_l, omega_b)
+    n = M_t.shape[0] + 1
+    link = n - 1
+
+    def with_link(A, link_entry):  # eq. (21): diag(A, link_entry)
+        out = np.zeros((n, n))
+        out[:-1, :-1] = A
+        out[-1, -1] = link_entry
+        return out
+
+    M, K, C = with_link(M_t, mass_ratio * MASS), with_link(K_t, 0.0), with_link(C_t, 0.0)
+    normal, tangent = contact_rows(phi, n, tip_u, tip_v, link)
+    press = np.zeros(n)
+    press[tip_v] = -fy_ratio * FORCE_X     # towards the link (module docstring)
+    preload = press.copy()
+    preload[tip_u] = -FORCE_X              # compresses the rod, eq. (21)
+    u_static, fn0, _ = static_preload(K, normal, tangent, preload, gap, link)
+    model = Model(M, K, C, load=SeparableLoad(press, np.ones_like))
+    contact = Contact(tangent=tangent, normal=normal, gap=gap, friction=kf)
+    return VibromotorSetup(
+        model=model, contact=contact, u_static=u_static, normal_force0=fn0,
+        period=2 * math.pi / omega_l, u_p=abs(u_static[tip_u]), press=press, preload=preload,
+        tip_u=tip_u, tip_v=tip_v, link=link, omega_longitudinal=omega_l, omega_bending=omega_b,
+        params=dict(elements=int(elements), fy_ratio=fy_ratio, kf=kf, phi=phi,
+                    ks_over_kl=ks_over_kl, mass_ratio=mass_ratio, damping=damping, gap=gap))
+
+
+@dataclass
+class VibromotorRun:
+    """One free-motion run of the vibromotor, in the paper's scaling (see the module docstring).
+
+    Attributes
+    ----------
+    setup : VibromotorSetup;  result : the integrator's :class:`~vibrocontact.Result`.
+    t : ``t/T``.  u_normal, u_tangent : tip displacement along ``n`` and ``t`` over ``u_p``
+        (``u_normal = (P_N U)/u_p <= d0/u_p``; ``u_tangent`` and ``u_link`` share the sign of (22)).
+    u_link : link displacement ``u0/u_p``.  v_link : link velocity ``u0' T/u_p``.
+    s_normal, s_tangent : impulses of the step ending at each time over ``k_l u_p``; ``s_tangent``
+        is the friction impulse on the structure along ``+P_T`` (on the link it is ``-s_tangent``).
+    first_stop : index of the link's first stop (its velocity returns to zero after it started
+        moving), ``None`` if it never moved.  first_stop_time : ``t/T`` of it (interpolated).
+    link_step : ``u0/u_p`` at the first stop (interpolated to zero link velocity).
+    final_position : ``u0/u_p`` at the end.  psi_p : ``final_position - link_step`` (Fig. 7's
+        drift after the first stop).  at_rest : the link and the tip are at rest at the end.
+    wall_time : seconds for setup, preload and integration.
+    """
+
+    setup: VibromotorSetup
+    result: Result
+    t: np.ndarray
+    u_normal: np.ndarray
+    u_tangent: np.ndarray
+    u_link: np.ndarray
+    v_link: np.ndarray
+    s_normal: np.ndarray
+    s_tangent: np.ndarray
+    first_stop: int | None
+    first_stop_time: float
+    link_step: float
+    final_position: float
+    psi_p: float
+    at_rest: bool
+    wall_time: float = 0.0
+    stats: dict = field(default_factory=dict)
+
+
+def link_first_stop(t, u_link, v_link, moving=1e-6):
+    """First stop of the link: ``(index, time, position)`` where its velocity first returns to zero.
+
+    The link "moves" once ``|v| > moving * max|v|``; it stops at the first later step where the
+    velocity changes sign or falls back below that threshold. Time and position are linearly
+    interpolated to ``v = 0`` inside the step. ``(None, nan, u_link[-1])`` if it never moved.
+    """
+    v = np.asarray(v_link)
+    tol = moving * max(np.abs(v).max(), 1e-300)
+    started = np.nonzero(np.abs(v) > tol)[0]
+    if started.size == 0 or np.abs(v).max() == 0:
+        return None, math.nan, float(u_link[-1])
+    k0 = started[0]
+    s0 = np.sign(v[k0])
+    after = np.nonzero(s0 * v[k0:] <= tol)[0]
+    if after.size == 0:
+        return None, math.nan, float(u_link[-1])
+    k = k0 + after[0]
+    frac = float(np.clip((s0 * v[k - 1] - tol) / (s0 * (v[k - 1] - v[k])), 0.0, 1.0))
+    return (int(k), float(t[k - 1] + frac * (t[k] - t[k - 1])),
+            float(u_link[k - 1] + frac * (u_link[k] - u_link[k - 1])))
+
+
+def vibromotor(elements: int = DEFAULT_ELEMENTS, fy_ratio: float = 0.075, kf: float = 0.5,
+               phi: float = 0.0, ks_over_kl: float = 0.01, mass_ratio: float = 1.0,
+               damping: float = 0.2, steps: int = 500, span: float = 10.0, gap: float = 0.0,
+               beta0: float = 0.5, rest_tolerance: float = 1e-2) -> VibromotorRun:
+    """Free motion of the vibromotor (paper section 2, eqs. 21-22, Figs. 6-7).
+
+    Parameters
+    ----------
+    elements : 0 for the mass on springs, else the number of frame elements of the rod.
+    fy_ratio : ``F_y~ = F_y/F_x``, the pressing force (paper: 0.075).
+    kf : Coulomb friction coefficient of the tip/link pair (paper: 0.5).
+    phi : contact-plane angle [rad] (paper: not given; default 0).
+    ks_over_kl : ``k_s/k_l``, transverse over longitudinal tip stiffness (paper: "<< 1").
+    mass_ratio : ``m0/m`` (paper: 1).
+    damping : Rayleigh damping ratio of the first longitudinal and first bending mode of the
+        transducer (paper: not given; default 0.2, so that the tip and the link are at rest,
+        all speeds below 1 % of ``u_p/T``, within the 10 T of the run). The link is undamped,
+        eq. (21).
+    steps, span : the run is ``steps`` equal steps over ``span`` periods ``T`` (paper: "500
+        integration points"; span not given, default 10 T).
+    gap : ``d0`` of (22) [length].
+    beta0 : GN22 ``beta0 = 2 beta`` (``beta1 = 1/2``); default 0.5, the trapezoidal rule
+        (Newmark's average acceleration, also ``integrate``'s default), which keeps
+        ``E(t) <= E(0)`` in this scene where the step is fine enough (see :func:`run_checks`).
+        ``beta0 = 1`` (Newmark ``beta = 1/2``) is also unconditionally stable, but its discrete
+        energy rises above ``E(0)`` in the first step here.
+    rest_tolerance : ``at_rest`` needs all velocities below ``rest_tolerance u_p/T`` at the end.
+    """
+    t0 = time.perf_counter()
+    if int(steps) != steps or steps < 1:
+        raise ValueError(f"steps must be a positive integer, got {steps!r}")
+    if not span > 0:
+        raise ValueError(f"span must be > 0 periods, got {span!r}")
+    sc = setup(elements, fy_ratio, kf, phi, ks_over_kl, mass_ratio, damping, gap)
+    T, u_p = sc.period, sc.u_p
+    dt = span * T / int(steps)
+    res = integrate(sc.model, [sc.contact], sc.u_static, np.zeros(sc.model.n), span * T, dt,
+                    beta0=beta0)
+    normal, tangent = sc.contact.normal, sc.contact.tangent
+    tip_t = tangent.copy()
+    tip_t[sc.link] = 0.0
+    t = res.t / T
+    u_link = res.u[:, sc.link] / u_p
+    v_link = res.v[:, sc.link] * T / u_p
+    k, t_stop, x_stop = link_first_stop(t, u_link, v_link)
+    v_scale = u_p / T
+    at_rest = bool(np.abs(res.v[-1]).max() <= rest_tolerance * v_scale)
+    run = VibromotorRun(
+        setup=sc, result=res, t=t, u_normal=res.u @ normal / u_p, u_tangent=res.u @ tip_t / u_p,
+        u_link=u_link, v_link=v_link,
+        s_normal=res.normal_impulse[:, 0] / (K_LONGITUDINAL * u_p),
+        s_tangent=res.tangent_impulse[:, 0] / (K_LONGITUDINAL * u_p),
+        first_stop=k, first_stop_time=t_stop, link_step=x_stop, final_position=float(u_link[-1]),
+        psi_p=float(u_link[-1] - x_stop), at_rest=at_rest, stats=dict(res.stats))
+    run.wall_time = time.perf_counter() - t0
+    return run
+
+
+def mechanical_energy(run: VibromotorRun) -> np.ndarray:
+    """Total mechanical energy at each saved time [force x length, i.e. units of ``k_l u_p^2``].
+
+    ``E = 1/2 U'^T M U' + 1/2 U^T K U - F_y . U``: kinetic energy of the rod and the link, the
+    rod's elastic energy and the potential of the pressing force ``F_y``, which stays applied
+    (the released ``F_x`` is no longer a load). The closed normal constraint does no work, and
+    friction, plastic impacts and damping only take energy out, so ``E(t) <= E(0)`` exactly; at
+    ``t = 0`` the system is at rest and ``E(0)`` is the preload's elastic energy minus ``F_y . U``.
+    """
+    res, sc = run.result, run.setup
+    M, K = sc.model.M, sc.model.K
+    kinetic = 0.5 * np.einsum("ij,jk,ik->i", res.v, M, res.v)
+    elastic = 0.5 * np.einsum("ij,jk,ik->i", res.u, K, res.u)
+    return kinetic + elastic - res.u @ sc.press
+
+
+def run_checks(run: VibromotorRun) -> dict:
+    """The physics checks of one run, each a number that should be (close to) zero.
+
+    ``momentum_error``: ``max |m0 u0' - P_T[u0] sum S_T|`` (the link's momentum against the
+    tangential impulse it received); ``penetration``: ``max(P_N U - d0)`` [length];
+    ``energy_rise``: ``max(E - E(0))/E(0)`` with ``E`` of :func:`mechanical_energy` (must be
+    ``<= 0``: nothing in the scene can add energy); ``open_fraction``: share of saved times with
+    the pair open (not a check, a description).
+    """
+    res, sc = run.result, run.setup
+    m0 = sc.model.M[sc.link, sc.link]
+    received = sc.contact.tangent[sc.link] * np.cumsum(res.tangent_impulse[:, 0])
+    energy = mechanical_energy(run)
+    return dict(momentum_error=float(np.abs(m0 * res.v[:, sc.link] - received).max()),
+                penetration=float((res.u @ sc.contact.normal - sc.contact.gap).max()),
+                energy_rise=float((energy - energy[0]).max() / energy[0]),
+                open_fraction=float(np.mean(res.state[:, 0] == 0)))
+
+
+#: A run "holds" when its energy never rises above ``E(0)`` by more than this fraction.
+ENERGY_TOLERANCE = 1e-9
+
+
+def integrator_map(phis_deg, elements, steps=500, **scene) -> dict:
+    """Try the scene for every contact angle [deg] and model size; what does the integrator do?
+
+    Returns ``status`` (``(len(phis_deg), len(elements))`` array of ``"ok"``: runs, no
+    penetration and no energy rise beyond :data:`ENERGY_TOLERANCE`; ``"energy"``: runs but its
+    energy rises above ``E(0)``; ``"fails"``: :class:`~vibrocontact.ContactSolverError`),
+    ``link_step`` and ``energy_rise`` (``nan`` where it fails), ``messages`` (``(phi, elements)``
+    -> the integrator's message) and the inputs ``phis_deg``, ``elements``, ``steps``.
+    """
+    phis, sizes = np.asarray(phis_deg, float), np.asarray(elements, int)
+    status = np.full((phis.size, sizes.size), "fails", dtype=object)
+    link_step = np.full(status.shape, np.nan)
+    rise = np.full(status.shape, np.nan)
+    messages = {}
+    for i, phi in enumerate(phis):
+        for j, n in enumerate(sizes):
+            try:
+                run = vibromotor(elements=int(n), phi=math.radians(phi), steps=steps, **scene)
+            except ContactSolverError as err:
+                messages[(float(phi), int(n))] = str(err)
+                continue
+            checks = run_checks(run)
+            link_step[i, j], rise[i, j] = run.link_step, checks["energy_rise"]
+            holds = checks["energy_rise"] <= ENERGY_TOLERANCE and checks["penetration"] <= 1e-9
+            status[i, j] = "ok" if holds else "energy"
+    return dict(status=status, link_step=link_step, energy_rise=rise, messages=messages,
+                phis_deg=phis, elements=sizes, steps=int(steps))
+
+
+def step_characteristics(fy_ratios, **scene) -> dict:
+    """Fig. 7: link step and ``psi_p`` against ``F_y~`` (other scene parameters as keywords).
+
+    Returns arrays ``fy_ratio``, ``link_step``, ``psi_p``, ``final_position``,
+    ``first_stop_time``, ``at_rest``, and ``failures`` (``F_y~`` -> the integrator's message for
+    runs that raised :class:`~vibrocontact.ContactSolverError`; their entries are ``nan``).
+    """
+    fy = np.asarray(fy_ratios, float)
+    out = {key: np.full(fy.size, np.nan) for key in
+           ("link_step", "psi_p", "final_position", "first_stop_time")}
+    out["at_rest"] = np.zeros(fy.size, bool)
+    failures = {}
+    for i, f in enumerate(fy):
+        try:
+            run = vibromotor(fy_ratio=float(f), **scene)
+        except ContactSolverError as err:
+            failures[float(f)] = str(err)
+            continue
+        for key in ("link_step", "psi_p", "final_position", "first_stop_time", "at_rest"):
+            out[key][i] = getattr(run, key)
+    return dict(fy_ratio=fy, failures=failures, **out)
+
+
+def extrapolate(sizes, values):
+    """Limit and order of ``x(n) = x_inf + c n^-p`` through the last three ``(n, x)`` points.
+
+    Solves ``(x1 - x2)/(x2 - x3) = (n1^-p - n2^-p)/(n2^-p - n3^-p)`` for ``p`` by bisection on
+    ``p in [0.25, 8]`` and returns ``(x_inf, p)``.
+    """
+    (n1, n2, n3), (x1, x2, x3) = np.asarray(sizes[-3:], float), np.asarray(values[-3:], float)
+    ratio = (x1 - x2) / (x2 - x3)
+
+    def mismatch(p):
+        return (n1**-p - n2**-p) / (n2**-p - n3**-p) - ratio
+
+    lo, hi = 0.25, 8.0
+    if mismatch(lo) * mismatch(hi) > 0:
+        raise ValueError(f"the last three values {values[-3:]} do not converge like n^-p")
+    for _ in range(100):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if mismatch(lo) * mismatch(mid) > 0 else (lo, mid)
+    p = 0.5 * (lo + hi)
+    return float(x3 - (x2 - x3) * n3**-p / (n2**-p - n3**-p)), float(p)
+
+
+def model_size_study(elements=(0, 1, 2, 3, 4, 5, 6, 7, 8, 10, 12, 16), steps=4000,
+                     tolerance=0.01, cost_steps=500, **scene) -> dict:
+    """Link step against the number of elements ("model no more than the scene needs").
+
+    Each model runs with ``steps`` steps (fine enough that the time error is far below
+    ``tolerance``); the converged link step is extrapolated from the three largest models
+    (:func:`extrapolate`). ``cost`` is the wall time [s] of one run with ``cost_steps`` steps
+    (the widget's run), the median of three; ``nan`` where that run fails, with the
+    integrator's message in ``failures[elements]``. Returns a dict with arrays ``elements``,
+    ``link_step``, ``relative_error``, ``cost``, and ``converged``, ``order`` and ``smallest``
+    (the fewest elements, >= 1, within ``tolerance`` of ``converged``).
+    """
+    sizes = np.array(elements, int)
+    steps_ = np.array([vibromotor(elements=int(n), steps=steps, **scene).link_step for n in sizes])
+    frames = sizes >= 1
+    converged, order = extrapolate(sizes[frames], steps_[frames])
+    cost, failures = [], {}
+    for n in sizes:
+        times = []
+        for _ in range(3):
+            t0 = time.perf_counter()
+            try:
+                vibromotor(elements=int(n), steps=cost_steps, **scene)
+            except ContactSolverError as err:  # reported, not hidden: see `failures`
+                failures[int(n)] = str(err)
+                times = [math.nan]
+                break
+            times.append(time.perf_counter() - t0)
+        cost.append(float(np.median(times)))
+    rel = np.abs(steps_ - converged) / abs(converged)
+    within = np.nonzero(frames & (rel < tolerance))[0]
+    return dict(elements=sizes, link_step=steps_, relative_error=rel, cost=np.array(cost),
+                converged=converged, order=order, failures=failures,
+                smallest=int(sizes[within[0]]) if within.size else None)

@@ -1,0 +1,197 @@
+"""Figures, animation and widget view of the vibromotor scene (paper Figs. 6-7).
+
+All axes use the paper's scaling: ``t/T``, displacements over ``u_p``, impulses over
+``k_l u_p``, forces over ``F_x`` (see :mod:`vibrocontact.scenes.vibromotor`). Displacements and
+the link position keep the sign of (22): the link's forward step is negative.
+"""
+from __future__ import annotations
+
+import math
+import time
+
+import matplotlib.pyplot as plt
+import numpy as np
+from matplotlib.animation import FuncAnimation
+from matplotlib.patches import Polygon
+
+from ..integrate import ContactSolverError
+from .vibromotor import ENERGY_TOLERANCE, LENGTH, run_checks, vibromotor
+
+STATE_NAMES = {0: "open", 1: "stick", 2: "slip"}
+STATE_COLOURS = {0: "tab:red", 1: "tab:green", 2: "tab:orange"}
+
+
+def _label(run):
+    n = run.setup.params["elements"]
+    return "mass on springs" if n == 0 else f"{n} elements"
+
+
+def plot_time_histories(runs, t_max=None):
+    """Fig. 6: per run (one column each), the tip's normal and tangential displacement and the
+    link displacement (top), the normal and tangential impulses of each step (bottom)."""
+    fig, axes = plt.subplots(2, len(runs), figsize=(5.2 * len(runs), 6.0), sharex=True,
+                             squeeze=False)
+    for col, run in enumerate(runs):
+        top, bottom = axes[0, col], axes[1, col]
+        top.plot(run.t, run.u_normal, label=r"$\bar u_N$ (tip, normal)")
+        top.plot(run.t, run.u_tangent, label=r"$\bar u_T$ (tip, tangential)")
+        top.plot(run.t, run.u_link, label=r"$\bar u_0$ (link)", color="k")
+        if run.first_stop is not None:
+            top.plot([run.first_stop_time], [run.link_step], "o", color="k", mfc="w",
+                     label="first stop of the link")
+        bottom.plot(run.t, run.s_normal, label=r"$\bar S_N$")
+        bottom.plot(run.t, run.s_tangent, label=r"$\bar S_T$")
+        top.set_title(f"({'ab'[col] if col < 2 else col}) {_label(run)}")
+        top.set_ylabel(r"displacement $/u_p$")
+        bottom.set_ylabel(r"impulse per step $/(k_l u_p)$")
+        bottom.set_xlabel(r"$\bar t = t/T$")
+        if t_max is not None:
+            bottom.set_xlim(0, t_max)
+    axes[0, 0].legend(loc="upper right", fontsize=8)
+    axes[1, 0].legend(loc="upper right", fontsize=8)
+    return fig
+
+
+def plot_step_characteristics(curves):
+    """Fig. 7: link step (position at the first stop) and drift ``psi_p`` against ``F_y~``.
+
+    ``curves``: mapping label -> output of :func:`~vibrocontact.scenes.vibromotor.step_characteristics`.
+    """
+    fig, (ax_step, ax_psi) = plt.subplots(1, 2, figsize=(9.6, 3.8))
+    for label, c in curves.items():
+        ax_step.plot(c["fy_ratio"], c["link_step"], "o-", ms=3, label=label)
+        ax_psi.plot(c["fy_ratio"], c["psi_p"], "o-", ms=3, label=label)
+    ax_step.set_ylabel(r"link step $\bar u_0$ at the first stop")
+    ax_psi.set_ylabel(r"drift $\psi_p/u_p$ after the first stop")
+    for ax in (ax_step, ax_psi):
+        ax.set_xlabel(r"$\bar F_y = F_y/F_x$")
+        ax.axhline(0, color="0.6", lw=0.8)
+    ax_step.legend()
+    return fig
+
+
+def plot_model_size(study):
+    """Link step against the number of elements, with the extrapolated limit and the cost."""
+    fig, (ax, ax_cost) = plt.subplots(1, 2, figsize=(9.6, 3.8))
+    n, x = study["elements"], study["link_step"]
+    frames = n >= 1
+    ax.plot(n[frames], x[frames], "o-", label="frame model")
+    ax.axhline(study["converged"], color="k", lw=0.8, label="extrapolated limit")
+    ax.axhspan(study["converged"] * 0.99, study["converged"] * 1.01, color="0.85",
+               label=r"$\pm 1\,\%$")
+    if study["smallest"] is not None:
+        k = int(np.nonzero(n == study["smallest"])[0][0])
+        ax.plot(n[k], x[k], "s", ms=9, mfc="none", color="tab:red",
+                label=f"smallest within 1 %: {study['smallest']}")
+    ax.set_xlabel("number of elements")
+    ax.set_ylabel(r"link step $\bar u_0$ at the first stop")
+    ax.legend(fontsize=8)
+    ok = np.isfinite(study["cost"]) & frames
+    ax_cost.plot(n[ok], 1e3 * study["cost"][ok], "o-")
+    ax_cost.set_xlabel("number of elements")
+    ax_cost.set_ylabel("wall time of one 500-step run [ms]")
+    return fig
+
+
+#: Step counts the widget tries in turn (over 10 T): the paper's 500 first.
+WIDGET_STEPS = (500, 2000, 8000)
+
+
+def scene_view(fy_ratio=0.075, phi_deg=0.0, kf=0.5, elements=6, mass_ratio=1.0,
+               ks_over_kl=0.01):
+    """Widget callback: run the scene and draw its Fig. 6 panel; returns a one-line summary.
+
+    ``phi_deg`` is the contact angle in degrees. The run uses the paper's 500 steps; if the
+    integrator fails there, or the run's energy rises above ``E(0)`` (an integrator defect, see
+    the book's "Limits"), it is repeated with the next count of :data:`WIDGET_STEPS` and the
+    summary says so. Values outside the model's range (the preload would open the contact) and
+    runs that fail at every step count return a message and draw nothing.
+    """
+    t0 = time.perf_counter()
+    notes = []
+    for steps in WIDGET_STEPS:
+        try:
+            run = vibromotor(elements=int(elements), fy_ratio=fy_ratio, kf=kf,
+                             phi=math.radians(phi_deg), mass_ratio=mass_ratio,
+                             ks_over_kl=ks_over_kl, steps=steps)
+        except ValueError as err:
+            return f"outside the model's range: {err}"
+        except (ContactSolverError, FloatingPointError) as err:
+            notes.append(f"{steps} steps: integrator failed ({err})")
+            continue
+        rise = run_checks(run)["energy_rise"]
+        if rise > ENERGY_TOLERANCE:
+            notes.append(f"{steps} steps: energy rose to {1 + rise:.3g} E(0), rejected")
+            continue
+        break
+    else:
+        return "no trustworthy result for these values: " + "; ".join(notes)
+    plot_time_histories([run])
+    refined = f" [{'; '.join(notes)}; shown: {steps} steps]" if notes else ""
+    if run.first_stop is None:
+        step = f"the link has not stopped by t = {run.t[-1]:.0f} T, "
+    else:
+        step = (f"link step {run.link_step:+.4f} u_p at t = {run.first_stop_time:.3f} T, "
+                f"drift psi_p {run.psi_p:+.4f} u_p, ")
+    return (step + f"final {run.final_position:+.4f} u_p, "
+            f"at rest: {run.at_rest}; run in {1e3 * (time.perf_counter() - t0):.0f} ms"
+            + refined)
+
+
+def animate(run, t_max=3.0, frames=60, scale=0.15, dpi=60):
+    """Animation of the tip striking and dragging the link over ``0 <= t/T <= t_max``.
+
+    The rod is drawn along ``x`` with its displacements magnified to ``scale * L`` per ``u_p``;
+    the link is a block whose top face is the contact plane (angle ``phi``) and which moves along
+    it by ``u0``. The tip's colour gives the pair's state (open / stick / slip).
+    """
+    sc, res = run.setup, run.result
+    phi = sc.params["phi"]
+    tan_dir = np.array([-math.cos(phi), -math.sin(phi)])     # direction of u_T and u0, (22)
+    nrm_dir = np.array([math.sin(phi), -math.cos(phi)])      # from the tip into the link
+    mag = scale * LENGTH / sc.u_p
+    n_tip = res.u.shape[1] - 1
+    elements = sc.params["elements"]
+    if elements == 0:
+        x0 = np.array([0.0, LENGTH])
+
+        def shape(k):
+            return np.array([0.0, LENGTH + mag * res.u[k, 0]]), np.array([0.0, mag * res.u[k, 1]])
+    else:
+        x0 = np.linspace(0.0, LENGTH, elements + 1)
+
+        def shape(k):
+            u = np.r_[0.0, res.u[k, 0:n_tip:3]]
+            v = np.r_[0.0, res.u[k, 1:n_tip:3]]
+            return x0 + mag * u, mag * v
+    picks = np.unique(np.linspace(0, np.searchsorted(run.t, t_max), frames).astype(int))
+    fig, ax = plt.subplots(figsize=(6.0, 3.0), dpi=dpi)
+    ax.set_aspect("equal")
+    ax.set_xlim(-0.05, LENGTH + 0.45)
+    ax.set_ylim(-0.35, 0.2)
+    ax.set_xlabel(r"$x/L$ (displacements $\times$" f"{scale:g} L/u_p)")
+    ax.set_yticks([])
+    ax.plot([0, 0], [-0.1, 0.1], color="k", lw=4)          # the clamp
+    rod, = ax.plot([], [], "-", color="tab:blue", lw=3)
+    tip, = ax.plot([], [], "o", ms=8)
+    width, height = 0.5, 0.12
+    corners = np.array([[-width / 2, 0], [width / 2, 0], [width / 2, height], [-width / 2, height]])
+    block = Polygon(np.zeros((4, 2)), closed=True, fc="0.8", ec="k")
+    ax.add_patch(block)
+    title = ax.set_title("")
+    tip0 = np.array([LENGTH, 0.0])
+
+    def draw(i):
+        k = picks[i]
+        x, y = shape(k)
+        rod.set_data(x, y)
+        tip.set_data([x[-1]], [y[-1]])
+        state = int(res.state[k, 0])
+        tip.set_color(STATE_COLOURS[state])
+        centre = tip0 + mag * res.u[k, -1] * tan_dir
+        along = corners[:, 0:1] * (-tan_dir) + corners[:, 1:2] * nrm_dir
+        block.set_xy(centre + along)
+        title.set_text(f"t/T = {run.t[k]:.2f}   pair: {STATE_NAMES[state]}")
+        return rod, tip, block, title
+
+    return FuncAnimation(fig, draw, frames=len(picks), interval=80, blit=False)

@@ -1,0 +1,280 @@
+"""Scene B, the vibromotor's free motion (eqs. 21-22): geometry, preload and the physics of a run."""
+import math
+
+import numpy as np
+import pytest
+
+from vibrocontact.scenes.vibromotor import (
+    DEFAULT_ELEMENTS, ENERGY_TOLERANCE, contact_rows, extrapolate, integrator_map, link_first_stop,
+    mechanical_energy, model_size_study, run_checks, setup, static_preload, step_characteristics,
+    transducer_matrices, vibromotor)
+from vibrocontact.geometry import plane_rows
+
+
+@pytest.fixture(scope="module")
+def default_run():
+    return vibromotor()
+
+
+@pytest.fixture(scope="module")
+def striking_run():
+    """Mass on springs on an inclined plane: the contact opens and the tip strikes the link."""
+    return vibromotor(elements=0, phi=math.radians(10))
+
+
+@pytest.fixture(scope="module")
+def inclined_frame_run():
+    """The paper's six-element frame on a plane at +10 deg (needs dt <= T/200, see the book)."""
+    return vibromotor(elements=6, phi=math.radians(10), steps=4000, span=20)
+
+
+@pytest.fixture(scope="module")
+def inclined_frame_run_paper_dt():
+    """The six-element frame at -5 deg with the paper's step T/50 (1000 steps over 20 T, to rest)."""
+    return vibromotor(elements=6, phi=math.radians(-5), steps=1000, span=20)
+
+
+RUNS = ["default_run", "striking_run", "inclined_frame_run", "inclined_frame_run_paper_dt"]
+
+
+# ---- geometry, eq. (22) -------------------------------------------------------------------------
+
+@pytest.mark.parametrize("phi", [-0.4, 0.0, 0.2])
+def test_rows_are_the_geometry_modules_rows_22(phi):
+    for got, want in zip(contact_rows(phi, 7, 3, 4, 6), plane_rows(7, (3, 4), phi, link=6)):
+        assert np.array_equal(got, want)
+
+
+def test_rows_at_phi_zero_pick_the_transverse_and_longitudinal_dofs():
+    normal, tangent = contact_rows(0.0, 5, tip_u=1, tip_v=2, link=4)
+    assert normal.tolist() == [0, 0, -1, 0, 0]     # P_N U = -v <= d0: the link is below the tip
+    assert tangent.tolist() == [0, -1, 0, 0, -1]   # slip = -u' - u0'
+
+
+@pytest.mark.parametrize("phi", [-1.2, -0.3, 0.1, 0.7, 1.4])
+def test_rows_are_orthonormal_on_the_tip(phi):
+    normal, tangent = contact_rows(phi, 4, 0, 1, 3)
+    tip = slice(0, 2)
+    assert normal[tip] @ tangent[tip] == pytest.approx(0, abs=1e-15)
+    assert np.linalg.norm(normal[tip]) == pytest.approx(1)
+    assert np.linalg.norm(tangent[tip]) == pytest.approx(1)
+    assert normal[3] == 0 and tangent[3] == -1
+
+
+def test_pressing_force_of_the_paper_sign_would_open_the_contact():
+    """(21) prints +F_y in the v row; with (2a) and (22) that pulls the tip off the link."""
+    sc = setup(elements=0)
+    literal = sc.preload.copy()
+    literal[sc.tip_v] *= -1
+    with pytest.raises(ValueError, match="does not press"):
+        static_preload(sc.model.K, sc.contact.normal, sc.contact.tangent, literal, 0.0, sc.link)
+
+
+# ---- transducer and preload ---------------------------------------------------------------------
+
+@pytest.mark.parametrize("elements", [1, 3, 6])
+def test_frame_tip_stiffnesses_are_k_l_and_k_s(elements):
+    M, K, iu, iv = transducer_matrices(elements, ks_over_kl=0.02)
+    compliance = np.linalg.inv(K)
+    assert 1 / compliance[iu, iu] == pytest.approx(1.0)    # k_l = EA/L
+    assert 1 / compliance[iv, iv] == pytest.approx(0.02)   # k_s = 3 EI/L^3
+
+
+def test_period_is_that_of_the_model_in_use():
+    assert setup(elements=0).period == pytest.approx(2 * math.pi)      # mass m on spring k_l
+    # clamped-free rod: omega_1 = (pi/2) sqrt(k_l/m), T = 4; the FE value approaches from below
+    periods = [setup(elements=n).period for n in (2, 6, 24)]
+    assert periods[0] < periods[1] < periods[2] < 4.0
+    assert periods[2] == pytest.approx(4.0, rel=1e-3)
+
+
+@pytest.mark.parametrize("elements,phi", [(0, 0.0), (0, 0.3), (6, 0.0), (6, 0.2)])
+def test_static_preload_solves_the_kkt_system(elements, phi):
+    sc = setup(elements=elements, phi=phi)
+    u, K, n = sc.u_static, sc.model.K, sc.contact.normal
+    assert np.allclose(K @ u, sc.preload - n * sc.normal_force0, atol=1e-12)
+    assert n @ u == pytest.approx(0.0, abs=1e-12)
+    assert sc.normal_force0 > 0
+    if phi == 0:
+        assert sc.normal_force0 == pytest.approx(0.075)   # F_N = F_y at phi = 0
+        assert sc.u_p == pytest.approx(1.0)                # u_p = F_x/k_l
+
+
+# ---- the run ------------------------------------------------------------------------------------
+
+def _link_momentum_balance(run):
+    res, sc = run.result, run.setup
+    m0 = sc.model.M[sc.link, sc.link]
+    momentum = m0 * res.v[:, sc.link]
+    received = sc.contact.tangent[sc.link] * np.cumsum(res.tangent_impulse[:, 0])
+    return momentum, received
+
+
+@pytest.mark.parametrize("which", RUNS)
+def test_link_momentum_equals_the_tangential_impulse_it_received(which, request):
+    momentum, received = _link_momentum_balance(request.getfixturevalue(which))
+    assert np.abs(momentum).max() > 0.01
+    assert np.allclose(momentum, received, atol=1e-10)
+
+
+@pytest.mark.parametrize("which", RUNS)
+def test_no_penetration(which, request):
+    run = request.getfixturevalue(which)
+    gap_use = run.result.u @ run.setup.contact.normal
+    assert gap_use.max() <= 1e-9
+
+
+@pytest.mark.parametrize("which", RUNS)
+def test_energy_never_rises_above_the_initial_energy(which, request):
+    run = request.getfixturevalue(which)
+    energy = mechanical_energy(run)
+    assert energy[0] > 0
+    assert (energy - energy[0]).max() <= 1e-9 * energy[0]
+    assert energy[-1] < 0.01 * energy[0]
+
+
+@pytest.mark.parametrize("which", RUNS)
+def test_run_checks_agree_and_the_link_ends_at_rest(which, request):
+    run = request.getfixturevalue(which)
+    checks = run_checks(run)
+    assert checks["momentum_error"] < 1e-10 and checks["penetration"] <= 1e-9
+    assert checks["energy_rise"] <= ENERGY_TOLERANCE
+    assert run.at_rest and run.first_stop is not None and run.link_step < 0
+
+
+def test_inclined_frame_stays_closed_once_the_step_resolves_it(inclined_frame_run):
+    """At dt = T/200 the frame's tip never leaves the plane at +10 deg; it slips, then sticks."""
+    state = inclined_frame_run.result.state[:, 0]
+    assert np.mean(state == 0) < 0.01 and np.any(state == 2) and state[-1] == 1
+
+
+def test_paper_step_count_holds_on_a_mildly_inclined_plane():
+    """500 steps over 10 T at +-5 deg: within 1 % of 8000 steps, no energy rise."""
+    for phi in (-5, 5):
+        x = [vibromotor(phi=math.radians(phi), steps=s) for s in (500, 8000)]
+        assert abs(x[0].link_step / x[1].link_step - 1) < 0.01
+        assert run_checks(x[0])["energy_rise"] <= ENERGY_TOLERANCE
+
+
+def test_integrator_map_classifies_runs():
+    grid = integrator_map([0, 5], [0, 6], steps=500)
+    assert (grid["status"] == "ok").all() and not grid["messages"]
+    assert np.isfinite(grid["link_step"]).all()
+
+
+def test_striking_run_opens_and_recloses():
+    state = vibromotor(elements=0, phi=math.radians(10)).result.state[:, 0]
+    opened = np.nonzero(state == 0)[0]
+    assert opened.size > 0 and state[opened[-1] + 1:].size > 0
+    assert np.any(state[opened[0]:] != 0)
+
+
+def test_link_ends_at_rest_after_one_step(default_run):
+    run = default_run
+    assert run.at_rest
+    assert run.first_stop is not None
+    assert 0 < run.first_stop_time < 2
+    assert run.link_step < 0                   # forward is -u0 in (22)'s sign
+    assert run.psi_p == pytest.approx(run.final_position - run.link_step)
+
+
+def test_link_first_slides_with_the_friction_deceleration():
+    """At release the tip's acceleration far exceeds k_f F_N/m0: the link slips from t = 0 and
+    gains speed at exactly k_f F_y/m0 (along the tip's motion), i.e. v0 = -k_f F_y t/m0."""
+    run = vibromotor(elements=0, steps=2000, mass_ratio=2.0)
+    res = run.result
+    same_slip = (res.state[1:, 0] == 2) & (res.slip_sign[1:, 0] == res.slip_sign[1, 0])
+    slipping = np.argmax(~same_slip) + 1     # end of the first slip phase
+    assert slipping > 10
+    k = np.arange(1, slipping)
+    assert np.allclose(res.v[k, -1], -0.5 * 0.075 * res.t[k] / 2.0, rtol=1e-9)
+
+
+def test_results_converge_with_steps():
+    steps = [500, 1000, 2000, 4000, 8000]
+    x = np.array([vibromotor(steps=s).link_step for s in steps])
+    err = np.abs(x[:-1] - x[-1])
+    assert err[3] < err[2] < err[1]              # monotone from 1000 steps on
+    assert err[0] < 0.01 * abs(x[-1])            # the paper's 500 steps: within 1 % of 8000
+
+
+def test_default_elements_is_the_smallest_model_within_one_percent():
+    study = model_size_study(elements=(4, 5, 6, 8, 12, 16), cost_steps=50)
+    assert 1.5 < study["order"] < 2.5            # second order in the element size
+    assert study["smallest"] == DEFAULT_ELEMENTS
+    assert study["relative_error"][1] >= 0.01    # one element fewer is not enough
+
+
+def test_extrapolate_recovers_a_known_limit():
+    n = np.array([4.0, 8.0, 16.0])
+    limit, order = extrapolate(n, 2.0 + 3.0 * n**-1.5)
+    assert limit == pytest.approx(2.0, abs=1e-9) and order == pytest.approx(1.5, abs=1e-6)
+
+
+def test_step_characteristics_grow_with_the_pressing_force():
+    c = step_characteristics([0.05, 0.1, 0.2], elements=0, steps=1000)
+    assert not c["failures"] and c["at_rest"].all()
+    assert np.all(np.diff(np.abs(c["link_step"])) > 0)
+
+
+def test_first_stop_interpolates_to_zero_velocity():
+    t = np.linspace(0, 1, 11)
+    v = np.array([0, -1, -2, -1, -0.5, 0.5, 1, 0, 0, 0, 0.0])
+    u = np.cumsum(v)
+    k, t_stop, x_stop = link_first_stop(t, u, v)
+    assert k == 5 and t_stop == pytest.approx(0.45) and x_stop == pytest.approx((u[4] + u[5]) / 2)
+    assert link_first_stop(t, np.zeros(11), np.zeros(11))[0] is None
+
+
+# ---- figures, widget view, animation ------------------------------------------------------------
+
+def test_plots_build_and_widget_view_reports(default_run):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from vibrocontact.scenes import vibromotor_plots as plots
+
+    fig = plots.plot_time_histories([default_run], t_max=3)
+    assert len(fig.axes) == 2 and fig.axes[-1].get_xlabel() == r"$\bar t = t/T$"
+    text = plots.scene_view()
+    assert f"{default_run.link_step:+.4f}" in text
+    assert plots.scene_view(elements=2, phi_deg=-5).startswith("link step")  # once a failure: now runs
+    from vibrocontact.display import animation_html
+    anim = plots.animate(vibromotor(elements=0, steps=200), t_max=2.0, frames=10)
+    assert animation_html(anim).data.count("data:image/png") == 10
+    plt.close("all")
+
+
+SLIDERS = dict(fy_ratio=(0.01, 0.3), phi_deg=(-10.0, 20.0), kf=(0.1, 1.0), elements=(0, 12),
+               mass_ratio=(0.25, 4.0), ks_over_kl=(0.002, 0.1))
+
+
+@pytest.mark.parametrize("name,value", [(k, v) for k, lims in SLIDERS.items() for v in lims])
+def test_widget_runs_at_slider_extremes(name, value):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from vibrocontact.scenes import vibromotor_plots as plots
+    text = plots.scene_view(**{name: value})
+    plt.close("all")
+    assert text.startswith(("link step", "the link has not stopped")), text
+
+
+@pytest.mark.parametrize("phi_deg", [-10.0, 20.0])
+@pytest.mark.parametrize("elements", [0, 12])
+def test_widget_runs_at_the_corners_of_the_sliders(phi_deg, elements):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from vibrocontact.scenes import vibromotor_plots as plots
+    for corner in (dict(fy_ratio=0.01, kf=1.0, mass_ratio=0.25, ks_over_kl=0.002),
+                   dict(fy_ratio=0.3, kf=0.1, mass_ratio=4.0, ks_over_kl=0.1)):
+        text = plots.scene_view(phi_deg=phi_deg, elements=elements, **corner)
+        plt.close("all")
+        assert text.startswith(("link step", "the link has not stopped", "no trustworthy")), text
+
+
+def test_widget_names_values_outside_the_model_range():
+    from vibrocontact.scenes import vibromotor_plots as plots
+    assert plots.scene_view(fy_ratio=0.0).startswith("outside the model's range")
+    assert plots.scene_view(phi_deg=90.0).startswith("outside the model's range")
