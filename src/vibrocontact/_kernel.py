@@ -109,7 +109,7 @@ def small_solve(A, b, m, x, perm, y):
 
 
 @njit(cache=True)
-def solve_level(D, st, sg, kind, kf, fn, base, target, g_known, g, wsf, wsi):
+def solve_level(D, st, sg, kind, kf, base, target, g_known, g, wsf, wsi):
     """Multipliers of one level for a given active set.
 
     Unknowns: ``lambda`` of every closed normal pair and ``mu`` of every sticking pair. A slipping
@@ -276,7 +276,7 @@ def acceleration_level(DM, st_v, vslip, kind, kf, ks, has_t, fn, acc_free_rows, 
             hist_st[it] = st
             hist_sg[it] = sg
         known_friction(st, sg, kind, kf, fn, g_known)
-        if not solve_level(DM, st, sg, kind, kf, fn, acc_free_rows, target, g_known, g2, wsf, wsi):
+        if not solve_level(DM, st, sg, kind, kf, acc_free_rows, target, g_known, g2, wsf, wsi):
             return -2
         changed = False
         fscale = 1e-300
@@ -382,7 +382,7 @@ def run(Lfac, Lm, Ms, Cs, Ks, has_damping, rows, Y, Z, CZ, DA, DM, DCZ,
         FN[0, j] = fn_prev[j]
         FT[0, j] = -g2_0[2 * j + 1]
     G = np.zeros(n)
-    d0 = np.zeros(n)
+    dfree = np.zeros(n)
     R = np.zeros(n)
     q0 = np.zeros(n)
     q1 = np.zeros(n)
@@ -394,7 +394,6 @@ def run(Lfac, Lm, Ms, Cs, Ks, has_damping, rows, Y, Z, CZ, DA, DM, DCZ,
     g1 = np.zeros(2 * c)
     g2 = np.zeros(2 * c)
     g_known = np.zeros(2 * c)
-    zero2c = np.zeros(2 * c)
     rfree = np.zeros(2 * c)
     rq0 = np.zeros(2 * c)
     rq1 = np.zeros(2 * c)
@@ -444,7 +443,7 @@ def run(Lfac, Lm, Ms, Cs, Ks, has_damping, rows, Y, Z, CZ, DA, DM, DCZ,
         for j in range(c):
             fn1[j] = fn_grid[k + 1, j]
         for attempt in range(2):
-            # predictors and the free acceleration increment: A' d0 = R - M a - C q1 - K q0
+            # predictors and the free acceleration increment: A' dfree = R - M a - C q1 - K q0
             for i in range(n):
                 q0[i] = u[i] + dt * v[i] + 0.5 * dt * dt * a[i]
                 q1[i] = v[i] + dt * a[i]
@@ -453,7 +452,7 @@ def run(Lfac, Lm, Ms, Cs, Ks, has_damping, rows, Y, Z, CZ, DA, DM, DCZ,
             if has_damping:
                 band_matvec_add(Cs, q1, -1.0, G)
             band_matvec_add(Ks, q0, -1.0, G)
-            band_cho_solve(Lfac, G, d0)
+            band_cho_solve(Lfac, G, dfree)
             umax = 0.0
             for i in range(n):
                 umax = max(umax, abs(u[i]), abs(q0[i] - u[i]))
@@ -467,7 +466,7 @@ def run(Lfac, Lm, Ms, Cs, Ks, has_damping, rows, Y, Z, CZ, DA, DM, DCZ,
                 for i in range(n):
                     w_ri = rows[r, i]
                     if w_ri != 0.0:
-                        s0 += w_ri * d0[i]
+                        s0 += w_ri * dfree[i]
                         s1 += w_ri * q0[i]
                         s2 += w_ri * q1[i]
                         s3 += w_ri * a[i]
@@ -530,7 +529,7 @@ def run(Lfac, Lm, Ms, Cs, Ks, has_damping, rows, Y, Z, CZ, DA, DM, DCZ,
                         hist_st[it, jj] = st[jj]
                         hist_sg[it, jj] = sg[jj]
                 known_friction(st, sg, kind, kfe, fn1, g_known)
-                ok = solve_level(DA, st, sg, kind, kfe, fn1, rfree, target, g_known, g0, wsf, wsi)
+                ok = solve_level(DA, st, sg, kind, kfe, rfree, target, g_known, g0, wsf, wsi)
                 if not ok:
                     status = 4
                     break
@@ -540,7 +539,7 @@ def run(Lfac, Lm, Ms, Cs, Ks, has_damping, rows, Y, Z, CZ, DA, DM, DCZ,
                     for rr in range(2 * c):
                         s += DA[r, rr] * g0[rr]
                     vrow[r] = rq1[r] + b1 * (rfree[r] - s)
-                ok = solve_level(DM, st, sg, kind, kfe, fn1, vrow, vtarget, g1_known, g1, wsf, wsi)
+                ok = solve_level(DM, st, sg, kind, kfe, vrow, vtarget, g1_known, g1, wsf, wsi)
                 if not ok:
                     status = 4
                     break
@@ -749,14 +748,14 @@ def run(Lfac, Lm, Ms, Cs, Ks, has_damping, rows, Y, Z, CZ, DA, DM, DCZ,
                     broke = True
             if not broke:
                 break
-            ok = solve_level(DM, st, sg, kind, kfe, fn1, vrow, vtarget, g1_known, g1, wsf, wsi)
+            ok = solve_level(DM, st, sg, kind, kfe, vrow, vtarget, g1_known, g1, wsf, wsi)
             if not ok:
                 return 4, k + 1, -1, forced
             for r in range(2 * c):
                 S[r] = dt * ((1.0 - gam) * g2_prev[r] + gam * g0[r]) + g1[r]
         finite = True
         for i in range(n):
-            dd = d0[i]
+            dd = dfree[i]
             for r in range(2 * c):
                 dd -= Y[i, r] * g0[r]
             unew = q0[i] + b0 * dd
