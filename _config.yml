@@ -2,8 +2,6 @@
 # point at a CDN or a launch service (Binder, Thebe, Colab, repository buttons).
 title: "Contact, friction and impact in elastic structures"
 author: "The vibrocontact authors, after R. Barauskas (Vibrotechnika 67, 1992)"
-copyright: "2024"
-logo: ""
 
 # Only files in _toc.yml are built; the rest of the repository is not a book.
 only_build_toc_files: true
@@ -55,10 +53,6 @@ launch_buttons:
   thebe: false
   colab_url: ""
   deepnote_url: ""
-
-latex:
-  latex_documents:
-    targetname: book.tex
 
 sphinx:
   config:

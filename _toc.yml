@@ -8,3 +8,5 @@ chapters:
   - file: book/friction_laws
   - file: book/eddy_current_losses
   - file: book/vibromotor
+  - file: book/speed_accuracy
+  - file: book/ukp

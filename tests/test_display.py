@@ -140,8 +140,9 @@ def test_live_mode_returns_a_working_interactive(live, shown, capsys):
     slider = box.children[0]
     assert isinstance(slider, ipywidgets.FloatSlider) and slider.value == 1.0
     slider.value = 2.0  # what moving the slider does
-    # like ipywidgets.interact, a parameter with a default gets a control too
-    assert box.kwargs == {"omega": 2.0, "damped": False}
+    # only the named controls: damped keeps its default and gets no checkbox
+    assert box.kwargs == {"omega": 2.0}
+    assert sum(isinstance(c, ipywidgets.ValueWidget) for c in box.children) == 1
     # func ran at creation and again on the change; its text was printed
     printed = capsys.readouterr().out
     assert draw_sine(1.0) in printed and draw_sine(2.0) in printed

@@ -1,14 +1,30 @@
 """Scene B, the vibromotor's free motion (eqs. 21-22): geometry, preload and the physics of a run."""
 import math
+import warnings
 
 import numpy as np
 import pytest
 
-from vibrocontact.scenes.vibromotor import (
-    DEFAULT_ELEMENTS, ENERGY_TOLERANCE, contact_rows, extrapolate, integrator_map, link_first_stop,
-    mechanical_energy, model_size_study, run_checks, setup, static_preload, step_characteristics,
-    transducer_matrices, vibromotor)
+from vibrocontact import ContactWarning
 from vibrocontact.geometry import plane_rows
+from vibrocontact.scenes.vibromotor import (
+    DEFAULT_ELEMENTS,
+    ENERGY_TOLERANCE,
+    contact_rows,
+    extrapolate,
+    integrator_map,
+    link_first_stop,
+    map_cell,
+    mechanical_energy,
+    model_size_study,
+    quiet_run,
+    run_checks,
+    setup,
+    static_preload,
+    step_characteristics,
+    transducer_matrices,
+    vibromotor,
+)
 
 
 @pytest.fixture(scope="module")
@@ -24,7 +40,7 @@ def striking_run():
 
 @pytest.fixture(scope="module")
 def inclined_frame_run():
-    """The paper's six-element frame on a plane at +10 deg (needs dt <= T/200, see the book)."""
+    """The paper's six-element frame on a plane at +10 deg, fine step (dt = T/200)."""
     return vibromotor(elements=6, phi=math.radians(10), steps=4000, span=20)
 
 
@@ -148,18 +164,92 @@ def test_inclined_frame_stays_closed_once_the_step_resolves_it(inclined_frame_ru
     assert np.mean(state == 0) < 0.01 and np.any(state == 2) and state[-1] == 1
 
 
-def test_paper_step_count_holds_on_a_mildly_inclined_plane():
-    """500 steps over 10 T at +-5 deg: within 1 % of 8000 steps, no energy rise."""
-    for phi in (-5, 5):
-        x = [vibromotor(phi=math.radians(phi), steps=s) for s in (500, 8000)]
-        assert abs(x[0].link_step / x[1].link_step - 1) < 0.01
-        assert run_checks(x[0])["energy_rise"] <= ENERGY_TOLERANCE
+def test_paper_step_count_holds_on_inclined_planes_but_minus_10_deg():
+    """500 steps over 10 T: within 1 % of 8000 steps at -5..+20 deg, no energy rise; at -10 deg
+    the one forced-stick step of the 500-step run leaves its link step 5 % off."""
+    for phi in (-10, -5, 5, 10, 15, 20):
+        coarse, _ = quiet_run(phi=math.radians(phi), steps=500)
+        fine, texts = quiet_run(phi=math.radians(phi), steps=8000)
+        assert not texts and run_checks(coarse)["energy_rise"] <= ENERGY_TOLERANCE
+        off = abs(coarse.link_step / fine.link_step - 1)
+        assert (off > 0.03) if phi == -10 else (off < 0.01), (phi, off)
 
 
 def test_integrator_map_classifies_runs():
     grid = integrator_map([0, 5], [0, 6], steps=500)
     assert (grid["status"] == "ok").all() and not grid["messages"]
+    assert (grid["forced"] == 0).all() and (grid["warned"] == 0).all()
     assert np.isfinite(grid["link_step"]).all()
+
+
+@pytest.fixture(scope="module")
+def paper_step_map():
+    """The book's map: 500 steps, the angles and sizes of its "Limits" section."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", ContactWarning)   # the map must catch every one
+        return integrator_map([-10, -5, 0, 5, 10, 15, 20], [0, 1, 2, 4, 6, 8, 12, 16])
+
+
+def test_map_nothing_fails_or_gains_energy_at_the_paper_step(paper_step_map):
+    grid = paper_step_map
+    assert set(grid["status"].ravel()) <= {"ok", "forced"}
+    assert np.nanmax(grid["energy_rise"]) <= ENERGY_TOLERANCE
+    assert np.nanmax(grid["penetration"]) <= 1e-9
+    assert np.nanmax(grid["momentum_error"]) < 1e-12
+
+
+def test_map_forced_steps_come_with_exactly_one_warning(paper_step_map):
+    grid = paper_step_map
+    forced = grid["forced"] > 0
+    assert forced.any()
+    assert np.array_equal(grid["warned"], forced.astype(int))
+    assert np.array_equal(grid["status"] == "forced", forced)
+    for (phi, n), text in grid["messages"].items():
+        i, j = list(grid["phis_deg"]).index(phi), list(grid["elements"]).index(n)
+        assert grid["forced"][i, j] > 0 and f"at {grid['forced'][i, j]} step(s)" in text
+    assert map_cell("forced", 3) == "stick x3" and map_cell("ok", 0) == "ok"
+
+
+def test_map_forced_steps_only_on_inclined_planes_with_six_or_more_elements(paper_step_map):
+    grid = paper_step_map
+    forced = grid["forced"] > 0
+    assert not forced[:, grid["elements"] < 6].any()
+    assert not forced[grid["phis_deg"] == 0].any()
+
+
+@pytest.mark.parametrize("elements,phi_deg,count", [(6, -10, 1), (6, 20, 1), (12, 5, 2),
+                                                    (16, -10, 3), (16, 10, 3)])
+def test_forced_stick_reproducers(elements, phi_deg, count):
+    """The integrator's measured counts at 500 steps; the run warns and stays dissipative."""
+    with pytest.warns(ContactWarning, match=f"at {count} step"):
+        run = vibromotor(elements=elements, phi=math.radians(phi_deg))
+    assert run.stats["forced_stick_steps"] == count
+    checks = run_checks(run)
+    assert checks["energy_rise"] <= ENERGY_TOLERANCE and checks["penetration"] <= 1e-9
+
+
+@pytest.mark.parametrize("elements,phi_deg", [(6, 10), (12, 5)])
+def test_release_reproducers_no_longer_inject_energy(elements, phi_deg):
+    """Once: a loaded pair that opened in a step threw the tip off with more than E(0)."""
+    run, _ = quiet_run(elements=elements, phi=math.radians(phi_deg))
+    assert np.any(run.result.state[:, 0] == 0)     # the pair is released during the run
+    energy = mechanical_energy(run)
+    assert (energy - energy[0]).max() <= ENERGY_TOLERANCE * energy[0]
+
+
+def test_quiet_run_catches_only_the_contact_warning():
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        run, texts = quiet_run(elements=6, phi=math.radians(-10))
+    assert run.stats["forced_stick_steps"] == 1 and len(texts) == 1 and "Coulomb" in texts[0]
+
+
+@pytest.mark.parametrize("phi_deg", [-10, -5, 5, 10, 15, 20])
+def test_default_model_needs_no_forced_stick_from_1000_steps(phi_deg):
+    for steps in (1000, 2000):
+        with warnings.catch_warnings():
+            warnings.simplefilter("error", ContactWarning)
+            vibromotor(phi=math.radians(phi_deg), steps=steps)
 
 
 def test_striking_run_opens_and_recloses():
@@ -232,6 +322,7 @@ def test_plots_build_and_widget_view_reports(default_run):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+
     from vibrocontact.scenes import vibromotor_plots as plots
 
     fig = plots.plot_time_histories([default_run], t_max=3)
@@ -239,6 +330,10 @@ def test_plots_build_and_widget_view_reports(default_run):
     text = plots.scene_view()
     assert f"{default_run.link_step:+.4f}" in text
     assert plots.scene_view(elements=2, phi_deg=-5).startswith("link step")  # once a failure: now runs
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", ContactWarning)   # reported in the text, not warned
+        refined = plots.scene_view(phi_deg=-10)
+    assert "500 steps: 1 forced-stick step" in refined and "shown: 2000 steps]" in refined
     from vibrocontact.display import animation_html
     anim = plots.animate(vibromotor(elements=0, steps=200), t_max=2.0, frames=10)
     assert animation_html(anim).data.count("data:image/png") == 10
@@ -254,6 +349,7 @@ def test_widget_runs_at_slider_extremes(name, value):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+
     from vibrocontact.scenes import vibromotor_plots as plots
     text = plots.scene_view(**{name: value})
     plt.close("all")
@@ -266,12 +362,13 @@ def test_widget_runs_at_the_corners_of_the_sliders(phi_deg, elements):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+
     from vibrocontact.scenes import vibromotor_plots as plots
     for corner in (dict(fy_ratio=0.01, kf=1.0, mass_ratio=0.25, ks_over_kl=0.002),
                    dict(fy_ratio=0.3, kf=0.1, mass_ratio=4.0, ks_over_kl=0.1)):
         text = plots.scene_view(phi_deg=phi_deg, elements=elements, **corner)
         plt.close("all")
-        assert text.startswith(("link step", "the link has not stopped", "no trustworthy")), text
+        assert text.startswith(("link step", "the link has not stopped")), text
 
 
 def test_widget_names_values_outside_the_model_range():

@@ -37,7 +37,7 @@ nbval_book() {
     local notebooks
     mapfile -t notebooks < <(find book -name '*.ipynb' -not -path '*/.ipynb_checkpoints/*' | sort)
     if (( ${#notebooks[@]} == 0 )); then echo "no notebooks in book/"; return 0; fi
-    .venv/bin/python -m pytest -q -p no:cacheprovider --nbval-lax --nbval-current-env \
+    .venv/bin/python -m pytest -q -p no:cacheprovider --durations=5 --nbval-lax --nbval-current-env \
         "${notebooks[@]}"
 }
 
@@ -45,7 +45,7 @@ stage "setup .venv"        tools/setup-venv.sh test
 if [[ ! -x .venv/bin/python ]]; then echo "error: no .venv, stopping" >&2; exit 1; fi
 stage "chromium"           install_chromium
 stage "build book (-W -n)" env VIBROCONTACT_EXTRAS=test tools/build-book.sh
-stage "pytest tests"       .venv/bin/python -m pytest -q tests --ignore=tests/browser
+stage "pytest tests"       .venv/bin/python -m pytest -q --durations=5 tests --ignore=tests/browser
 stage "nbval book/"        nbval_book
 if [[ -x /usr/bin/chromium ]]; then
     # Chromium is there, so a browser test that cannot run is a failure, not a skip.

@@ -5,9 +5,10 @@ equations of elastic mechanical systems with unilateral kinematic constraints. I
 Vibrotechnika 67 (Kaunas, 1992).
 """
 from .integrate import integrate
-from .result import ContactSolverError, ContactWarning, Result, StabilityWarning
+from .result import (ContactSolverError, ContactWarning, EnergyGrowthWarning, Result,
+                     StabilityWarning)
 from .model import Contact, Model, SeparableLoad
 
 __version__ = "0.1.0"
 __all__ = ["Model", "Contact", "SeparableLoad", "integrate", "Result",
-           "ContactSolverError", "ContactWarning", "StabilityWarning"]
+           "ContactSolverError", "ContactWarning", "EnergyGrowthWarning", "StabilityWarning"]

@@ -180,12 +180,14 @@ def sliding_coefficient(kf, gamma, ca, cb, cbeta, v):
     """
     if gamma == 0.0:
         return kf
-    x = min(cbeta * abs(v), 700.0)
+    x = cbeta * abs(v)
+    if x > 700.0:
+        return -np.inf  # the falling branch without bound: reported as a breakdown
     return kf * (1.0 + gamma * (1.0 - ca * np.exp(x) - cb * np.exp(-x)))
 
 
 @njit(cache=True)
-def state_options(j, kind, has_t, kf, closable, active, opt_st, opt_sg):
+def state_options(j, kind, frictional, closable, active, opt_st, opt_sg):
     """The states pair j may take in an exhaustive search: writes them to opt_st/opt_sg[j].
 
     ``closable``: a constraint pair may be open; ``active``: it may carry force at all
@@ -197,7 +199,7 @@ def state_options(j, kind, has_t, kf, closable, active, opt_st, opt_sg):
         opt_sg[j, m] = 1.0
         m += 1
     if active:
-        if has_t[j] and kf[j] > 0.0:
+        if frictional[j]:
             for code, sgn in ((STICK, 1.0), (SLIP, 1.0), (SLIP, -1.0)):
                 opt_st[j, m] = code
                 opt_sg[j, m] = sgn
@@ -211,6 +213,27 @@ def state_options(j, kind, has_t, kf, closable, active, opt_st, opt_sg):
         opt_sg[j, 0] = 1.0
         m = 1
     return m
+
+
+@njit(cache=True)
+def search_space(kind, frictional, fn1, fn_prev, nopt, opt_st, opt_sg):
+    """Options of every pair for the position/velocity-level search; returns their product."""
+    combos = 1
+    for j in range(kind.shape[0]):
+        active = not (kind[j] == PRESCRIBED and fn1[j] <= 0.0 and fn_prev[j] <= 0.0)
+        nopt[j] = state_options(j, kind, frictional, True, active, opt_st, opt_sg)
+        combos *= nopt[j]
+    return combos
+
+
+@njit(cache=True)
+def hold_stuck(st, sg, hist_st, hist_sg, frictional):
+    """The fallback state: the warm start with every sliding friction pair held stuck."""
+    for j in range(st.shape[0]):
+        st[j] = hist_st[0, j]
+        sg[j] = hist_sg[0, j]
+        if st[j] == SLIP and frictional[j]:
+            st[j] = STICK
 
 
 @njit(cache=True)
@@ -234,7 +257,7 @@ def same_state(a_st, a_sg, b_st, b_sg):
 
 
 @njit(cache=True)
-def acceleration_level(DM, st_v, vslip, kind, kf, ks, has_t, fn, acc_free_rows, tol_v,
+def acceleration_level(DM, st_v, vslip, kind, kf, ks, frictional, fn, acc_free_rows, tol_v,
                        max_iter, st, sg, g2, wsf, wsi, moving, g_known, target, hist_st, hist_sg):
     """Contact forces at t_{n+1} consistent with the accelerations (the paper's lambda0 + lambda2).
 
@@ -252,7 +275,7 @@ def acceleration_level(DM, st_v, vslip, kind, kf, ks, has_t, fn, acc_free_rows, 
         target[c + j] = 0.0
         st[j] = st_v[j]
         sg[j] = 1.0
-        if st_v[j] != OPEN and has_t[j] and kf[j] > 0.0:
+        if st_v[j] != OPEN and frictional[j]:
             if abs(vslip[j]) > tol_v[j]:
                 moving[j] = True
                 st[j] = SLIP
@@ -269,21 +292,20 @@ def acceleration_level(DM, st_v, vslip, kind, kf, ks, has_t, fn, acc_free_rows, 
     searching = False
     combo = 0
     combos = 1
-    for it in range(max_iter + 4 ** min(c, 6)):
+    for it in range(max_iter):
         if searching:
             set_combination(combo, nopt, opt_st, opt_sg, st, sg)
         elif it < max_iter:
             hist_st[it] = st
             hist_sg[it] = sg
         known_friction(st, sg, kind, kf, fn, g_known)
-        if not solve_level(DM, st, sg, kind, kf, acc_free_rows, target, g_known, g2, wsf, wsi):
-            return -2
-        changed = False
+        consistent = solve_level(DM, st, sg, kind, kf, acc_free_rows, target, g_known, g2, wsf, wsi)
+        changed = not consistent  # contradictory constraints: reject this combination
         fscale = 1e-300
         for r in range(2 * c):
             fscale = max(fscale, abs(g2[r]))
         tol_f = 1e-11 * fscale
-        for j in range(c):
+        for j in range(c if consistent else 0):
             if kind[j] == NORMAL and st[j] != OPEN and g2[2 * j] < -tol_f:
                 st[j] = OPEN
                 changed = True
@@ -293,7 +315,7 @@ def acceleration_level(DM, st_v, vslip, kind, kf, ks, has_t, fn, acc_free_rows, 
                 for rr in range(2 * c):
                     a_n -= DM[2 * j, rr] * g2[rr]
                 if a_n > 1e-10 * (abs(acc_free_rows[2 * j]) + 1e-300):
-                    st[j] = STICK if (has_t[j] and kf[j] > 0 and not moving[j]) else SLIP
+                    st[j] = STICK if (frictional[j] and not moving[j]) else SLIP
                     changed = True
         if not changed:
             for j in range(c):
@@ -303,7 +325,7 @@ def acceleration_level(DM, st_v, vslip, kind, kf, ks, has_t, fn, acc_free_rows, 
                         st[j] = SLIP
                         sg[j] = 1.0 if g2[2 * j + 1] > 0 else -1.0
                         changed = True
-                elif st[j] == SLIP and not moving[j] and has_t[j] and kf[j] > 0.0:
+                elif st[j] == SLIP and not moving[j] and frictional[j]:
                     a_t = acc_free_rows[2 * j + 1]
                     for rr in range(2 * c):
                         a_t -= DM[2 * j + 1, rr] * g2[rr]
@@ -317,7 +339,7 @@ def acceleration_level(DM, st_v, vslip, kind, kf, ks, has_t, fn, acc_free_rows, 
             if combo >= combos:
                 return -1  # no consistent state
             continue
-        cycled = it + 1 >= max_iter
+        cycled = not consistent
         for k in range(it + 1):
             if same_state(hist_st[k], hist_sg[k], st, sg):
                 cycled = True
@@ -327,7 +349,7 @@ def acceleration_level(DM, st_v, vslip, kind, kf, ks, has_t, fn, acc_free_rows, 
             combos = 1
             for j in range(c):
                 fixed_slip = moving[j]
-                nopt[j] = state_options(j, kind, has_t, kf, st_v[j] != OPEN,
+                nopt[j] = state_options(j, kind, frictional, st_v[j] != OPEN,
                                         st_v[j] != OPEN and not (kind[j] == PRESCRIBED and fn[j] <= 0.0),
                                         opt_st, opt_sg)
                 if fixed_slip:  # a pair sliding at t_{n+1} keeps its direction (or releases)
@@ -419,6 +441,11 @@ def run(Lfac, Lm, Ms, Cs, Ks, has_damping, rows, Y, Z, CZ, DA, DM, DCZ,
     opt_sg = np.ones((c, 4))
     nopt = np.ones(c, np.int64)
     forced = 0
+    frictional = np.zeros(c, np.bool_)  # decided by the Coulomb coefficient, not the sliding one
+    for j in range(c):
+        frictional[j] = has_t[j] and kf[j] > 0.0
+    graze = np.zeros(c, np.bool_)
+    st_vel = np.zeros(c, np.int64)
     rest_count = 0
     vpeak = 0.0
     rnorm = np.zeros(2 * c)
@@ -509,6 +536,7 @@ def run(Lfac, Lm, Ms, Cs, Ks, has_damping, rows, Y, Z, CZ, DA, DM, DCZ,
             for r in range(2 * c):
                 g1_known[r] = 0.0
             for j in range(c):
+                graze[j] = False
                 kfe[j] = sliding_coefficient(kf[j], cgamma[j], ca[j], cb[j], cbeta[j],
                                              rv[2 * j + 1] - wsurf[j])
                 kfe_n[j] = kfe[j]
@@ -519,7 +547,7 @@ def run(Lfac, Lm, Ms, Cs, Ks, has_damping, rows, Y, Z, CZ, DA, DM, DCZ,
             forcing = False  # no state satisfies Coulomb: hold the closed pairs stuck
             combo = 0
             combos = 1
-            while it < 2 * max_iter + 20 * combos:
+            while it < max_iter:
                 if searching:
                     set_combination(combo, nopt, opt_st, opt_sg, st, sg)
                     for r in range(2 * c):
@@ -530,19 +558,40 @@ def run(Lfac, Lm, Ms, Cs, Ks, has_damping, rows, Y, Z, CZ, DA, DM, DCZ,
                         hist_sg[it, jj] = sg[jj]
                 known_friction(st, sg, kind, kfe, fn1, g_known)
                 ok = solve_level(DA, st, sg, kind, kfe, rfree, target, g_known, g0, wsf, wsi)
+                if ok:
+                    # velocity jump (plastic impact): V = V^- - M^-1 rows^T g1, rows V = vtarget on active rows
+                    for r in range(2 * c):
+                        s = 0.0
+                        for rr in range(2 * c):
+                            s += DA[r, rr] * g0[rr]
+                        vrow[r] = rq1[r] + b1 * (rfree[r] - s)
+                    # a grazing pair (placed on its surface, yet the step's impulse would pull) is free at
+                    # the velocity level, with the jump that makes its net impulse zero: it leaves
+                    for j in range(c):
+                        st_vel[j] = st[j]
+                        if graze[j]:
+                            st_vel[j] = OPEN
+                            for r in (2 * j, 2 * j + 1):
+                                g1_known[r] = -dt * ((1.0 - gam) * g2_prev[r] + gam * g0[r])
+                    ok = solve_level(DM, st_vel, sg, kind, kfe, vrow, vtarget, g1_known, g1, wsf, wsi)
                 if not ok:
-                    status = 4
-                    break
-                # velocity jump (plastic impact): V = V^- - M^-1 rows^T g1, rows V = vtarget on active rows
-                for r in range(2 * c):
-                    s = 0.0
-                    for rr in range(2 * c):
-                        s += DA[r, rr] * g0[rr]
-                    vrow[r] = rq1[r] + b1 * (rfree[r] - s)
-                ok = solve_level(DM, st, sg, kind, kfe, vrow, vtarget, g1_known, g1, wsf, wsi)
-                if not ok:
-                    status = 4
-                    break
+                    # this combination of pair states has contradictory constraints (e.g. a stick row and
+                    # a closed normal row on one DOF): reject it like any inconsistent state
+                    it += 1
+                    if forcing:
+                        status = 4
+                        break
+                    if searching:
+                        combo += 1
+                        if combo >= combos:
+                            searching = False
+                            forcing = True
+                            hold_stuck(st, sg, hist_st, hist_sg, frictional)
+                        continue
+                    searching = True
+                    combos = search_space(kind, frictional, fn1, fn_prev, nopt, opt_st, opt_sg)
+                    combo = 0
+                    continue
                 for r in range(2 * c):
                     S[r] = dt * ((1.0 - gam) * g2_prev[r] + gam * g0[r]) + g1[r]
                 it += 1
@@ -550,7 +599,7 @@ def run(Lfac, Lm, Ms, Cs, Ks, has_damping, rows, Y, Z, CZ, DA, DM, DCZ,
                 # settled for the current active set before that set is judged
                 moved = False
                 for j in range(c):
-                    if st[j] != SLIP or cgamma[j] == 0.0:
+                    if st[j] != SLIP or cgamma[j] == 0.0 or graze[j]:
                         continue
                     s = 0.0
                     for rr in range(2 * c):
@@ -571,8 +620,17 @@ def run(Lfac, Lm, Ms, Cs, Ks, has_damping, rows, Y, Z, CZ, DA, DM, DCZ,
                     if kind[j] != NORMAL:
                         continue
                     if st[j] != OPEN:
-                        if g0[2 * j] < -1e-11 * fscale or S[2 * j] < -1e-11 * fscale * dt:
+                        if g0[2 * j] < -1e-11 * fscale:
                             st[j] = OPEN
+                            graze[j] = False
+                            changed = True
+                        elif S[2 * j] < -1e-11 * fscale * dt and not graze[j]:
+                            # placed on the surface but pulled over the step (an impact followed
+                            # by a release inside the step): keep the position, zero the impulse
+                            graze[j] = True
+                            st[j] = SLIP
+                            sg[j] = 1.0
+                            kfe[j] = 0.0
                             changed = True
                     else:
                         s = 0.0
@@ -593,7 +651,7 @@ def run(Lfac, Lm, Ms, Cs, Ks, has_damping, rows, Y, Z, CZ, DA, DM, DCZ,
                 if not changed:
                     # friction: stick while the impulse over the step stays in the cone k |S_N|
                     for j in range(c):
-                        if st[j] == OPEN or not (has_t[j] and kf[j] > 0.0):
+                        if st[j] == OPEN or graze[j] or not frictional[j]:
                             continue
                         if kind[j] == NORMAL:
                             sn = S[2 * j]
@@ -658,27 +716,19 @@ def run(Lfac, Lm, Ms, Cs, Ks, has_damping, rows, Y, Z, CZ, DA, DM, DCZ,
                         # dissipates, decide only the normal set, and report it (stats, warning)
                         searching = False
                         forcing = True
-                        for j in range(c):
-                            st[j] = hist_st[0, j]
-                            sg[j] = hist_sg[0, j]
-                            if st[j] == SLIP and has_t[j] and kf[j] > 0.0:
-                                st[j] = STICK
+                        hold_stuck(st, sg, hist_st, hist_sg, frictional)
                     continue
-                cycled = it >= max_iter
-                for kk in range(min(it, max_iter)):
+                cycled = False
+                for kk in range(it):
                     if same_state(hist_st[kk], hist_sg[kk], st, sg):
                         cycled = True
                 if cycled:
                     # the active-set iteration cycles: search all combinations of pair states
                     searching = True
-                    combos = 1
-                    for j in range(c):
-                        active = not (kind[j] == PRESCRIBED and fn1[j] <= 0.0 and fn_prev[j] <= 0.0)
-                        nopt[j] = state_options(j, kind, has_t, kf, True, active, opt_st, opt_sg)
-                        combos *= nopt[j]
+                    combos = search_space(kind, frictional, fn1, fn_prev, nopt, opt_st, opt_sg)
                     combo = 0
             if status == 0 and not converged:
-                status = 3 if not searching else 2
+                status = 3
             if status != 0:
                 culprit = -1
                 for j in range(c):
@@ -705,6 +755,9 @@ def run(Lfac, Lm, Ms, Cs, Ks, has_damping, rows, Y, Z, CZ, DA, DM, DCZ,
                 break
         ITERS[k + 1] = it
         # new state: U = q0 + b0 d, V = V^- - Z g1, a from the acceleration level
+        for j in range(c):
+            if graze[j]:
+                st[j] = OPEN  # it leaves the surface: no force at t_{n+1}
         for sweep in range(2):
             for r in range(2 * c):
                 s = 0.0
@@ -716,9 +769,15 @@ def run(Lfac, Lm, Ms, Cs, Ks, has_damping, rows, Y, Z, CZ, DA, DM, DCZ,
                 for rr in range(2 * c):
                     s += DM[2 * j + 1, rr] * g1[rr]
                 vslip[j] = vrow[2 * j + 1] - s - wsurf[j]
+            # "moving" is judged against the velocities and the velocity one step of the
+            # accelerations gives, so a structure at rest (round-off slip speeds) is not moving
+            ascale = 0.0
+            for r in range(2 * c):
+                ascale = max(ascale, abs(accrow[r]))
             for j in range(c):
+                tol_v[j] = 1e-10 * (abs(wsurf[j]) + abs(rq1[2 * j + 1])) + 1e-12 * dt * ascale + 1e-300
                 kfe[j] = sliding_coefficient(kf[j], cgamma[j], ca[j], cb[j], cbeta[j], vslip[j])
-            na = acceleration_level(DM, st, vslip, kind, kfe, ks, has_t, fn1, accrow, tol_v,
+            na = acceleration_level(DM, st, vslip, kind, kfe, ks, frictional, fn1, accrow, tol_v,
                                     max_iter, st_acc, sg_acc, g2, wsf, wsi, moving, acc_known,
                                     acc_target, acc_hist_st, acc_hist_sg)
             if na == -2:

@@ -23,11 +23,10 @@ import io
 import os
 import re
 from collections.abc import Callable, Mapping, Sequence
-from numbers import Integral, Real
+from numbers import Real
 from typing import Any
 
 import matplotlib
-from IPython.display import HTML, Image, Markdown, display
 
 __all__ = [
     "BOOK_BUILD_ENV",
@@ -84,6 +83,13 @@ def use_book_style() -> None:
     import matplotlib.pyplot  # noqa: F401  (activates the backend first)
 
     matplotlib.rcParams.update(BOOK_STYLE)
+
+
+def display(obj: Any) -> None:
+    """IPython's ``display`` (imported late: IPython comes with the book extras)."""
+    from IPython.display import display as ipython_display
+
+    ipython_display(obj)
 
 
 # ---------------------------------------------------------------- interact
@@ -201,6 +207,7 @@ def _render_static(func: Callable, values: Mapping[str, Any]) -> list[Any]:
     order, so tests can inspect it.
     """
     import matplotlib.pyplot as plt
+    from IPython.display import Image
 
     before = set(plt.get_fignums())
     result = func(**values)
@@ -252,7 +259,9 @@ def interact(
     **controls
         ``ipywidgets.interact`` abbreviations: ``(min, max[, step])`` for a
         slider, a list or dict for a dropdown, a bool for a checkbox, a widget,
-        or ``ipywidgets.fixed(value)``.
+        or ``ipywidgets.fixed(value)``. Only these parameters get a control;
+        the others keep their defaults (``ipywidgets.interact`` would make a
+        control for every parameter with a default).
 
     Returns
     -------
@@ -267,6 +276,8 @@ def interact(
     """
     defaults = default_values(func, controls)
     if building_book():
+        from IPython.display import Markdown
+
         if static is None:
             snapshots = [defaults]
         elif isinstance(static, Mapping):
@@ -293,8 +304,14 @@ def interact(
         _show_result(func(**values))
 
     shown.__name__ = getattr(func, "__name__", "shown")
-    # keep func's defaults so ipywidgets starts where the static book does
-    shown.__signature__ = inspect.signature(func)
+    # Only the named controls, with func's defaults, so ipywidgets starts where
+    # the static book does and makes no control for the other parameters.
+    parameters = inspect.signature(func).parameters
+    shown.__signature__ = inspect.Signature(
+        [parameters[name].replace(kind=inspect.Parameter.KEYWORD_ONLY)
+         if name in parameters else
+         inspect.Parameter(name, inspect.Parameter.KEYWORD_ONLY)
+         for name in controls])
     display(ipywidgets.interactive(shown, **controls))
     return None
 
@@ -303,7 +320,7 @@ def interact(
 
 
 def animation_html(anim, *, max_mb: float | None = None, fps: float | None = None,
-                   default_mode: str = "once") -> HTML:
+                   default_mode: str = "once"):
     """Embed a matplotlib animation as self-contained JavaScript, never truncated.
 
     Parameters
@@ -318,6 +335,11 @@ def animation_html(anim, *, max_mb: float | None = None, fps: float | None = Non
         Passed to ``anim.to_jshtml`` (``default_mode``: ``"once"``, ``"loop"``
         or ``"reflect"``).
 
+    Returns
+    -------
+    IPython.display.HTML
+        Displays as the animation with its player controls.
+
     Raises
     ------
     ValueError
@@ -326,6 +348,7 @@ def animation_html(anim, *, max_mb: float | None = None, fps: float | None = Non
         the figure size or dpi, or raise ``max_mb`` deliberately.
     """
     import matplotlib.pyplot as plt
+    from IPython.display import HTML
 
     limit_mb = float(matplotlib.rcParams["animation.embed_limit"] if max_mb is None else max_mb)
     if not limit_mb > 0:

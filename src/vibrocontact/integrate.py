@@ -43,7 +43,11 @@ def integrate(model, contacts, u0, v0, t_end, dt, *, method: str = "constraint",
         stop_at_rest : time after which the run stops once the structure is at rest (all
             velocities below ``rest_velocity`` for three steps, no pair slipping).
         rest_velocity : threshold for ``stop_at_rest`` (default ``1e-6`` of the peak speed).
-        max_iterations : cap of active-set iterations per step (default 50).
+        max_iterations : hard cap of active-set iterations per step (default 100), counting the
+            exhaustive search over the pair states (at most 4**pairs candidates) that takes over
+            when the iteration cycles; past it a :class:`ContactSolverError` names the step.
+        energy_tolerance : an :class:`EnergyGrowthWarning` is raised when the energy of a passive
+            system (minus the work of the loads) grows by more than this fraction of its scale.
 
     Returns
     -------

@@ -124,7 +124,9 @@ class Problem:
             if pen > self.penetration_tolerance:
                 raise ValueError(f"contacts[{j}] starts penetrated by {pen:.3g} "
                                  f"(> penetration_tolerance = {self.penetration_tolerance:g})")
-            closed[j] = pen >= -self.penetration_tolerance and pair.normal @ self.v0 <= 1e-12 * vscale
+            # touching and neither approaching nor separating; an approaching pair closes in the
+            # first step, a separating one is free
+            closed[j] = pen >= -self.penetration_tolerance and abs(pair.normal @ self.v0) <= 1e-12 * vscale
         return closed
 
 

@@ -14,6 +14,11 @@ class ContactWarning(UserWarning):
     """The contact problem was solved only approximately at some steps (see the message)."""
 
 
+class EnergyGrowthWarning(UserWarning):
+    """The mechanical energy of a passive system grew over the run beyond the tolerance
+    (numerical instability of the scheme or of the contact treatment)."""
+
+
 class StabilityWarning(UserWarning):
     """The chosen GN22 parameters are only conditionally stable for this model."""
 

@@ -22,7 +22,6 @@ import subprocess
 import sys
 import time
 import urllib.request
-from pathlib import Path
 
 import pytest
 
@@ -30,6 +29,7 @@ from .conftest import ROOT
 
 LIVE_NOTEBOOKS = [
     "tests/browser/fixtures/live_interact.ipynb",
+    # "book/vibromotor.ipynb",  # passed (about 45 s of its own) when its notebook ran
     # "book/ukp.ipynb",
 ]
 
@@ -106,6 +106,13 @@ KERNEL_IDLE = """() => {
     return !!kernel && kernel.connectionStatus === 'connected' && kernel.status === 'idle';
 }"""
 
+# text of the first error output in the notebook, or null
+FIRST_ERROR = """(() => {
+    const e = document.querySelector(
+        '.jp-OutputArea-output[data-mime-type="application/vnd.jupyter.stderr"]');
+    return e && /Traceback|Error/.test(e.innerText) ? e.innerText.slice(-2000) : null;
+})()"""
+
 INTERACT_OUTPUT = """(box) => {
     const out = box.querySelector('.widget-output, .jupyter-widgets-output-area');
     if (!out) return null;
@@ -134,6 +141,7 @@ def _settled_output(page, handle, quiet_s=1.5):
 def test_slider_changes_the_output(jupyterlab, browser_context, notebook):
     base, token, work = jupyterlab
     source = ROOT / notebook
+    assert source.is_file(), f"{notebook} is in LIVE_NOTEBOOKS but does not exist"
     shutil.copytree(source.parent, work / "nb",
                     ignore=shutil.ignore_patterns(".ipynb_checkpoints", "_build"))
     page = browser_context.new_page()
@@ -141,6 +149,12 @@ def test_slider_changes_the_output(jupyterlab, browser_context, notebook):
         page.goto(f"{base}/lab/tree/nb/{source.name}?token={token}", wait_until="load")
         page.wait_for_function(KERNEL_IDLE, timeout=KERNEL_TIMEOUT)
         page.evaluate("() => window.jupyterapp.commands.execute('notebook:run-all-cells')")
+        # wait for the widget, or stop at the first cell that raised
+        page.wait_for_function(
+            f"() => document.querySelector('.widget-interact') || {FIRST_ERROR}",
+            timeout=KERNEL_TIMEOUT)
+        error = page.evaluate(f"() => {FIRST_ERROR}")
+        assert error is None, f"a cell of {notebook} raised:\n{error}"
         box = page.locator(".widget-interact").first
         box.wait_for(state="visible", timeout=KERNEL_TIMEOUT)
         page.wait_for_function(KERNEL_IDLE, timeout=KERNEL_TIMEOUT)

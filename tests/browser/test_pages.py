@@ -50,7 +50,8 @@ ANIMATIONS = """() => Array.from(document.querySelectorAll('img[id^="_anim_img"]
 })"""
 
 
-def page_problems(page, url: str, redirect_to: str | None = None) -> list[str]:
+def page_problems(page, url: str, redirect_to: str | None = None,
+                  animation_wait_ms: int = 10_000) -> list[str]:
     """Open ``url`` in ``page`` and list everything wrong with it (empty: fine)."""
     problems: list[str] = []
     origin = urlsplit(url).netloc
@@ -84,7 +85,7 @@ def page_problems(page, url: str, redirect_to: str | None = None) -> list[str]:
         page.wait_for_function(
             """() => Array.from(document.querySelectorAll('img[id^="_anim_img"]'))
                      .every(img => img.complete && img.getAttribute('src'))""",
-            timeout=10_000)
+            timeout=animation_wait_ms)
     except PlaywrightTimeout:
         pass  # reported below as an empty animation
     page.wait_for_load_state("networkidle")
@@ -128,7 +129,8 @@ def test_the_checks_catch_a_broken_page(browser_context):
     page = browser_context.new_page()
     try:
         problems = page_problems(
-            page, f"http://127.0.0.1:{server.server_address[1]}/broken_page.html")
+            page, f"http://127.0.0.1:{server.server_address[1]}/broken_page.html",
+            animation_wait_ms=1_000)
     finally:
         page.close()
         server.shutdown()

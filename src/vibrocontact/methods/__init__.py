@@ -1,6 +1,19 @@
-"""The method families behind ``integrate(..., method=...)``: name -> runner(problem, **options)."""
-from . import constraint
+"""The method families behind ``integrate(..., method=...)``: name -> runner(problem, **options).
+
+* ``"constraint"``: family 1, the paper's method (GN22 + Lagrange multipliers + active set).
+* ``"coulomb-plus"``: family 4, the same runner; the continuous friction part (13)/(20) is set on
+  each pair with ``Contact(friction_gamma=...)``.
+* ``"arctan"``: family 2, regularised Coulomb (3') by Newton (penalty normal force).
+* ``"penalty"``: family 3, penalty normal law + spring-dashpot friction (6) by Newton.
+* ``"moreau-jean"``: family 5, Moreau-Jean time stepping (impulses, friction cone per pair).
+"""
+from . import arctan, constraint, moreau_jean, penalty
+from ..result import EnergyGrowthWarning  # noqa: F401  (re-exported: the runners' energy check)
 
 METHODS = {
     "constraint": constraint.run,
+    "coulomb-plus": constraint.run,
+    "arctan": arctan.run,
+    "penalty": penalty.run,
+    "moreau-jean": moreau_jean.run,
 }

@@ -11,6 +11,7 @@ import scipy.linalg as sla
 from .. import _kernel
 from ..newmark import is_unconditionally_stable, stability_limit
 from ..problem import Problem, band, check_scalar
+from .stability import check_energy
 from ..result import STATUS_MESSAGES, ContactSolverError, ContactWarning, Result, StabilityWarning
 
 
@@ -36,7 +37,7 @@ def check_newmark(problem: Problem, beta0, beta1, stacklevel: int = 4) -> tuple[
 
 def run(problem: Problem, *, beta0: float = 0.5, beta1: float = 0.5,
         stop_at_rest: float | None = None, rest_velocity: float | None = None,
-        max_iterations: int = 50) -> Result:
+        max_iterations: int = 100, energy_tolerance: float = 1e-2) -> Result:
     """Run the constraint method on a prepared problem (see :func:`vibrocontact.integrate`)."""
     t_setup = time.perf_counter()
     beta0, beta1 = check_newmark(problem, beta0, beta1)
@@ -71,12 +72,13 @@ def run(problem: Problem, *, beta0: float = 0.5, beta1: float = 0.5,
     closed = P.initially_closed()
     st_v = np.where(closed, _kernel.STICK, _kernel.OPEN).astype(np.int64)
     vslip = rows[1::2] @ v0 - P.wsurf
-    tol_v = 1e-10 * (np.abs(P.wsurf) + np.abs(rows[1::2] @ v0) + 1e-300)
+    tol_v = (1e-10 * (np.abs(P.wsurf) + np.abs(rows[1::2] @ v0))
+             + 1e-12 * P.dt * np.abs(rows @ a_free).max(initial=0.0) + 1e-300)
     st0, sg0, g2_0 = np.zeros(c, np.int64), np.ones(c), np.zeros(2 * c)
     if c:
         kfe0 = np.array([_kernel.sliding_coefficient(P.kf[j], P.cgamma[j], P.ca[j], P.cb[j],
                                                      P.cbeta[j], vslip[j]) for j in range(c)])
-        na = _kernel.acceleration_level(DM, st_v, vslip, P.kind, kfe0, P.ks, P.has_t,
+        na = _kernel.acceleration_level(DM, st_v, vslip, P.kind, kfe0, P.ks, P.has_t & (P.kf > 0),
                                         P.fn_grid[0], rows @ a_free, tol_v, int(max_iterations),
                                         st0, sg0, g2_0,
                                         *_kernel.acceleration_workspace(c, int(max_iterations)))
@@ -111,12 +113,15 @@ def run(problem: Problem, *, beta0: float = 0.5, beta1: float = 0.5,
                                      "open/closed decision alternates; try a smaller dt")
         if status == 3:
             raise ContactSolverError(f"active-set loop hit max_iterations = {max_iterations} at "
-                                     f"{where}{who} (a continuous friction part (20) whose fixed "
-                                     "point does not settle also ends here: try a smaller dt)")
+                                     f"{where}{who} (counting the search over pair states after a "
+                                     "cycle and the fixed point of a continuous friction part "
+                                     "(20)): raise max_iterations or try a smaller dt")
         if status == 4:
             raise ContactSolverError(f"singular, inconsistent constraint system at {where}: "
                                      "contradictory constraints")
-        raise FloatingPointError(f"the solution became non-finite at {where}")
+        raise FloatingPointError(f"the solution became non-finite at {where}: an unstable step, or "
+                                 "the falling branch of a continuous friction part (20) driving the "
+                                 "slip without bound (the paper's breakdown)")
     if forced:
         warnings.warn(f"at {forced} step(s) no stick/slip state of the pairs satisfied Coulomb's law "
                       "for this time step (a Painleve-type inconsistency of frictional contact): "
@@ -128,8 +133,10 @@ def run(problem: Problem, *, beta0: float = 0.5, beta1: float = 0.5,
         normal_force=FN[sl], tangent_force=FT[sl], normal_impulse=SN[sl], tangent_impulse=STI[sl],
         lambda0=L0[sl].reshape(last + 1, c, 2), lambda1=L1[sl].reshape(last + 1, c, 2),
         iterations=ITERS[sl], status=int(status), message=STATUS_MESSAGES[int(status)])
-    res.stats = dict(method="constraint", steps=int(last),
+    res.stats = dict(method="constraint", steps=int(last), iterations=int(ITERS[sl].sum()),
                      active_set_iterations=int(ITERS[sl].sum()), wall_time=wall,
                      setup_time=setup_time, us_per_step=1e6 * wall / max(last, 1),
                      bandwidth=P.p, forced_stick_steps=int(forced))
+    # a passive system must not gain energy: a check of the scheme and of the contact treatment
+    res.stats["energy_growth"] = check_energy(P, res, energy_tolerance, method="constraint")
     return res

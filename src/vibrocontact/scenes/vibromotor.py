@@ -47,6 +47,7 @@ from __future__ import annotations
 
 import math
 import time
+import warnings
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -55,6 +56,7 @@ from .. import fe
 from ..geometry import plane_rows
 from ..integrate import ContactSolverError, Result, integrate
 from ..model import Contact, Model, SeparableLoad
+from ..result import ContactWarning
 
 #: Rod length, mass, longitudinal stiffness and released force: the scaling units.
 LENGTH, MASS, K_LONGITUDINAL, FORCE_X = 1.0, 1.0, 1.0, 1.0
@@ -293,7 +295,8 @@ def vibromotor(elements: int = DEFAULT_ELEMENTS, fy_ratio: float = 0.075, kf: fl
     gap : ``d0`` of (22) [length].
     beta0 : GN22 ``beta0 = 2 beta`` (``beta1 = 1/2``); default 0.5, the trapezoidal rule
         (Newmark's average acceleration, also ``integrate``'s default), which keeps
-        ``E(t) <= E(0)`` in this scene where the step is fine enough (see :func:`run_checks`).
+        ``E(t) <= E(0)`` in every run of this scene we checked (see :func:`run_checks` and
+        :func:`integrator_map`).
         ``beta0 = 1`` (Newmark ``beta = 1/2``) is also unconditionally stable, but its discrete
         energy rises above ``E(0)`` in the first step here.
     rest_tolerance : ``at_rest`` needs all velocities below ``rest_tolerance u_p/T`` at the end.
@@ -366,56 +369,111 @@ def run_checks(run: VibromotorRun) -> dict:
 #: A run "holds" when its energy never rises above ``E(0)`` by more than this fraction.
 ENERGY_TOLERANCE = 1e-9
 
+#: ... and it never penetrates the link by more than this [length].
+PENETRATION_TOLERANCE = 1e-9
+
+
+def quiet_run(**kwargs):
+    """:func:`vibromotor` with its :class:`~vibrocontact.ContactWarning` caught, not printed.
+
+    Returns ``(run, messages)``: the run and the texts of the ContactWarnings it raised (the
+    integrator warns once per run in which it had to hold the closed pairs stuck at some steps,
+    ``run.stats["forced_stick_steps"]`` of them). For helpers that record those counts, so that
+    a notebook shows them as numbers instead of stray warning text.
+    """
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", ContactWarning)
+        run = vibromotor(**kwargs)
+    contact = [str(w.message) for w in caught if issubclass(w.category, ContactWarning)]
+    for w in caught:       # anything else is not ours to hide
+        if not issubclass(w.category, ContactWarning):
+            warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
+    return run, contact
+
 
 def integrator_map(phis_deg, elements, steps=500, **scene) -> dict:
     """Try the scene for every contact angle [deg] and model size; what does the integrator do?
 
-    Returns ``status`` (``(len(phis_deg), len(elements))`` array of ``"ok"``: runs, no
-    penetration and no energy rise beyond :data:`ENERGY_TOLERANCE`; ``"energy"``: runs but its
-    energy rises above ``E(0)``; ``"fails"``: :class:`~vibrocontact.ContactSolverError`),
-    ``link_step`` and ``energy_rise`` (``nan`` where it fails), ``messages`` (``(phi, elements)``
-    -> the integrator's message) and the inputs ``phis_deg``, ``elements``, ``steps``.
+    Returns ``(len(phis_deg), len(elements))`` arrays
+
+    - ``status``: ``"ok"`` (ran, no penetration beyond :data:`PENETRATION_TOLERANCE`, energy
+      never above ``E(0)`` by more than :data:`ENERGY_TOLERANCE`, no forced stick),
+      ``"forced"`` (as ``"ok"``, but at ``forced`` steps no pair state satisfied Coulomb's law
+      and the integrator held the closed pairs stuck, with a ContactWarning), ``"energy"``
+      (energy rose above ``E(0)``), ``"penetrates"``, or ``"fails"``
+      (:class:`~vibrocontact.ContactSolverError`);
+    - ``forced``: ``run.stats["forced_stick_steps"]`` (``-1`` where it fails);
+    - ``warned``: number of ContactWarnings the run raised (caught here, not printed);
+    - ``link_step``, ``energy_rise``, ``penetration``, ``momentum_error`` (``nan`` where it fails);
+
+    and ``messages`` (``(phi, elements)`` -> the integrator's error or warning text) and the
+    inputs ``phis_deg``, ``elements``, ``steps``.
     """
     phis, sizes = np.asarray(phis_deg, float), np.asarray(elements, int)
-    status = np.full((phis.size, sizes.size), "fails", dtype=object)
-    link_step = np.full(status.shape, np.nan)
-    rise = np.full(status.shape, np.nan)
+    shape = (phis.size, sizes.size)
+    status = np.full(shape, "fails", dtype=object)
+    forced = np.full(shape, -1, dtype=int)
+    warned = np.zeros(shape, dtype=int)
+    values = {key: np.full(shape, np.nan) for key in
+              ("link_step", "energy_rise", "penetration", "momentum_error")}
     messages = {}
     for i, phi in enumerate(phis):
         for j, n in enumerate(sizes):
+            key = (float(phi), int(n))
             try:
-                run = vibromotor(elements=int(n), phi=math.radians(phi), steps=steps, **scene)
+                run, contact = quiet_run(elements=int(n), phi=math.radians(phi), steps=steps,
+                                         **scene)
             except ContactSolverError as err:
-                messages[(float(phi), int(n))] = str(err)
+                messages[key] = str(err)
                 continue
             checks = run_checks(run)
-            link_step[i, j], rise[i, j] = run.link_step, checks["energy_rise"]
-            holds = checks["energy_rise"] <= ENERGY_TOLERANCE and checks["penetration"] <= 1e-9
-            status[i, j] = "ok" if holds else "energy"
-    return dict(status=status, link_step=link_step, energy_rise=rise, messages=messages,
-                phis_deg=phis, elements=sizes, steps=int(steps))
+            values["link_step"][i, j] = run.link_step
+            for name in ("energy_rise", "penetration", "momentum_error"):
+                values[name][i, j] = checks[name]
+            forced[i, j] = run.stats.get("forced_stick_steps", 0)
+            warned[i, j] = len(contact)
+            if contact:
+                messages[key] = contact[0]
+            if checks["energy_rise"] > ENERGY_TOLERANCE:
+                status[i, j] = "energy"
+            elif checks["penetration"] > PENETRATION_TOLERANCE:
+                status[i, j] = "penetrates"
+            else:
+                status[i, j] = "forced" if forced[i, j] > 0 else "ok"
+    return dict(status=status, forced=forced, warned=warned, messages=messages,
+                phis_deg=phis, elements=sizes, steps=int(steps), **values)
+
+
+def map_cell(status, forced):
+    """Short text of one :func:`integrator_map` entry: ``ok``, ``stick xN`` (N forced-stick
+    steps), ``energy``, ``penetrates`` or ``fails``."""
+    return f"stick x{forced}" if status == "forced" else status
 
 
 def step_characteristics(fy_ratios, **scene) -> dict:
     """Fig. 7: link step and ``psi_p`` against ``F_y~`` (other scene parameters as keywords).
 
     Returns arrays ``fy_ratio``, ``link_step``, ``psi_p``, ``final_position``,
-    ``first_stop_time``, ``at_rest``, and ``failures`` (``F_y~`` -> the integrator's message for
-    runs that raised :class:`~vibrocontact.ContactSolverError`; their entries are ``nan``).
+    ``first_stop_time``, ``at_rest``, ``forced_stick_steps`` (the integrator's count per run,
+    its ContactWarning caught: see :func:`quiet_run`), and ``failures`` (``F_y~`` -> the
+    integrator's message for runs that raised :class:`~vibrocontact.ContactSolverError`; their
+    entries are ``nan``, their forced count ``-1``).
     """
     fy = np.asarray(fy_ratios, float)
     out = {key: np.full(fy.size, np.nan) for key in
            ("link_step", "psi_p", "final_position", "first_stop_time")}
     out["at_rest"] = np.zeros(fy.size, bool)
+    out["forced_stick_steps"] = np.full(fy.size, -1, dtype=int)
     failures = {}
     for i, f in enumerate(fy):
         try:
-            run = vibromotor(fy_ratio=float(f), **scene)
+            run, _ = quiet_run(fy_ratio=float(f), **scene)
         except ContactSolverError as err:
             failures[float(f)] = str(err)
             continue
         for key in ("link_step", "psi_p", "final_position", "first_stop_time", "at_rest"):
             out[key][i] = getattr(run, key)
+        out["forced_stick_steps"][i] = run.stats.get("forced_stick_steps", 0)
     return dict(fy_ratio=fy, failures=failures, **out)
 
 
@@ -450,28 +508,35 @@ def model_size_study(elements=(0, 1, 2, 3, 4, 5, 6, 7, 8, 10, 12, 16), steps=400
     (:func:`extrapolate`). ``cost`` is the wall time [s] of one run with ``cost_steps`` steps
     (the widget's run), the median of three; ``nan`` where that run fails, with the
     integrator's message in ``failures[elements]``. Returns a dict with arrays ``elements``,
-    ``link_step``, ``relative_error``, ``cost``, and ``converged``, ``order`` and ``smallest``
-    (the fewest elements, >= 1, within ``tolerance`` of ``converged``).
+    ``link_step``, ``relative_error``, ``cost``, ``forced_stick_steps`` (of the ``steps`` run)
+    and ``cost_forced_stick_steps`` (of the ``cost_steps`` run; ContactWarnings caught, see
+    :func:`quiet_run`), and ``converged``, ``order`` and ``smallest`` (the fewest elements,
+    >= 1, within ``tolerance`` of ``converged``).
     """
     sizes = np.array(elements, int)
-    steps_ = np.array([vibromotor(elements=int(n), steps=steps, **scene).link_step for n in sizes])
+    fine = [quiet_run(elements=int(n), steps=steps, **scene)[0] for n in sizes]
+    steps_ = np.array([run.link_step for run in fine])
     frames = sizes >= 1
     converged, order = extrapolate(sizes[frames], steps_[frames])
-    cost, failures = [], {}
+    cost, cost_forced, failures = [], [], {}
     for n in sizes:
-        times = []
+        times, forced = [], -1
         for _ in range(3):
             t0 = time.perf_counter()
             try:
-                vibromotor(elements=int(n), steps=cost_steps, **scene)
+                run, _ = quiet_run(elements=int(n), steps=cost_steps, **scene)
             except ContactSolverError as err:  # reported, not hidden: see `failures`
                 failures[int(n)] = str(err)
                 times = [math.nan]
                 break
             times.append(time.perf_counter() - t0)
+            forced = run.stats.get("forced_stick_steps", 0)
         cost.append(float(np.median(times)))
+        cost_forced.append(forced)
     rel = np.abs(steps_ - converged) / abs(converged)
     within = np.nonzero(frames & (rel < tolerance))[0]
     return dict(elements=sizes, link_step=steps_, relative_error=rel, cost=np.array(cost),
+                forced_stick_steps=np.array([r.stats.get("forced_stick_steps", 0) for r in fine]),
+                cost_forced_stick_steps=np.array(cost_forced),
                 converged=converged, order=order, failures=failures,
                 smallest=int(sizes[within[0]]) if within.size else None)

@@ -15,7 +15,7 @@ from matplotlib.animation import FuncAnimation
 from matplotlib.patches import Polygon
 
 from ..integrate import ContactSolverError
-from .vibromotor import ENERGY_TOLERANCE, LENGTH, run_checks, vibromotor
+from .vibromotor import ENERGY_TOLERANCE, LENGTH, quiet_run, run_checks
 
 STATE_NAMES = {0: "open", 1: "stick", 2: "slip"}
 STATE_COLOURS = {0: "tab:red", 1: "tab:green", 2: "tab:orange"}
@@ -101,19 +101,22 @@ def scene_view(fy_ratio=0.075, phi_deg=0.0, kf=0.5, elements=6, mass_ratio=1.0,
                ks_over_kl=0.01):
     """Widget callback: run the scene and draw its Fig. 6 panel; returns a one-line summary.
 
-    ``phi_deg`` is the contact angle in degrees. The run uses the paper's 500 steps; if the
-    integrator fails there, or the run's energy rises above ``E(0)`` (an integrator defect, see
-    the book's "Limits"), it is repeated with the next count of :data:`WIDGET_STEPS` and the
-    summary says so. Values outside the model's range (the preload would open the contact) and
-    runs that fail at every step count return a message and draw nothing.
+    ``phi_deg`` is the contact angle in degrees. The run uses the paper's 500 steps. Where the
+    integrator had to hold the pair stuck at some steps because no stick/slip state satisfied
+    Coulomb's law for that step (``forced_stick_steps > 0``, a ContactWarning, caught here and
+    reported in the summary instead), the run is repeated with the next count of
+    :data:`WIDGET_STEPS`; the finest run is shown if it still has forced steps, and the summary
+    says so. A run that fails or whose energy rises above ``E(0)`` (neither was seen in the
+    book's checks) is also refined, and rejected if it is the last. Values outside the model's
+    range (the preload would open the contact) return a message and draw nothing.
     """
     t0 = time.perf_counter()
     notes = []
     for steps in WIDGET_STEPS:
         try:
-            run = vibromotor(elements=int(elements), fy_ratio=fy_ratio, kf=kf,
-                             phi=math.radians(phi_deg), mass_ratio=mass_ratio,
-                             ks_over_kl=ks_over_kl, steps=steps)
+            run, _ = quiet_run(elements=int(elements), fy_ratio=fy_ratio, kf=kf,
+                               phi=math.radians(phi_deg), mass_ratio=mass_ratio,
+                               ks_over_kl=ks_over_kl, steps=steps)
         except ValueError as err:
             return f"outside the model's range: {err}"
         except (ContactSolverError, FloatingPointError) as err:
@@ -123,11 +126,18 @@ def scene_view(fy_ratio=0.075, phi_deg=0.0, kf=0.5, elements=6, mass_ratio=1.0,
         if rise > ENERGY_TOLERANCE:
             notes.append(f"{steps} steps: energy rose to {1 + rise:.3g} E(0), rejected")
             continue
+        forced = run.stats.get("forced_stick_steps", 0)
+        if forced and steps != WIDGET_STEPS[-1]:
+            notes.append(f"{steps} steps: {forced} forced-stick step(s)")
+            continue
         break
     else:
         return "no trustworthy result for these values: " + "; ".join(notes)
     plot_time_histories([run])
-    refined = f" [{'; '.join(notes)}; shown: {steps} steps]" if notes else ""
+    shown = f"shown: {steps} steps"
+    if forced:
+        shown += f", still {forced} forced-stick step(s): no pair state satisfied Coulomb there"
+    refined = f" [{'; '.join(notes + [shown])}]" if notes or forced else ""
     if run.first_stop is None:
         step = f"the link has not stopped by t = {run.t[-1]:.0f} T, "
     else:

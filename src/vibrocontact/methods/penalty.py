@@ -1,0 +1,507 @@
+"""Family 3, contact as forces: GN22 with a penalty normal law and the spring-dashpot friction (6).
+
+This module also holds the compiled time loop shared with family 2 (``methods/arctan.py``): both
+replace the paper's constraints by *forces* that are functions of the contact rows' displacement
+and velocity, so the step is a small nonlinear system in row space.
+
+Step (GN22, ``b0 = beta0 dt^2/2``, ``b1 = beta1 dt``, the acceleration increment ``d``)::
+
+    (M + b1 C + b0 K) d = R(t+dt) - M a - C q1 - K q0 + rows^T phi
+    u = q0 + b0 d,   v = q1 + b1 d,   a_{n+1} = a_n + d
+
+with ``phi`` the contact forces in row space (pair j: ``phi[2j] = -F_N`` along its normal row,
+``phi[2j+1] = F_T`` along its tangent row; sign conventions of :mod:`vibrocontact.model`). With
+``Y = A^-1 rows^T`` and ``DA = rows Y`` (once per dt) the row displacements and velocities are
+affine in ``phi``, and Newton's method solves ``phi = F(x(phi), w(phi))`` on ``2c`` unknowns only;
+one banded solve per step, none per iteration.
+
+Laws (per pair):
+
+* normal row (penalty): ``F_N = max(0, k_N p + c_N p')`` while the penetration ``p = n @ u - gap``
+  is positive, else 0 (it never pulls). Prescribed-force pairs take ``F_N(t)`` from the Contact.
+* tangent row, spring-dashpot (6): ``trial = k_T (s - s0) + c_T (tau @ v - w_belt)`` with
+  ``s = tau @ u - w_belt t`` the slip displacement and ``s0`` the anchor (the paper's ``U0``, the
+  slip displacement when sticking began); ``F_T = -trial`` while ``|trial| < k_f F_N`` (stick),
+  else ``F_T = -k_f F_N sign(trial)`` (slip) and the anchor is reset after the step.
+* tangent row, arctan (3'): ``F_T = -k_f F_N (2/pi) arctan(alpha (tau @ v - w_belt))``.
+
+The saturation of (6) is a return mapping: Newton uses the branch (stick or slip) of its current
+iterate, a semi-smooth Newton; it converges in a few iterations or the step is reported.
+"""
+from __future__ import annotations
+
+import math
+import time
+
+import numpy as np
+import scipy.linalg as sla
+from numba import njit
+
+from .._kernel import band_cho_solve, band_matvec_add
+from ..problem import NORMAL, Problem, band, check_scalar
+from ..result import ContactSolverError, Result, STATUS_MESSAGES
+from .constraint import check_newmark
+from .stability import check_energy
+
+OPEN, STICK, SLIP = 0, 1, 2
+LAW_SPRING, LAW_ARCTAN = 0, 1  # tangential law codes of the compiled loop
+RESET_SATURATED, RESET_ZERO = 0, 1
+
+
+@njit(cache=True)
+def dense_solve(J, rhs, x, A, b):
+    """Solve the small dense system ``J x = rhs`` (Gauss, partial pivoting); False if singular.
+    ``A``, ``b`` are scratch of J's and rhs's shapes (no allocation inside the time loop)."""
+    m = rhs.shape[0]
+    for i in range(m):
+        b[i] = rhs[i]
+        for j in range(m):
+            A[i, j] = J[i, j]
+    scale = 0.0
+    for i in range(m):
+        for j in range(m):
+            scale = max(scale, abs(A[i, j]))
+    for k in range(m):
+        p = k
+        for i in range(k + 1, m):
+            if abs(A[i, k]) > abs(A[p, k]):
+                p = i
+        if abs(A[p, k]) <= 1e-14 * scale:
+            return False
+        if p != k:
+            for j in range(m):
+                A[k, j], A[p, j] = A[p, j], A[k, j]
+            b[k], b[p] = b[p], b[k]
+        for i in range(k + 1, m):
+            f = A[i, k] / A[k, k]
+            for j in range(k, m):
+                A[i, j] -= f * A[k, j]
+            b[i] -= f * b[k]
+    for k in range(m - 1, -1, -1):
+        s = b[k]
+        for j in range(k + 1, m):
+            s -= A[k, j] * x[j]
+        x[k] = s / A[k, k]
+    return True
+
+
+@njit(cache=True)
+def contact_forces(x, w, t1, kind, has_t, kf, gap, wsurf, fn1, law, alpha, kN, cN, kT, cT,
+                   anchor, phi, Jx, Jw, saturated, branch, force_stick):
+    """Row-space contact forces ``phi`` at row displacements ``x`` and velocities ``w``.
+
+    Also the Jacobians ``Jx = dphi/dx``, ``Jw = dphi/dw`` (2c x 2c, 2x2 blocks per pair) and, for
+    the spring-dashpot law, which pairs are saturated (slipping) and on which side (``branch``:
+    -1, 0 stick, +1 for ``trial`` below, inside, above the limit). ``force_stick[j]`` evaluates
+    pair j on its stick branch whatever the trial (Newton's branch guard). ``kN, cN, kT, cT`` per
+    pair.
+    """
+    c = kind.shape[0]
+    for r in range(2 * c):
+        phi[r] = 0.0
+        for r2 in range(2 * c):
+            Jx[r, r2] = 0.0
+            Jw[r, r2] = 0.0
+    for j in range(c):
+        rn, rt = 2 * j, 2 * j + 1
+        saturated[j] = False
+        branch[j] = 0
+        fn, dfn_dx, dfn_dw = 0.0, 0.0, 0.0
+        if kind[j] == NORMAL:
+            pen = x[rn] - gap[j]
+            if pen > 0.0:
+                trial_n = kN[j] * pen + cN[j] * w[rn]
+                if trial_n > 0.0:  # a penalty dashpot must not pull a separating pair
+                    fn, dfn_dx, dfn_dw = trial_n, kN[j], cN[j]
+            phi[rn] = -fn
+            Jx[rn, rn] = -dfn_dx
+            Jw[rn, rn] = -dfn_dw
+        else:
+            fn = fn1[j]
+        if not has_t[j] or kf[j] <= 0.0 or fn <= 0.0:
+            continue
+        vs = w[rt] - wsurf[j]
+        if law == LAW_ARCTAN:
+            shape = (2.0 / math.pi) * math.atan(alpha * vs)  # (3')
+            phi[rt] = -kf[j] * fn * shape
+            Jw[rt, rt] = -kf[j] * fn * (2.0 / math.pi) * alpha / (1.0 + (alpha * vs) ** 2)
+            Jx[rt, rn] = -kf[j] * shape * dfn_dx
+            Jw[rt, rn] = -kf[j] * shape * dfn_dw
+        else:
+            s = x[rt] - wsurf[j] * t1
+            trial = kT[j] * (s - anchor[j]) + cT[j] * vs  # (6): spring + dashpot from U0
+            limit = kf[j] * fn
+            if abs(trial) < limit or force_stick[j]:
+                phi[rt] = -trial
+                Jx[rt, rt] = -kT[j]
+                Jw[rt, rt] = -cT[j]
+            else:
+                sgn = 1.0 if trial > 0.0 else -1.0
+                saturated[j] = True
+                branch[j] = 1 if trial > 0.0 else -1
+                phi[rt] = -kf[j] * fn * sgn
+                Jx[rt, rn] = -kf[j] * sgn * dfn_dx
+                Jw[rt, rn] = -kf[j] * sgn * dfn_dw
+
+
+@njit(cache=True)
+def run_force_laws(Lfac, Ms, Cs, Ks, has_damping, rows, Y, DA, kind, has_t, kf, gap, wsurf,
+                   fn_grid, load_grid, load_vecs, load_sig, load_mode, dt, beta0, beta1,
+                   u0, v0, a0, phi0, law, alpha, kN, cN, kT, cT, reset, anchor0, newton_tol,
+                   newton_max, stick_velocity, rest_from, rest_tol,
+                   U, V, A, ST, SG, FN, FT, SN, STI, ANCH, ITERS):
+    """GN22 time loop with contact forces solved by Newton in row space.
+
+    Returns ``(status, last_step)``: status 0 ok, 1 stopped at rest (after ``rest_from``, all
+    speeds below ``rest_tol`` (or 1e-6 of the peak speed when ``rest_tol <= 0``) for three steps,
+    no pair slipping), 3 Newton did not converge, 4 singular Newton matrix, 5 non-finite state.
+    """
+    rest_count = 0
+    vpeak = 0.0
+    nsteps = U.shape[0] - 1
+    n = U.shape[1]
+    c = kind.shape[0]
+    m2 = 2 * c
+    b0 = 0.5 * beta0 * dt * dt
+    b1 = beta1 * dt
+    u = u0.copy()
+    v = v0.copy()
+    a = a0.copy()
+    U[0] = u
+    V[0] = v
+    A[0] = a
+    anchor = anchor0.copy()
+    phi = phi0.copy()
+    phi_prev = phi0.copy()
+    F = np.zeros(m2)
+    Jx = np.zeros((m2, m2))
+    Jw = np.zeros((m2, m2))
+    J = np.zeros((m2, m2))
+    J_work = np.zeros((m2, m2))
+    res = np.zeros(m2)
+    res_work = np.zeros(m2)
+    dphi = np.zeros(m2)
+    x = np.zeros(m2)
+    w = np.zeros(m2)
+    saturated = np.zeros(c, np.bool_)
+    branch = np.zeros(c, np.int64)
+    branch_prev = np.zeros(c, np.int64)
+    force_stick = np.zeros(c, np.bool_)
+    no_force = np.zeros(c, np.bool_)
+    rfree = np.zeros(m2)
+    rq0 = np.zeros(m2)
+    rq1 = np.zeros(m2)
+    G = np.zeros(n)
+    d0 = np.zeros(n)
+    q0 = np.zeros(n)
+    q1 = np.zeros(n)
+    R = np.zeros(n)
+    fn_prev = np.zeros(c)
+    for j in range(c):
+        fn_prev[j] = -phi0[2 * j] if kind[j] == NORMAL else fn_grid[0, j]
+        FN[0, j] = fn_prev[j]
+        FT[0, j] = phi0[2 * j + 1]
+        ANCH[0, j] = anchor[j]
+    for k in range(nsteps):
+        t1 = (k + 1) * dt
+        if load_mode == 1:
+            for i in range(n):
+                R[i] = load_grid[k + 1, i]
+        elif load_mode == 2:
+            for i in range(n):
+                s = 0.0
+                for q in range(load_vecs.shape[1]):
+                    s += load_vecs[i, q] * load_sig[k + 1, q]
+                R[i] = s
+        for i in range(n):
+            q0[i] = u[i] + dt * v[i] + 0.5 * dt * dt * a[i]
+            q1[i] = v[i] + dt * a[i]
+            G[i] = R[i]
+        band_matvec_add(Ms, a, -1.0, G)
+        if has_damping:
+            band_matvec_add(Cs, q1, -1.0, G)
+        band_matvec_add(Ks, q0, -1.0, G)
+        band_cho_solve(Lfac, G, d0)
+        for r in range(m2):
+            s0 = 0.0
+            s1 = 0.0
+            s2 = 0.0
+            for i in range(n):
+                wr = rows[r, i]
+                if wr != 0.0:
+                    s0 += wr * d0[i]
+                    s1 += wr * q0[i]
+                    s2 += wr * q1[i]
+            rfree[r] = s0
+            rq0[r] = s1
+            rq1[r] = s2
+        # Newton on phi = F(x(phi), w(phi)), warm-started from the forces at t_n
+        converged = False
+        it = 0
+        for j in range(c):
+            branch_prev[j] = 0
+        while True:
+            for r in range(m2):
+                s = rfree[r]
+                for r2 in range(m2):
+                    s += DA[r, r2] * phi[r2]
+                x[r] = rq0[r] + b0 * s
+                w[r] = rq1[r] + b1 * s
+            contact_forces(x, w, t1, kind, has_t, kf, gap, wsurf, fn_grid[k + 1], law, alpha,
+                           kN, cN, kT, cT, anchor, F, Jx, Jw, saturated, branch, no_force)
+            rmax = 0.0
+            scale = 1e-300
+            for r in range(m2):
+                res[r] = phi[r] - F[r]
+                rmax = max(rmax, abs(res[r]))
+                scale = max(scale, abs(phi[r]), abs(F[r]))
+            if rmax <= newton_tol * scale:
+                converged = True
+                break
+            if it >= newton_max:
+                break
+            # branch guard of the return mapping (6): an iterate that jumps from one saturated
+            # side to the other skips the stick branch between them; linearise there instead
+            guard = False
+            for j in range(c):
+                force_stick[j] = branch[j] * branch_prev[j] == -1
+                guard = guard or force_stick[j]
+                branch_prev[j] = branch[j]
+            if guard:
+                contact_forces(x, w, t1, kind, has_t, kf, gap, wsurf, fn_grid[k + 1], law, alpha,
+                               kN, cN, kT, cT, anchor, F, Jx, Jw, saturated, branch, force_stick)
+                for r in range(m2):
+                    res[r] = phi[r] - F[r]
+            # J = I - (b0 Jx + b1 Jw) DA
+            for r in range(m2):
+                for r2 in range(m2):
+                    s = 0.0
+                    for r3 in range(m2):
+                        s += (b0 * Jx[r, r3] + b1 * Jw[r, r3]) * DA[r3, r2]
+                    J[r, r2] = (1.0 if r == r2 else 0.0) - s
+            if not dense_solve(J, res, dphi, J_work, res_work):
+                return 4, k + 1
+            for r in range(m2):
+                phi[r] -= dphi[r]
+            it += 1
+        if not converged:
+            return 3, k + 1
+        ITERS[k + 1] = it
+        finite = True
+        for i in range(n):
+            dd = d0[i]
+            for r in range(m2):
+                dd += Y[i, r] * phi[r]
+            u[i] = q0[i] + b0 * dd
+            v[i] = q1[i] + b1 * dd
+            a[i] = a[i] + dd
+            if not (np.isfinite(u[i]) and np.isfinite(v[i]) and np.isfinite(a[i])):
+                finite = False
+        if not finite:
+            return 5, k + 1
+        U[k + 1] = u
+        V[k + 1] = v
+        A[k + 1] = a
+        for j in range(c):
+            rn, rt = 2 * j, 2 * j + 1
+            fn = -phi[rn] if kind[j] == NORMAL else fn_grid[k + 1, j]
+            FN[k + 1, j] = fn
+            FT[k + 1, j] = phi[rt]
+            SN[k + 1, j] = dt * ((1.0 - beta1) * fn_prev[j] + beta1 * fn)
+            STI[k + 1, j] = dt * ((1.0 - beta1) * phi_prev[rt] + beta1 * phi[rt])
+            fn_prev[j] = fn
+            vs = w[rt] - wsurf[j]
+            SG[k + 1, j] = 1.0 if vs >= 0.0 else -1.0
+            if fn <= 0.0:
+                ST[k + 1, j] = OPEN
+            elif law == LAW_SPRING:
+                ST[k + 1, j] = SLIP if (saturated[j] or kf[j] <= 0.0 or not has_t[j]) else STICK
+                if saturated[j]:
+                    SG[k + 1, j] = -1.0 if phi[rt] > 0.0 else 1.0  # slip opposes the friction
+                    s = x[rt] - wsurf[j] * t1
+                    if reset == RESET_ZERO:
+                        anchor[j] = s  # the paper's text: the deformation is "taken equal to zero"
+                    else:
+                        anchor[j] = s - SG[k + 1, j] * kf[j] * fn / kT[j]
+            else:
+                ST[k + 1, j] = STICK if abs(vs) <= stick_velocity else SLIP
+            ANCH[k + 1, j] = anchor[j]
+        for r in range(m2):
+            phi_prev[r] = phi[r]
+        vmax = 0.0
+        for i in range(n):
+            vmax = max(vmax, abs(v[i]))
+        vpeak = max(vpeak, vmax)
+        if t1 >= rest_from:
+            resting = vmax <= (rest_tol if rest_tol > 0.0 else 1e-6 * vpeak)
+            for j in range(c):
+                if ST[k + 1, j] == SLIP and has_t[j] and kf[j] > 0.0:
+                    resting = False
+            rest_count = rest_count + 1 if resting else 0
+            if rest_count >= 3:
+                return 1, k + 1
+    return 0, nsteps
+
+
+def run_forces(problem: Problem, *, method: str, law: int, beta0: float, beta1: float,
+               alpha: float, normal_stiffness, normal_damping, tangent_stiffness,
+               tangent_damping, reset: int, newton_tol: float, newton_max: int,
+               stick_velocity: float, energy_tolerance: float, stop_at_rest=None,
+               rest_velocity=None) -> Result:
+    """Shared runner of families 2 and 3 (validated options in, Result out)."""
+    t_setup = time.perf_counter()
+    P = problem
+    beta0, beta1 = check_newmark(P, beta0, beta1, stacklevel=5)
+    newton_tol = check_scalar("newton_tol", newton_tol)
+    if not newton_tol > 0:
+        raise ValueError(f"newton_tol must be > 0, got {newton_tol}")
+    if int(newton_max) < 1:
+        raise ValueError(f"newton_max must be >= 1, got {newton_max}")
+    n, c, dt = P.n, P.pairs, P.dt
+    kN = _per_pair("normal_stiffness", normal_stiffness, c)
+    cN = _per_pair("normal_damping", normal_damping, c)
+    kT = _per_pair("tangent_stiffness", tangent_stiffness, c)
+    cT = _per_pair("tangent_damping", tangent_damping, c)
+    normal_pairs = P.kind == NORMAL
+    if np.any(normal_pairs & (kN <= 0)):
+        raise ValueError("contacts with a normal row need normal_stiffness > 0 (the penalty "
+                         "spring k_N, force/length)")
+    if law == LAW_SPRING and np.any(P.has_t & (P.kf > 0) & (kT <= 0)):
+        raise ValueError("the spring-dashpot law (6) needs tangent_stiffness > 0 (k_k, force/length)")
+    b0, b1 = 0.5 * beta0 * dt * dt, beta1 * dt
+    M, C, K = P.model.M, P.model.C, P.model.K
+    try:
+        Lfac = sla.cholesky_banded(band(M + b1 * C + b0 * K, P.p), lower=True)
+    except np.linalg.LinAlgError:
+        raise ValueError("the step matrix M + b1 C + b0 K is not positive definite") from None
+    rows = P.rows
+    Y = np.ascontiguousarray(sla.cho_solve_banded((Lfac, True), rows.T)) if c else np.zeros((n, 0))
+    DA = rows @ Y
+
+    # initial forces from the laws at (u0, v0), anchors at the initial slip displacement
+    x0, w0 = rows @ P.u0, rows @ P.v0
+    anchor0 = x0[1::2].copy()
+    phi0 = np.zeros(2 * c)
+    if c:
+        contact_forces(x0, w0, 0.0, P.kind, P.has_t, P.kf, P.gap, P.wsurf, P.fn_grid[0], law,
+                       alpha, kN, cN, kT, cT, anchor0, phi0, np.zeros((2 * c, 2 * c)),
+                       np.zeros((2 * c, 2 * c)), np.zeros(c, np.bool_), np.zeros(c, np.int64),
+                       np.zeros(c, np.bool_))
+    a0 = P.solve_mass(P.load_at(0) - C @ P.v0 - K @ P.u0 + rows.T @ phi0)
+
+    N1 = P.nsteps + 1
+    U, V, A = np.zeros((N1, n)), np.zeros((N1, n)), np.zeros((N1, n))
+    ST, SG = np.zeros((N1, c), np.int64), np.ones((N1, c))
+    FN, FT, SN, STI, ANCH = (np.zeros((N1, c)) for _ in range(5))
+    if c:
+        fn0 = np.where(P.kind == NORMAL, -phi0[0::2], P.fn_grid[0])
+        ST[0] = np.where(fn0 > 0, STICK, OPEN)
+    ITERS = np.zeros(N1, np.int64)
+    rest_from = math.inf if stop_at_rest is None else check_scalar("stop_at_rest", stop_at_rest)
+    rest_tol = -1.0 if rest_velocity is None else check_scalar("rest_velocity", rest_velocity)
+    setup_time = time.perf_counter() - t_setup
+
+    t_run = time.perf_counter()
+    status, last = run_force_laws(
+        Lfac, P.Ms, P.Cs, P.Ks, P.has_damping, rows, Y, DA, P.kind, P.has_t, P.kf, P.gap,
+        P.wsurf, P.fn_grid, P.load_grid, P.load_vecs, P.load_sig, P.load_mode, dt, beta0, beta1,
+        P.u0, P.v0, a0, phi0, law, float(alpha), kN, cN, kT, cT, reset, anchor0,
+        newton_tol, int(newton_max), float(stick_velocity), rest_from, rest_tol,
+        U, V, A, ST, SG, FN, FT, SN, STI, ANCH, ITERS)
+    wall = time.perf_counter() - t_run
+    where = f"step {last} (t = {last * dt:.6g})"
+    if status == 3:
+        raise ContactSolverError(
+            f"{method}: Newton did not converge in newton_max = {newton_max} iterations at "
+            f"{where} (dt = {dt:g}); the contact law is too stiff for this step: reduce dt"
+            + (f" or alpha (= {alpha:g})" if law == LAW_ARCTAN else " or the penalty stiffness"))
+    if status == 4:
+        raise ContactSolverError(f"{method}: singular Newton matrix at {where}")
+    if status == 5:
+        raise FloatingPointError(f"{method}: the solution became non-finite at {where}")
+    N1 = last + 1
+    U, V, A, ST, SG, FN, FT, SN, STI, ANCH, ITERS = (x[:N1] for x in (
+        U, V, A, ST, SG, FN, FT, SN, STI, ANCH, ITERS))
+    res = Result(
+        t=P.t[:N1], u=U, v=V, a=A, state=ST, slip_sign=SG, normal_force=FN, tangent_force=FT,
+        normal_impulse=SN, tangent_impulse=STI, lambda0=np.zeros((N1, c, 2)),
+        lambda1=np.zeros((N1, c, 2)), iterations=ITERS, status=int(status),
+        message=STATUS_MESSAGES[int(status)])
+    # stored energy of the contact springs: penalty 1/2 k_N p^2, tangential 1/2 k_T (s - s0)^2
+    stored = np.zeros(N1)
+    if c:
+        pen = np.clip(U @ rows[0::2].T - P.gap, 0.0, None) * normal_pairs
+        stored += 0.5 * (kN * pen**2).sum(axis=1)
+        if law == LAW_SPRING:
+            s = U @ rows[1::2].T - np.outer(res.t, P.wsurf)
+            stick = ST == STICK
+            stored += 0.5 * (kT * np.where(stick, s - ANCH, 0.0) ** 2).sum(axis=1)
+    growth = check_energy(P, res, energy_tolerance, stored=stored, method=method)
+    res.stats = dict(method=method, steps=int(last), iterations=int(ITERS.sum()),
+                     newton_iterations=int(ITERS.sum()), newton_max_per_step=int(ITERS.max()),
+                     wall_time=wall, setup_time=setup_time, us_per_step=1e6 * wall / max(last, 1),
+                     bandwidth=P.p, energy_growth=growth)
+    return res
+
+
+def _per_pair(name: str, value, c: int) -> np.ndarray:
+    arr = np.array(value, dtype=float).ravel() if np.ndim(value) else np.full(c, float(value))
+    if arr.shape != (c,):
+        raise ValueError(f"{name} must be a number or one value per contact ({c}), "
+                         f"got shape {arr.shape}")
+    if not np.all(np.isfinite(arr)) or np.any(arr < 0):
+        raise ValueError(f"{name} must be finite and >= 0")
+    return arr
+
+
+def run(problem: Problem, *, beta0: float = 0.5, beta1: float = 0.5,
+        normal_stiffness=None, normal_damping=0.0, tangent_stiffness=None,
+        tangent_damping=0.0, reset: str = "saturated", newton_tol: float = 1e-10,
+        newton_max: int = 30, energy_tolerance: float = 1e-2, stop_at_rest: float | None = None,
+        rest_velocity: float | None = None) -> Result:
+    """Family 3: GN22 with penalty normal contact and the spring-dashpot friction law (6).
+
+    Options
+    -------
+    beta0, beta1 : GN22 parameters (default trapezoidal ``(1/2, 1/2)``); ``beta0 = 0`` is the
+        explicit central-difference treatment of the penalty spring: stable only while
+        ``dt < 2 / sqrt(k_N / m)`` (m the mass the contact row sees).
+    normal_stiffness, normal_damping : penalty spring ``k_N`` (force/length) and dashpot ``c_N``
+        (force time/length) of pairs with a normal row (a number or one per pair). Required when
+        any pair has a normal row.
+    tangent_stiffness, tangent_damping : ``k_k``, ``c_k`` of law (6) (force/length, force
+        time/length). Required when any pair has friction.
+    reset : ``"saturated"`` (default) on slip the anchor is moved so that the spring alone holds
+        the limit, ``U0 = s - sign k_f F_N / k_k`` (elasto-plastic; steady sliding transmits
+        ``k_f F_N``, as Coulomb); ``"zero"`` the paper's literal text after (6), ``U0 = s``: the
+        spring reloads from zero and the mean sliding force is below ``k_f F_N`` by an amount
+        that depends on ``k_k dt |v|`` (see the book's chapter on the alternatives).
+    newton_tol, newton_max : relative residual of the contact forces, and iteration cap.
+    energy_tolerance : relative growth of the mechanical energy (plus contact-spring energy,
+        minus the work of the loads) that triggers :class:`EnergyGrowthWarning`.
+    stop_at_rest, rest_velocity : as for ``"constraint"``: stop (status 1) once, after time
+        ``stop_at_rest``, every speed stays below ``rest_velocity`` (default 1e-6 of the peak
+        speed) for three steps and no pair slips.
+
+    Pair states: 0 open (no force), 1 stick (spring below the limit), 2 slip (saturated).
+    Raises ContactSolverError when Newton fails, naming the step.
+    """
+    if normal_stiffness is None:
+        if np.any(problem.kind == NORMAL):
+            raise ValueError("method='penalty' needs normal_stiffness (k_N, force/length) for "
+                             "contacts with a normal row")
+        normal_stiffness = 0.0
+    if tangent_stiffness is None:
+        if np.any(problem.has_t & (problem.kf > 0)):
+            raise ValueError("method='penalty' needs tangent_stiffness (k_k of law (6), "
+                             "force/length) for contacts with friction")
+        tangent_stiffness = 0.0
+    if reset not in ("saturated", "zero"):
+        raise ValueError(f"reset must be 'saturated' or 'zero', got {reset!r}")
+    return run_forces(problem, method="penalty", law=LAW_SPRING, beta0=beta0, beta1=beta1,
+                      alpha=0.0, normal_stiffness=normal_stiffness, normal_damping=normal_damping,
+                      tangent_stiffness=tangent_stiffness, tangent_damping=tangent_damping,
+                      reset=RESET_ZERO if reset == "zero" else RESET_SATURATED,
+                      newton_tol=newton_tol, newton_max=newton_max, stick_velocity=0.0,
+                      energy_tolerance=energy_tolerance, stop_at_rest=stop_at_rest,
+                      rest_velocity=rest_velocity)

@@ -1,0 +1,571 @@
+"""Scene A: the controlled contact pair (UKP) making one step, paper eqs. (14)-(20), Figs. 1-4.
+
+A magnetostrictive rod stands on its two end supports on a plate. The magnet pulls each end
+down with ``F_N``; a steady pull ``F`` at the right end is below static friction
+(``F < 2 k_f F_N``), so the rod stays put. A burst of ``P sin(omega t)`` (a pair of opposite
+end forces, eq. 17) makes the rod vibrate; the ends slip in turn and the rod creeps in the
+direction of ``F``: one step ``psi_max``. This module builds the FE model of eq. (17),
+integrates it with the paper's constraint method and measures the step.
+
+Units: the paper's dimensionless ones (text after eq. 19) with the one-element units
+``m = k = 1`` (:func:`vibrocontact.transducer.dimensionless_rod`), so the damping coefficient
+is ``mu = mu~``. The paper scales forces as ``F~ = F mu~/P``, displacements as
+``U~ = U mu sqrt(k/m)/P`` and velocities as ``U'~ = U' mu/P``. Choosing the drive amplitude
+``P = mu~`` makes all three factors 1: the simulated forces, displacements, velocities and
+times *are* the paper's ``F~``, ``U~``, ``U'~``, ``t~`` (and the drive is the paper's
+"P = mu sin(omega t)"). A consequence: the drive amplitude is tied to the damping, so
+``damping`` must be > 0.
+
+Sign conventions: DOFs are the axial node displacements, positive to the right (along the
+pull ``F``); node 0 is the left end, node ``elements`` the right end. The drive is ``+P`` on
+the left end and ``-P`` on the right (eq. 17). Friction on each end opposes that end's slip
+(see :mod:`vibrocontact.model`).
+"""
+from __future__ import annotations
+
+import inspect
+import math
+import time
+import warnings
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .. import (
+    Contact,
+    ContactSolverError,
+    ContactWarning,
+    EnergyGrowthWarning,
+    Model,
+    Result,
+    SeparableLoad,
+    integrate,
+    transducer,
+)
+
+#: Paper's case (Figs. 2, 4): friction capacity of each end ``(k_f F_N)~``.
+PAPER_KF_FN = 0.019
+#: Project default for the damping ``mu~`` (the paper does not give it; METHOD.md section 5).
+DEFAULT_DAMPING = 0.1
+#: Default number of elements: the smallest model within 1 % of the converged step
+#: (model-size study, :func:`model_size_study`; the book's section "Model no more than ...").
+DEFAULT_ELEMENTS = 16
+#: Default time steps per drive period: enough for 1 % on the step (same study).
+DEFAULT_STEPS_PER_PERIOD = 100
+#: Default velocity scale of the friction law (20): ``beta`` acts on ``velocity_scale * U'~``.
+#: The paper does not say in which unit its ``beta = 10`` is; this reads it as s/m for the
+#: illustrative ferrite of :func:`vibrocontact.transducer.example_ferrite_ukp`, whose velocity
+#: unit ``P/mu`` is about 6 mm/s. The book shows how much the choice matters.
+DEFAULT_VELOCITY_SCALE = transducer.paper_units(transducer.example_ferrite_ukp()).velocity_m_per_s
+#: Velocity below which (for all nodes) the rod counts as at rest: the run stops there.
+DEFAULT_REST_VELOCITY = 1e-3
+
+STICK, SLIP = 1, 2
+
+
+@dataclass
+class UKPRun:
+    """One simulated step of the UKP and its characteristics (paper's dimensionless units).
+
+    Attributes
+    ----------
+    result : the :class:`vibrocontact.Result` of the integration (DOF 0 left end, -1 right end;
+        contact pair 0 the left end, 1 the right end).
+    parameters : dict of the inputs (elements, kf_fn, force, omega, periods, ...).
+    burst_duration : ``periods * 2 pi/omega``, length of the drive burst ``t~``.
+    dt : time step used.
+    t : grid times ``t~``.
+    displacement : ``(u_1 + u_n)/2`` over time, the rod's displacement ``U~`` (its integral is the
+        mean velocity; positive along ``F``).
+    mean_velocity : ``(u_1' + u_n')/2`` over time, the paper's "mean velocity" (Fig. 2, curve 3).
+    left_displacement, right_displacement, left_velocity, right_velocity : end histories.
+    left_state, right_state : 0 open, 1 stick, 2 slip, per time (the stick/slip timeline).
+    started : True if an end slipped at all.
+    psi_max : the step length ``psi_max``: the rod's displacement at the first stop of its
+        directed motion (both ends sticking for at least ``hold`` after the motion began);
+        0 if the rod never slipped, nan if it did not stop before ``max_time`` (breakdown).
+    t_max : ``T_max``, the time from the start of the burst to that first stop (nan if none).
+    rest_time : time at which the final rest began (both ends sticking until the run stopped at
+        rest); nan if the run did not come to rest.
+    final_displacement : the rod's displacement at the end of the run.
+    drift_after_stop : ``final_displacement - psi_max``: creep after the first stop.
+    max_displacement : largest rod displacement over the run.
+    at_rest : the run ended because the rod came to rest (not at ``max_time``).
+    wall_time : seconds spent (model building and integration).
+    stick_intervals : ``(t_start, t_end)`` of every interval in which both ends stick.
+    forced_stick_steps : steps at which the integrator found no stick/slip state satisfying
+        Coulomb's law and forced a stick (its ``ContactWarning``, counted here instead).
+    """
+
+    result: Result
+    parameters: dict
+    burst_duration: float
+    dt: float
+    t: np.ndarray
+    displacement: np.ndarray
+    mean_velocity: np.ndarray
+    left_displacement: np.ndarray
+    right_displacement: np.ndarray
+    left_velocity: np.ndarray
+    right_velocity: np.ndarray
+    left_state: np.ndarray
+    right_state: np.ndarray
+    started: bool
+    psi_max: float
+    t_max: float
+    rest_time: float
+    final_displacement: float
+    drift_after_stop: float
+    max_displacement: float
+    at_rest: bool
+    wall_time: float
+    stick_intervals: list = field(default_factory=list)
+    forced_stick_steps: int = 0
+
+
+def rod_matrices(elements: int, damping: float = DEFAULT_DAMPING, damping_form: str = "mass"):
+    """``(M, K, C)`` of the rod of eq. (17) in the paper's units (``m = k = 1``).
+
+    ``damping_form``: ``"mass"`` is the paper's shape ``C = (mu/m) M`` (it also brakes a rigid
+    slide with the force ``3 mu~ V~``); ``"stiffness"`` is ``C = mu~ K`` (no braking of rigid
+    motion). Both give the one-element elastic mode the modal damping ``mu~``.
+    """
+    if int(elements) != elements or elements < 1:
+        raise ValueError(f"elements must be a positive integer, got {elements!r}")
+    return transducer.dimensionless_rod(int(elements), damping, damping_form)
+
+
+def _supports_gamma() -> bool:
+    return "friction_gamma" in inspect.signature(Contact).parameters
+
+
+def friction_velocity_factor(velocity_scale: float, beta: float = 10.0) -> float:
+    """``beta`` of (20) in 1/velocity units of this scene: ``beta * velocity_scale``."""
+    return beta * velocity_scale
+
+
+def ukp_model(elements: int = DEFAULT_ELEMENTS, kf_fn: float = PAPER_KF_FN, force=None,
+              omega: float = 1.0, periods: float = 5, damping: float = DEFAULT_DAMPING,
+              damping_form: str = "mass", alpha: float = 0.0, gamma: float = 0.0,
+              velocity_scale: float = DEFAULT_VELOCITY_SCALE, friction_curve=(3 / 7, 4 / 7, 10.0),
+              friction_coefficient: float = 1.0, drive_sign: int = 1):
+    """Build eq. (17): ``(Model, [left_contact, right_contact], burst_duration)``.
+
+    Parameters (paper's dimensionless units):
+    elements : number of equal bar elements (``elements + 1`` DOFs).
+    kf_fn : ``(k_f F_N)~``, friction capacity of each end (paper: 0.019).
+    force : steady pull ``F~`` on the right end, positive to the right (default ``kf_fn/2``).
+    omega : drive frequency ``omega~``.
+    periods : number of drive periods in the burst (0: no AC at all).
+    damping : ``mu~`` (> 0); also the drive amplitude ``P~`` (module docstring).
+    damping_form : ``"mass"`` (paper) or ``"stiffness"``, see :func:`rod_matrices`.
+    alpha : normal-force modulation depth, ``F_N(t) = F_N (1 + alpha sin(omega t))`` while the
+        burst lasts (``0 <= alpha <= 1``; Fig. 4a).
+    gamma, friction_curve = (a, b, beta), velocity_scale : the continuous part of the friction
+        law (20); ``beta`` acts on ``velocity_scale * v`` (the paper does not give beta's
+        velocity unit). Needs the integrator's ``Contact(friction_gamma=...)``.
+    friction_coefficient : ``k_f``; only the product ``k_f F_N = kf_fn`` enters the paper's
+        model, so ``F_N = kf_fn / k_f``.
+    drive_sign : +1 for the paper's pair ``[P, 0, ..., -P] sin(omega t)`` (compressing first),
+        -1 for the opposite pair (the sign of ``e_M``; the same as starting half a period later).
+    """
+    if not damping > 0:
+        raise ValueError(f"damping (mu~) must be > 0: it is also the drive amplitude P~ = mu~; "
+                         f"got {damping!r}")
+    if kf_fn < 0:
+        raise ValueError(f"kf_fn must be >= 0, got {kf_fn!r}")
+    if not omega > 0:
+        raise ValueError(f"omega must be > 0, got {omega!r}")
+    if periods < 0:
+        raise ValueError(f"periods must be >= 0, got {periods!r}")
+    if not 0 <= alpha <= 1:
+        raise ValueError(f"alpha must lie in [0, 1] (F_N(t) >= 0), got {alpha!r}")
+    if not friction_coefficient > 0:
+        raise ValueError(f"friction_coefficient must be > 0, got {friction_coefficient!r}")
+    force = kf_fn / 2 if force is None else float(force)
+    M, K, C = rod_matrices(elements, damping, damping_form)
+    n = M.shape[0]
+    left, right = np.zeros(n), np.zeros(n)
+    left[0], right[-1] = 1.0, 1.0
+    burst = periods * 2 * math.pi / omega
+
+    def burst_sine(t):
+        t = np.asarray(t, dtype=float)
+        return np.where(t < burst, np.sin(omega * t), 0.0)
+
+    def steady(t):
+        return np.ones_like(np.asarray(t, dtype=float))
+
+    if drive_sign not in (1, -1):
+        raise ValueError(f"drive_sign must be +1 or -1, got {drive_sign!r}")
+    drive_amplitude = drive_sign * damping  # P~ = mu~ (module docstring)
+    # eq. (17): [P, 0, ..., -P] sin(wt) and the pull F on the right end (P1 neglected, paper)
+    load = SeparableLoad(np.column_stack([force * right, drive_amplitude * (left - right)]),
+                         [steady, burst_sine])
+    model = Model(M, K, C, load)
+    normal = kf_fn / friction_coefficient
+    if alpha:
+        def normal_force(t):
+            return normal * (1.0 + alpha * burst_sine(t))
+    else:
+        normal_force = normal
+    extra = {}
+    if gamma:
+        if not _supports_gamma():
+            raise NotImplementedError(
+                "gamma != 0 needs Contact(friction_gamma=..., friction_curve=...) in the "
+                "integrator")
+        a, b, beta = friction_curve
+        extra = {"friction_gamma": float(gamma),
+                     "friction_curve": (a, b, friction_velocity_factor(velocity_scale, beta))}
+    contacts = [Contact(tangent=row, friction=friction_coefficient, normal_force=normal_force,
+                        **extra) for row in (left, right)]
+    return model, contacts, burst
+
+
+def _runs(mask: np.ndarray):
+    """``[(start, stop), ...]`` index ranges (stop exclusive) where ``mask`` is True."""
+    m = np.concatenate([[False], np.asarray(mask, bool), [False]])
+    edges = np.flatnonzero(np.diff(m.astype(np.int8)))
+    return list(zip(edges[0::2], edges[1::2]))
+
+
+def step_characteristics(t, displacement, left_state, right_state, hold: float,
+                         ended_at_rest: bool):
+    """``(started, psi_max, t_max, rest_time, stick_intervals)`` from a run's histories.
+
+    The directed motion begins at the first slip of either end. Its first stop is the first
+    time after that at which both ends stick and keep sticking for at least ``hold`` (a short
+    simultaneous stick inside a vibration cycle is not a stop), or until the run ended at rest.
+    ``psi_max`` is the displacement there and ``t_max`` its time (the paper's ``psi_max``,
+    ``T_max``, Fig. 4). ``rest_time`` is the start of the final both-stick interval if the run
+    ended at rest. ``stick_intervals`` lists the ``(t_start, t_end)`` of every both-stick interval.
+    """
+    t = np.asarray(t)
+    slipping = (left_state == SLIP) | (right_state == SLIP)
+    both_stick = (left_state == STICK) & (right_state == STICK)
+    intervals = _runs(both_stick)
+    stick_times = [(float(t[a]), float(t[b - 1])) for a, b in intervals]
+    if not slipping.any():
+        return False, 0.0, math.nan, (float(t[0]) if ended_at_rest else math.nan), stick_times
+    first_slip = int(np.argmax(slipping))
+    psi, t_stop = math.nan, math.nan
+    last = len(t)
+    for a, b in intervals:
+        if a <= first_slip:
+            continue
+        lasting = (t[b - 1] - t[a] >= hold) or (b == last and ended_at_rest)
+        if lasting:
+            psi, t_stop = float(displacement[a]), float(t[a])
+            break
+    rest = math.nan
+    if ended_at_rest and intervals and intervals[-1][1] == last:
+        rest = float(t[intervals[-1][0]])
+    return True, psi, t_stop, rest, stick_times
+
+
+def ukp(elements: int = DEFAULT_ELEMENTS, kf_fn: float = PAPER_KF_FN, force=None,
+        omega: float = 1.0, periods: float = 5, damping: float = DEFAULT_DAMPING,
+        damping_form: str = "mass", alpha: float = 0.0, gamma: float = 0.0,
+        velocity_scale: float = DEFAULT_VELOCITY_SCALE, friction_curve=(3 / 7, 4 / 7, 10.0),
+        steps_per_period: int = DEFAULT_STEPS_PER_PERIOD, dt: float | None = None,
+        max_time: float | None = None, hold: float | None = None,
+        rest_velocity: float = DEFAULT_REST_VELOCITY, max_retries: int = 8,
+        drive_sign: int = 1) -> UKPRun:
+    """Simulate one step of the UKP: the burst, then free motion until the rod is at rest.
+
+    Model parameters as in :func:`ukp_model` (paper's dimensionless units; defaults: the
+    paper's case ``(k_f F_N)~ = 0.019``, ``F~ = (k_f F_N)~/2``, ``omega~ = 1``, five periods).
+    steps_per_period : time steps per drive period ``2 pi/omega`` (used if ``dt`` is None).
+    dt : time step ``dt~`` (overrides ``steps_per_period``).
+    max_time : cap of the run (default: the burst plus 400 time units, about 64 periods of the
+        one-element mode; beyond it the rod is counted as not stopping: breakdown). A runaway
+        slide that overflows before the cap is rerun with the cap halved (repeatedly) and
+        reported as not at rest (``parameters["overflowed"]``).
+    hold : how long both ends must stick to count as the stop of the directed motion
+        (default one drive period).
+    rest_velocity : after the burst the run stops once every nodal speed is below this for
+        three steps and no end slips.
+    max_retries : if the integrator's active-set loop cycles (a known limitation when both
+        ends reverse their slip in the same step), repeat the run up to this many times with
+        ``dt`` shortened by 0.1 %, 0.2 %, ...; the count is ``parameters["retries"]``.
+
+    Returns a :class:`UKPRun` with the step ``psi_max``, ``t_max`` and the histories.
+    """
+    t0 = time.perf_counter()
+    model, contacts, burst = ukp_model(elements, kf_fn, force, omega, periods, damping,
+                                       damping_form, alpha, gamma, velocity_scale, friction_curve,
+                                       drive_sign=drive_sign)
+    period = 2 * math.pi / omega
+    if dt is None:
+        if int(steps_per_period) < 4:
+            raise ValueError(f"steps_per_period must be >= 4, got {steps_per_period!r}")
+        dt = period / int(steps_per_period)
+    if max_time is None:
+        max_time = burst + 400.0
+    hold = period if hold is None else float(hold)
+    n = model.n
+    retries = 0
+    overflowed = False
+    while True:
+        try:
+            with warnings.catch_warnings(record=True) as caught, np.errstate(over="ignore"):
+                # counted in run.forced_stick_steps instead of one warning per run of a sweep
+                warnings.simplefilter("ignore", ContactWarning)
+                # with gamma > 0 the law (20) is active on its falling branch (it feeds energy
+                # in), so the integrator's passivity check does not apply: recorded instead
+                warnings.simplefilter("always" if gamma else "default", EnergyGrowthWarning)
+                # a breakdown is a runaway slide (the literal (20) falls without bound): its
+                # energy diagnostics overflow; the run is reported as not at rest instead
+                result = integrate(model, contacts, np.zeros(n), np.zeros(n), max_time, dt,
+                                   stop_at_rest=burst, rest_velocity=rest_velocity)
+            energy_growth = any(issubclass(w.category, EnergyGrowthWarning) for w in caught)
+            for w in caught:  # pass on everything that is not expected here
+                if not (gamma and issubclass(w.category, EnergyGrowthWarning)):
+                    warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
+            break
+        except FloatingPointError:
+            # a runaway slide (breakdown on the falling branch of (20)) overflowed before the
+            # cap: keep the part before the overflow, found by halving the run's length
+            if max_time <= 20 * dt:
+                raise
+            max_time *= 0.5
+            overflowed = True
+        except ContactSolverError:
+            # Work-around, reported to the integrator: with two slipping ends turning round in
+            # the same step the active-set loop can cycle; a slightly shorter step avoids the
+            # coincidence. Counted in parameters["retries"]; the used dt is run.dt.
+            if retries >= max_retries:
+                raise
+            retries += 1
+            dt *= 1.0 - 1e-3 * retries
+    left_state, right_state = result.state[:, 0], result.state[:, 1]
+    u, v = result.u, result.v
+    displacement = 0.5 * (u[:, 0] + u[:, -1])
+    at_rest = result.status == 1 and not overflowed
+    started, psi, t_stop, rest, stick = step_characteristics(
+        result.t, displacement, left_state, right_state, hold, at_rest)
+    final = float(displacement[-1])
+    params = {"elements": elements, "kf_fn": kf_fn,
+              "force": kf_fn / 2 if force is None else force, "omega": omega,
+              "periods": periods, "damping": damping, "damping_form": damping_form,
+              "alpha": alpha, "gamma": gamma, "velocity_scale": velocity_scale,
+              "friction_curve": tuple(friction_curve), "dt": dt, "max_time": max_time,
+              "hold": hold, "retries": retries, "drive_sign": drive_sign,
+              "overflowed": overflowed, "energy_growth_warning": energy_growth}
+    return UKPRun(
+        result=result, parameters=params, burst_duration=burst, dt=dt, t=result.t,
+        displacement=displacement, mean_velocity=0.5 * (v[:, 0] + v[:, -1]),
+        left_displacement=u[:, 0], right_displacement=u[:, -1],
+        left_velocity=v[:, 0], right_velocity=v[:, -1],
+        left_state=left_state, right_state=right_state, started=started,
+        psi_max=psi, t_max=t_stop, rest_time=rest, final_displacement=final,
+        drift_after_stop=final - psi if started else 0.0,
+        max_displacement=float(displacement.max()), at_rest=at_rest,
+        wall_time=time.perf_counter() - t0, stick_intervals=stick,
+        forced_stick_steps=int(result.stats.get("forced_stick_steps", 0)))
+
+
+# ------------------------------------------------------------------ linear response
+
+
+def linear_amplitude(omegas, elements: int = DEFAULT_ELEMENTS, damping: float = DEFAULT_DAMPING,
+                     damping_form: str = "mass"):
+    """Amplitude of the end-to-end stretch ``|u_1 - u_n|`` under the drive, without friction.
+
+    The steady harmonic response of eq. (17) to ``[P, 0, ..., -P] sin(omega t)`` with
+    ``P = mu~`` (free rod, no contact: the linear amplitude-frequency characteristic). Peaks at
+    the rod's first elastic mode: ``omega~ = 1`` for 1 (and 2) elements, toward
+    ``pi/(2 sqrt 3)`` for finer meshes. The one-element peak value is 1 (resonant amplitude
+    ``P/(mu omega)`` of the mode ``[1, -1]`` in units ``P/mu``... scaled: module docstring).
+    Returns an array like ``omegas``.
+    """
+    M, K, C = rod_matrices(elements, damping, damping_form)
+    n = M.shape[0]
+    drive = np.zeros(n, complex)
+    drive[0], drive[-1] = damping, -damping
+    omegas = np.atleast_1d(np.asarray(omegas, dtype=float))
+    out = np.empty(omegas.size)
+    for i, w in enumerate(omegas):
+        X = np.linalg.solve(K - w * w * M + 1j * w * C, drive)
+        out[i] = abs(X[0] - X[-1])
+    return out
+
+
+def first_elastic_frequency(elements: int) -> float:
+    """``omega~`` of the free rod's first elastic mode for ``elements`` elements."""
+    from .. import fe
+    M, K, _ = rod_matrices(elements)
+    return float(fe.natural_frequencies(M, K, 2)[1])
+
+
+def statically_held(kf_fn: float = PAPER_KF_FN, force=None) -> bool:
+    """True if the pull cannot move the rod without vibration: ``|F| < 2 (k_f F_N)``."""
+    force = kf_fn / 2 if force is None else force
+    return abs(force) < 2 * kf_fn
+
+
+# ------------------------------------------------------------------ sweeps
+
+
+def _show_progress(progress: bool | None) -> bool:
+    """Progress bars by default, except in the static book build (a tqdm bar there is a widget
+    with no kernel behind it: an empty box)."""
+    if progress is not None:
+        return bool(progress)
+    from ..display import building_book
+    return not building_book()
+
+
+def try_ukp(**parameters):
+    """:func:`ukp`, or None if the integrator's active-set loop fails on every retry."""
+    try:
+        return ukp(**parameters)
+    except ContactSolverError:
+        return None
+
+
+def sweep(name: str, values, progress: bool | None = None, **parameters):
+    """Run :func:`ukp` for each value of the parameter ``name``; the rest from ``parameters``.
+
+    Returns a dict of arrays: ``values``, ``psi_max``, ``t_max``, ``final_displacement``,
+    ``rest_time``, ``at_rest``, ``wall_time`` (s), ``forced_stick_steps`` (see
+    :class:`UKPRun`), ``failed`` (the integrator gave up: nan entries). A tqdm bar shows
+    progress (``progress=None``: yes, except in the static book build).
+    """
+    from tqdm.auto import tqdm
+
+    values = list(values)
+    rows = []
+    bar = tqdm(values, desc=f"UKP sweep over {name}", disable=not _show_progress(progress),
+               leave=False)
+    for value in bar:
+        run = try_ukp(**{**parameters, name: value})
+        if run is None:  # the integrator failed: a gap in the curve, counted in "failed"
+            rows.append((math.nan,) * 4 + (False, math.nan, 0))
+        else:
+            rows.append((run.psi_max, run.t_max, run.final_displacement, run.rest_time,
+                         run.at_rest, run.wall_time, run.forced_stick_steps))
+    keys = ("psi_max", "t_max", "final_displacement", "rest_time", "at_rest", "wall_time",
+            "forced_stick_steps")
+    cols = list(zip(*rows)) if rows else [[]] * len(keys)
+    out = {"values": np.asarray(values)}
+    for key, col in zip(keys, cols):
+        dtype = {"at_rest": bool, "forced_stick_steps": int}.get(key, float)
+        out[key] = np.asarray(col, dtype=dtype)
+    out["failed"] = np.isnan(out["wall_time"])
+    return out
+
+
+def model_size_study(elements=(1, 2, 4, 6, 8, 10, 12, 16, 20, 24, 32, 40),
+                     steps_per_period=(50, 100, 200, 400), reference_elements=(40, 60, 80),
+                     reference_steps_per_period: int = 400, progress: bool | None = None,
+                     **parameters):
+    """Step ``psi_max`` and its cost against the number of elements and the time step.
+
+    Every combination of ``elements`` and ``steps_per_period`` is run. The converged step is
+    the mean of the runs with ``reference_elements`` at ``reference_steps_per_period``; their
+    spread shows how far "converged" can be trusted (the step is a sum of many stick/slip
+    events, each decided on the time grid, so it scatters at the 0.5 % level instead of
+    settling smoothly). Wall times are measured after a first run that compiles the kernel.
+
+    Returns a dict: ``elements``, ``steps_per_period``, ``psi_max``, ``t_max``, ``wall_time``
+    (s; 2-D arrays, rows = elements, columns = steps per period; nan where the integrator
+    failed on every retry), ``relative_error``
+    ``|psi - psi_ref|/psi_ref``, ``reference_psi_max``, ``reference_runs`` (psi_max of each
+    reference model), ``reference_spread`` ((max - min)/mean of those).
+    """
+    from tqdm.auto import tqdm
+
+    elements, spp = list(elements), list(steps_per_period)
+    ukp(elements=elements[0], steps_per_period=spp[0], **parameters)  # compile once
+    psi = np.empty((len(elements), len(spp)))
+    tmax = np.empty_like(psi)
+    wall = np.empty_like(psi)
+    forced = np.zeros(psi.shape, int)
+    cases = [(i, j) for i in range(len(elements)) for j in range(len(spp))]
+    refs = list(reference_elements)
+    with tqdm(total=len(cases) + len(refs), desc="UKP model-size study",
+              disable=not _show_progress(progress), leave=False) as bar:
+        for i, j in cases:
+            run = try_ukp(elements=elements[i], steps_per_period=spp[j], **parameters)
+            if run is None:  # integrator failure: nan, reported by the caller
+                psi[i, j] = tmax[i, j] = wall[i, j] = math.nan
+            else:
+                psi[i, j], tmax[i, j], wall[i, j] = run.psi_max, run.t_max, run.wall_time
+                forced[i, j] = run.forced_stick_steps
+            bar.update()
+        ref_runs = []
+        for e in refs:
+            ref_runs.append(ukp(elements=e, steps_per_period=reference_steps_per_period,
+                                **parameters).psi_max)
+            bar.update()
+    ref_runs = np.array(ref_runs)
+    ref = float(ref_runs.mean())
+    return {"elements": np.array(elements), "steps_per_period": np.array(spp), "psi_max": psi,
+                "t_max": tmax, "wall_time": wall, "forced_stick_steps": forced,
+                "reference_psi_max": ref, "reference_runs": ref_runs,
+                "reference_elements": np.array(refs),
+                "reference_spread": float(np.ptp(ref_runs) / ref),
+                "relative_error": np.abs(psi - ref) / abs(ref)}
+
+
+def breakdown_gamma(gammas=tuple(range(0, 201, 10)), tolerance: float = 1.0,
+                    progress: bool | None = None, **parameters):
+    """Smallest ``gamma`` of (20) at which the rod no longer comes to rest after the burst.
+
+    The paper's "breakdown" (Fig. 4b). The grid ``gammas`` (ascending, the first must come to
+    rest) is scanned for the first value at which the rod is still moving at ``max_time``;
+    bisection between it and the grid value before it then narrows the threshold to
+    ``tolerance``. (Scanning first matters: at large gamma the rising branch of (20) can brake
+    the feet so hard that they never reach the falling branch, so "at rest" is not monotonic
+    in gamma.) Other parameters go to :func:`ukp`. Returns ``(gamma, tried)`` with ``tried``
+    the ``(gamma, at_rest)`` pairs run; ``gamma`` is nan if every grid value comes to rest.
+    """
+    from tqdm.auto import tqdm
+
+    def rests(g):
+        run = try_ukp(**{**parameters, "gamma": float(g)})
+        if run is None:
+            raise ContactSolverError(f"the integrator failed at gamma = {g}")
+        return run.at_rest
+
+    gammas = [float(g) for g in gammas]
+    tried = []
+    low = high = None
+    with tqdm(total=len(gammas), desc="breakdown threshold",
+              disable=not _show_progress(progress), leave=False) as bar:
+        for g in gammas:
+            ok = rests(g)
+            tried.append((g, ok))
+            bar.update()
+            if not ok:
+                high = g
+                break
+            low = g
+        if high is None:
+            return math.nan, tried
+        if low is None:
+            raise ValueError(f"the rod does not come to rest even at gamma = {gammas[0]}")
+        while high - low > tolerance:
+            mid = 0.5 * (low + high)
+            ok = rests(mid)
+            tried.append((mid, ok))
+            if ok:
+                low = mid
+            else:
+                high = mid
+    return high, tried
+
+
+def smallest_within(sizes, relative_error, tolerance: float = 0.01):
+    """First size from which the relative error stays within ``tolerance`` (None if never).
+
+    ``sizes`` ascending; "stays": every larger size is within tolerance too.
+    """
+    err = np.asarray(relative_error, dtype=float)
+    ok = err <= tolerance
+    for i in range(len(sizes)):
+        if ok[i:].all():
+            return sizes[i]
+    return None

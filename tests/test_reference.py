@@ -1,0 +1,153 @@
+"""The reference solvers (families 6 and 7) against the exact solutions of vibrocontact.exact."""
+import math
+
+import numpy as np
+import pytest
+
+from vibrocontact import Contact, Model, SeparableLoad, exact, integrate
+from vibrocontact.fe import bar_model
+from vibrocontact.reference import event_driven, richardson, solve_ivp_regularised
+
+
+def oscillator(f_over_k=0.1):
+    return Model([[1.0]], [[1.0]]), Contact(tangent=[1.0], friction=f_over_k, normal_force=1.0)
+
+
+def test_event_driven_coulomb_oscillator_matches_exact_history():
+    model, pair = oscillator()
+    t = np.linspace(0.0, 20.0, 4001)
+    res = event_driven(model, [pair], [1.05], [0.0], 20.0, t_eval=t)
+    x_exact = exact.coulomb_oscillator_x(res.t, 1.05, 1.0, 0.1)
+    assert np.abs(res.u[:, 0] - x_exact).max() < 1e-8
+    _, t_stop, x_stop = exact.coulomb_oscillator(1.05, 1.0, 0.1)
+    stops = [e["t"] for e in res.events if e["kind"] == "stop"]
+    assert len(stops) == 1 and abs(stops[0] - t_stop) < 1e-8
+    assert abs(res.u[-1, 0] - x_stop) < 1e-9
+    assert [e["kind"] for e in res.events].count("reversal") == 4
+    assert np.all(res.state[res.t > t_stop + 1e-6, 0] == 1)
+
+
+def test_event_driven_ramp_block_breaks_away_at_the_static_limit():
+    model = Model([[1.0]], [[0.0]], load=SeparableLoad([1.0], lambda t: t))
+    pair = Contact(tangent=[1.0], friction=0.5, static_friction=0.7, normal_force=1.0)
+    res = event_driven(model, [pair], [0.0], [0.0], 2.0)
+    x_exact, t_break = exact.ramp_block(res.t, 1.0, 1.0, 0.5, 0.7)
+    (event,) = res.events
+    assert event["kind"] == "breakaway" and abs(event["t"] - t_break) < 1e-10
+    assert np.abs(res.u[:, 0] - x_exact).max() < 1e-9 * x_exact[-1]
+    assert np.all(res.u[res.t < t_break, 0] == 0.0)  # no creep while sticking
+
+
+@pytest.mark.parametrize("v_tangent", [2.0, 0.3])
+def test_event_driven_oblique_impact_with_friction(v_tangent):
+    model = Model(np.eye(2), np.zeros((2, 2)), load=SeparableLoad([0.0, -9.81], np.ones_like))
+    floor = Contact(tangent=[1.0, 0.0], normal=[0.0, -1.0], gap=0.0, friction=0.5)
+    res = event_driven(model, [floor], [0.0, 0.1], [v_tangent, -1.0], 1.0)
+    ref = exact.drop_and_slide(0.1, v_tangent, 1.0, 0.5, 9.81)
+    impact = [e for e in res.events if e["kind"] == "impact"]
+    assert len(impact) == 1 and abs(impact[0]["t"] - ref["t_impact"]) < 1e-9
+    k = np.nonzero(res.t == impact[0]["t"])[0][-1]  # the post-impact copy of the event time
+    assert abs(res.v[k, 0] - ref["v_after"]) < 1e-9
+    assert abs(res.v[k, 1]) < 1e-12  # plastic: no normal rebound
+    assert abs(res.u[-1, 0] - ref["x_stop"]) < 1e-9 * abs(ref["x_stop"])
+    assert abs(res.normal_impulse[k, 0] - ref["v_normal"]) < 1e-9
+
+
+def test_event_driven_belt_stick_slip_durations():
+    ref = exact.belt_stick_slip(1.0, 1.0, 0.3, 0.5, 0.1)
+    period = ref["t_stick"] + ref["t_slip"]
+    model = Model([[1.0]], [[1.0]])
+    pair = Contact(tangent=[1.0], friction=0.3, static_friction=0.5, normal_force=1.0,
+                   surface_velocity=0.1)
+    res = event_driven(model, [pair], [ref["x_stick"]], [0.1], 3.5 * period,
+                       watch={"turning": lambda t, u, v: v[0]})
+    times = np.array([e["t"] for e in res.events])
+    kinds = [e["kind"] for e in res.events]
+    assert kinds[:4] == ["breakaway", "stop", "breakaway", "stop"]
+    assert abs(times[0] - ref["t_stick"]) < 1e-8  # started at the beginning of a stick phase
+    assert np.allclose(np.diff(times)[0::2], ref["t_slip"], atol=1e-8)
+    assert np.allclose(np.diff(times)[1::2], ref["t_stick"], atol=1e-8)
+    turning = np.array([u[0] for _, u, _ in res.watch["turning"]])
+    assert np.abs(turning[0::2] - ref["x_high"]).max() < 1e-8
+    assert np.abs(turning[1::2] - ref["x_low"]).max() < 1e-8
+
+
+def test_event_driven_den_hartog_orbit_amplitude():
+    b, r = 1.5, 0.6
+    X, phase = exact.den_hartog_orbit(b, r)
+    model = Model([[1.0]], [[1.0]], load=SeparableLoad([1.0], lambda t: np.cos(b * t + phase)))
+    pair = Contact(tangent=[1.0], friction=r, normal_force=1.0)
+    res = event_driven(model, [pair], [X], [0.0], 6 * 2 * math.pi / b, rtol=1e-12)
+    assert not np.any(res.state[1:, 0] == 1)  # the orbit never sticks
+    amplitude = np.abs(res.u[res.t > 4 * 2 * math.pi / b, 0]).max()
+    assert abs(amplitude - exact.den_hartog_amplitude(b, r)) < 1e-6  # sampled maximum
+
+
+def test_event_driven_bar_impact_agrees_with_the_constraint_method():
+    M, K = bar_model(10)
+    n = M.shape[0]
+    wall = np.zeros(n)
+    wall[0] = -1.0
+    model, pair = Model(M, K), Contact(normal=wall, gap=0.0)
+    ref = event_driven(model, [pair], np.zeros(n), np.full(n, -1.0), 4.0)
+    assert ref.events[0]["kind"] == "impact" and ref.events[0]["t"] == 0.0
+    releases = [e["t"] for e in ref.events if e["kind"] == "release"]
+    duration = releases[-1]
+    rebound = (M @ ref.v[-1]).sum() / M.sum()
+    dt = 1e-4
+    res = integrate(model, [pair], np.zeros(n), np.full(n, -1.0), 4.0, dt)
+    closed = np.nonzero(res.state[:, 0] != 0)[0]
+    assert abs(res.t[closed[-1] + 1] - duration) <= 2 * dt
+    assert abs((M @ res.v[-1]).sum() / M.sum() - rebound) < 1e-3
+    # the penetration stays at round-off and the contact force is compressive while closed
+    assert (ref.u[:, 0] >= -1e-10).all()
+    assert (ref.normal_force[ref.state[:, 0] != 0, 0] >= -1e-9).all()
+
+
+def test_regularised_approaches_coulomb_as_alpha_grows():
+    model, pair = oscillator()
+    _, _, x_stop = exact.coulomb_oscillator(1.05, 1.0, 0.1)
+    errors = []
+    for alpha in (1e2, 1e3, 1e4):
+        res = solve_ivp_regularised(model, [pair], [1.05], [0.0], 20.0, alpha=alpha,
+                                    method="LSODA", rtol=1e-9, atol=1e-12)
+        errors.append(abs(res.u[-1, 0] - x_stop))
+        assert res.stats["nfev"] > 0 and res.stats["wall_time"] > 0
+    assert errors[0] > errors[1] > errors[2]
+    assert errors[2] < 1e-3
+
+
+def test_regularised_penalty_bar_rebounds_like_the_constraint_method():
+    M, K = bar_model(6)
+    n = M.shape[0]
+    wall = np.zeros(n)
+    wall[0] = -1.0
+    res = solve_ivp_regularised(Model(M, K), [Contact(normal=wall, gap=0.0)], np.zeros(n),
+                                np.full(n, -1.0), 4.0, alpha=1.0, method="LSODA", rtol=1e-6,
+                                atol=1e-9)
+    ref = event_driven(Model(M, K), [Contact(normal=wall, gap=0.0)], np.zeros(n),
+                       np.full(n, -1.0), 4.0)
+    v_pen = (M @ res.v[-1]).sum() / M.sum()
+    v_ref = (M @ ref.v[-1]).sum() / M.sum()
+    assert abs(v_pen - v_ref) < 0.05 * abs(v_ref)
+    assert res.u[:, 0].min() > -1e-2  # the penalty lets the node sink only a little
+
+
+def test_reference_solvers_reject_a_normal_force_on_a_grid():
+    model = Model([[1.0]], [[1.0]])
+    pair = Contact(tangent=[1.0], friction=0.1, normal_force=np.ones(11))
+    with pytest.raises(ValueError, match="normal_force"):
+        event_driven(model, [pair], [1.0], [0.0], 1.0)
+    with pytest.raises(ValueError, match="alpha"):
+        solve_ivp_regularised(model, [Contact(tangent=[1.0], friction=0.1, normal_force=1.0)],
+                              [1.0], [0.0], 1.0, alpha=-1.0)
+
+
+def test_richardson_recovers_the_limit_and_the_order():
+    out = richardson(lambda h: 2.0 + 3.0 * h**2 + 0.5 * h**3, [0.1, 0.05, 0.025])
+    assert abs(out["value"] - 2.0) < 1e-4 * out["error_estimate"] + 1e-4
+    assert abs(out["order"] - 2.0) < 0.1
+    first = richardson(lambda h: 1.0 + h, [0.2, 0.1], order=1)
+    assert abs(first["value"] - 1.0) < 1e-12
+    with pytest.raises(ValueError):
+        richardson(lambda h: h, [0.1])
