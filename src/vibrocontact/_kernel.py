@@ -258,7 +258,8 @@ def same_state(a_st, a_sg, b_st, b_sg):
 
 @njit(cache=True)
 def acceleration_level(DM, st_v, vslip, kind, kf, ks, frictional, fn, acc_free_rows, tol_v,
-                       max_iter, st, sg, g2, wsf, wsi, moving, g_known, target, hist_st, hist_sg):
+                       max_iter, st, sg, g2, wsf, wsi, moving, g_known, target, hist_st, hist_sg,
+                       opt_st, opt_sg, nopt):
     """Contact forces at t_{n+1} consistent with the accelerations (the paper's lambda0 + lambda2).
 
     Closed pairs keep ``P_N a = 0`` while ``F_N >= 0``, else they release (``F_N = 0``, separating
@@ -286,9 +287,6 @@ def acceleration_level(DM, st_v, vslip, kind, kf, ks, frictional, fn, acc_free_r
             st[j] = SLIP  # frictionless: closed, never stuck
         if kind[j] == PRESCRIBED and fn[j] <= 0.0:
             st[j] = OPEN
-    opt_st = np.zeros((c, 4), np.int64)
-    opt_sg = np.ones((c, 4))
-    nopt = np.ones(c, np.int64)
     searching = False
     combo = 0
     combos = 1
@@ -370,7 +368,8 @@ def acceleration_workspace(c, max_iter):
     """Scratch arrays of :func:`solve_level` and :func:`acceleration_level` for c pairs."""
     return (np.zeros((2 * c + 3, 2 * c)), np.zeros((2, 2 * c), np.int64), np.zeros(c, np.bool_),
             np.zeros(2 * c), np.zeros(2 * c), np.empty((max_iter + 1, c), np.int64),
-            np.empty((max_iter + 1, c)))
+            np.empty((max_iter + 1, c)), np.zeros((c, 4), np.int64), np.ones((c, 4)),
+            np.ones(c, np.int64))
 
 
 @njit(cache=True)
@@ -435,8 +434,8 @@ def run(Lfac, Lm, Ms, Cs, Ks, has_damping, rows, Y, Z, CZ, DA, DM, DCZ,
     tol_v = np.zeros(c)
     hist_st = np.empty((max_iter + 1, c), np.int64)
     hist_sg = np.empty((max_iter + 1, c))
-    wsf, wsi, moving, acc_known, acc_target, acc_hist_st, acc_hist_sg = acceleration_workspace(
-        c, max_iter)
+    (wsf, wsi, moving, acc_known, acc_target, acc_hist_st, acc_hist_sg, acc_opt_st, acc_opt_sg,
+     acc_nopt) = acceleration_workspace(c, max_iter)
     opt_st = np.zeros((c, 4), np.int64)
     opt_sg = np.ones((c, 4))
     nopt = np.ones(c, np.int64)
@@ -779,7 +778,8 @@ def run(Lfac, Lm, Ms, Cs, Ks, has_damping, rows, Y, Z, CZ, DA, DM, DCZ,
                 kfe[j] = sliding_coefficient(kf[j], cgamma[j], ca[j], cb[j], cbeta[j], vslip[j])
             na = acceleration_level(DM, st, vslip, kind, kfe, ks, frictional, fn1, accrow, tol_v,
                                     max_iter, st_acc, sg_acc, g2, wsf, wsi, moving, acc_known,
-                                    acc_target, acc_hist_st, acc_hist_sg)
+                                    acc_target, acc_hist_st, acc_hist_sg, acc_opt_st, acc_opt_sg,
+                                    acc_nopt)
             if na == -2:
                 return 4, k + 1, -1, forced
             if na < 0:
