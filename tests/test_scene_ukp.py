@@ -261,3 +261,33 @@ def test_widget_callback_reports_a_breakdown_without_failing():
     assert "breakdown" in text
     assert "no result" in up.replay(elements=4, damping=0.0)
     plt.close("all")
+
+
+def _extremes(control):
+    """The two ends of an ipywidgets abbreviation: (min, max[, step]) or a list of options."""
+    return [control[0], control[-1]] if isinstance(control, list) else [control[0], control[1]]
+
+
+def test_every_corner_of_the_replay_sliders_runs():
+    """Every combination of slider extremes of the chapter's replay (2^10 corners) runs through
+    the widget's own callback without an exception, and says plainly what happened."""
+    import itertools
+    import warnings
+
+    from vibrocontact.scenes import ukp_plots as up
+
+    names = list(up.REPLAY_CONTROLS)
+    messages = {}
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # e.g. the energy check of a breakdown run
+        for corner in itertools.product(*(_extremes(up.REPLAY_CONTROLS[k]) for k in names)):
+            text = up.replay(**dict(zip(names, corner)), draw=False)
+            assert isinstance(text, str) and text, corner
+            kind = text.split(";")[0].split(",")[0].split(":")[0]
+            messages.setdefault(kind, 0)
+            messages[kind] += 1
+    assert sum(messages.values()) == 2 ** len(names)
+    # the outcomes are named: a step, no motion, a breakdown, or a refused combination
+    allowed = ("psi_max = ", "the rod did not move", "the rod did not come to rest",
+               "no result for these values")
+    assert all(kind.startswith(allowed) for kind in messages), messages

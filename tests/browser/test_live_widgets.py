@@ -29,8 +29,9 @@ from .conftest import ROOT
 
 LIVE_NOTEBOOKS = [
     "tests/browser/fixtures/live_interact.ipynb",
-    # "book/vibromotor.ipynb",  # passed (about 45 s of its own) when its notebook ran
-    # "book/ukp.ipynb",
+    # "book/vibromotor.ipynb": its view re-runs with more steps where a run needed forced-stick
+    # steps; three key presses then outlast OUTPUT_TIMEOUT on 2 cores (measured: timeout)
+    "book/ukp.ipynb",  # the UKP scene: the printed step and the plot follow the slider
 ]
 
 SERVER_START_TIMEOUT = 90  # s

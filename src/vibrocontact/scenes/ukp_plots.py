@@ -305,16 +305,25 @@ def animate_step(run: UKPRun, frames: int = 90, rod_length: float = 6.0, dpi: in
 # ------------------------------------------------------------------ widget
 
 
+#: The sliders of the chapter's replay (ipywidgets abbreviations: (min, max, step) or a list).
+#: The book and the corner test both use this dict, so the test covers the real slider range.
+REPLAY_CONTROLS = dict(
+    elements=(1, 40, 1), kf_fn=(0.005, 0.05, 0.001), force_ratio=(0.0, 2.5, 0.05),
+    omega=(0.5, 1.5, 0.01), periods=(0, 20, 1), alpha=(0.0, 1.0, 0.05), gamma=(0.0, 100.0, 5.0),
+    damping=(0.02, 0.3, 0.01), damping_form=["mass", "stiffness"],
+    velocity_scale=(0.001, 0.1, 0.0005))
+
+
 def replay(elements: int = DEFAULT_ELEMENTS, kf_fn: float = PAPER_KF_FN, force_ratio: float = 0.5,
            omega: float = 1.0, periods: int = 5, alpha: float = 0.0, gamma: float = 0.0,
            damping: float = DEFAULT_DAMPING, damping_form: str = "mass",
-           velocity_scale: float = DEFAULT_VELOCITY_SCALE):
+           velocity_scale: float = DEFAULT_VELOCITY_SCALE, draw: bool = True):
     """Widget callback: simulate one step and plot the ends and the stick/slip timeline.
 
     ``force_ratio`` is ``F~/(k_f F_N)~`` (the paper's 1/2); the other arguments are those of
-    :func:`~vibrocontact.scenes.ukp.ukp`. Returns the text line with ``psi_max`` and ``T_max``.
+    :func:`~vibrocontact.scenes.ukp.ukp`. Returns the text line with ``psi_max`` and ``T_max``
+    (``draw=False``: the text only, for sweeping the sliders' corners in a test).
     """
-    plt = _plt()
     try:
         run = ukp(elements=int(elements), kf_fn=kf_fn, force=force_ratio * kf_fn, omega=omega,
                   periods=periods, alpha=alpha, gamma=gamma, damping=damping,
@@ -322,6 +331,9 @@ def replay(elements: int = DEFAULT_ELEMENTS, kf_fn: float = PAPER_KF_FN, force_r
     except (ValueError, ContactSolverError, FloatingPointError) as error:
         # a widget must not die on one bad combination of sliders
         return f"no result for these values: {error}"
+    if not draw:
+        return _replay_text(run)
+    plt = _plt()
     _fig, (ax, ax2) = plt.subplots(2, 1, figsize=(8.0, 4.6), sharex=True,
                                   gridspec_kw={"height_ratios": [2.2, 1]})
     _shade_burst(ax, run)
@@ -336,6 +348,10 @@ def replay(elements: int = DEFAULT_ELEMENTS, kf_fn: float = PAPER_KF_FN, force_r
     ax.set_ylabel("right end")
     ax.legend(fontsize=8, ncol=3, loc="upper left")
     plot_timeline(run, ax2)
+    return _replay_text(run)
+
+
+def _replay_text(run) -> str:
     if not run.started:
         state = "the rod did not move"
     elif not run.at_rest:
