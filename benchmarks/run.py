@@ -8,7 +8,7 @@ in this run), the cost per DOF relative to the 20-DOF case (linear cost keeps it
 1), and Siconos' Moreau–Jean on the same bar (``benchmarks/siconos_peer.py`` in a
 ``/usr/bin/python3`` subprocess; skipped with a message if Siconos is absent). Then the first-call
 costs of the compiled kernel: loading it from numba's on-disk cache and compiling it from scratch
-(each in a fresh interpreter). ``--targets`` also prints the speed-target table of
+(each in a fresh interpreter), and the time of one widget update of each scene. ``--targets`` also prints the speed-target table of
 ``benchmarks/targets.py`` when that file exists.
 """
 from __future__ import annotations
@@ -91,6 +91,32 @@ def first_call_cost(fresh_cache: bool) -> float:
     return float(out.stdout.strip().splitlines()[-1])
 
 
+def widget_update_ms(repeat: int) -> dict:
+    """Median milliseconds of one widget update of each scene at its defaults: the very callback
+    the chapter's sliders call (simulation, figure drawn with Agg, summary text)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from vibrocontact.scenes import ukp_plots, vibromotor_plots
+
+    out = {}
+    for name, view in (("UKP replay", ukp_plots.replay), ("vibromotor view", vibromotor_plots.scene_view)):
+        view()  # warm-up
+        plt.close("all")
+        samples = []
+        for _ in range(repeat):
+            t0 = time.perf_counter()
+            view()
+            fig = plt.gcf()
+            fig.canvas.draw()  # render, as the notebook does when it shows the figure
+            samples.append(1e3 * (time.perf_counter() - t0))
+            plt.close("all")
+        out[name] = statistics.median(samples)
+    return out
+
+
 def cpu_name() -> str:
     try:
         for line in Path("/proc/cpuinfo").read_text().splitlines():
@@ -143,6 +169,9 @@ def main(argv=None) -> int:
           f"(linear: {1000 / 20:.0f})")
     print(f"first call (fresh interpreter): {first_call_cost(False):.2f} s with numba's cache, "
           f"{first_call_cost(True):.2f} s compiling from scratch")
+    updates = widget_update_ms(3 if args.quick else 7)
+    print("widget update at the defaults (simulate + draw + render): "
+          + ", ".join(f"{k} {v:.0f} ms" for k, v in updates.items()))
     if args.targets and (HERE / "targets.py").exists():
         print()
         subprocess.run([sys.executable, str(HERE / "targets.py")] + (["--quick"] if args.quick else []),

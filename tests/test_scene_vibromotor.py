@@ -375,3 +375,21 @@ def test_widget_names_values_outside_the_model_range():
     from vibrocontact.scenes import vibromotor_plots as plots
     assert plots.scene_view(fy_ratio=0.0).startswith("outside the model's range")
     assert plots.scene_view(phi_deg=90.0).startswith("outside the model's range")
+
+
+def test_every_corner_of_the_view_sliders_runs():
+    """All 2^6 combinations of slider extremes of the chapter's view run through the widget's own
+    callback without an exception and return a plain summary (or a clear out-of-range message)."""
+    import itertools
+
+    from vibrocontact.scenes import vibromotor_plots as plots
+
+    names = list(plots.VIEW_CONTROLS)
+    ends = [plots.VIEW_CONTROLS[k][:2] for k in names]
+    outcomes = []
+    for corner in itertools.product(*ends):
+        text = plots.scene_view(**dict(zip(names, corner)), draw=False)
+        assert text.startswith(("link step", "the link has not stopped", "outside the model's range",
+                                "no trustworthy result")), (corner, text)
+        outcomes.append(text.split(" ")[0])
+    assert len(outcomes) == 2 ** len(names)

@@ -97,8 +97,15 @@ def plot_model_size(study):
 WIDGET_STEPS = (500, 2000, 8000)
 
 
+#: The sliders of the chapter's view (ipywidgets abbreviations); the book and the corner test
+#: both use this dict, so the test covers the real slider range.
+VIEW_CONTROLS = dict(fy_ratio=(0.01, 0.3, 0.005), phi_deg=(-10.0, 20.0, 0.5), kf=(0.1, 1.0, 0.05),
+                     elements=(0, 12, 1), mass_ratio=(0.25, 4.0, 0.25),
+                     ks_over_kl=(0.002, 0.1, 0.002))
+
+
 def scene_view(fy_ratio=0.075, phi_deg=0.0, kf=0.5, elements=6, mass_ratio=1.0,
-               ks_over_kl=0.01):
+               ks_over_kl=0.01, draw=True):
     """Widget callback: run the scene and draw its Fig. 6 panel; returns a one-line summary.
 
     ``phi_deg`` is the contact angle in degrees. The run uses the paper's 500 steps. Where the
@@ -109,6 +116,7 @@ def scene_view(fy_ratio=0.075, phi_deg=0.0, kf=0.5, elements=6, mass_ratio=1.0,
     says so. A run that fails or whose energy rises above ``E(0)`` (neither was seen in the
     book's checks) is also refined, and rejected if it is the last. Values outside the model's
     range (the preload would open the contact) return a message and draw nothing.
+    ``draw=False`` returns the summary only (for sweeping the sliders' corners in a test).
     """
     t0 = time.perf_counter()
     notes = []
@@ -133,7 +141,8 @@ def scene_view(fy_ratio=0.075, phi_deg=0.0, kf=0.5, elements=6, mass_ratio=1.0,
         break
     else:
         return "no trustworthy result for these values: " + "; ".join(notes)
-    plot_time_histories([run])
+    if draw:
+        plot_time_histories([run])
     shown = f"shown: {steps} steps"
     if forced:
         shown += f", still {forced} forced-stick step(s): no pair state satisfied Coulomb there"
