@@ -7,6 +7,6 @@ chapters:
   - file: book/gn22_derived
   - file: book/friction_laws
   - file: book/eddy_current_losses
+  - file: book/ukp
   - file: book/vibromotor
   - file: book/speed_accuracy
-  - file: book/ukp

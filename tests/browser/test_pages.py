@@ -95,6 +95,11 @@ def page_problems(page, url: str, redirect_to: str | None = None,
         if delimiter in text:
             at = text.index(delimiter)
             problems.append(f"raw TeX {delimiter!r} in text: ...{text[max(0, at - 40):at + 40]!r}")
+    # a TeX command left in the prose (e.g. math broken across lines) is not typeset either
+    for match in re.finditer(r"\\[A-Za-z]{2,}", text):
+        at = match.start()
+        problems.append(f"raw TeX {match.group()!r} in text: ...{text[max(0, at - 40):at + 40]!r}")
+        break
     problems += [f"math not typeset: {m!r}" for m in page.evaluate(UNTYPESET_MATH)]
     problems += [f"image did not load: {i}" for i in page.evaluate(BROKEN_IMAGES)]
     for anim in page.evaluate(ANIMATIONS):
