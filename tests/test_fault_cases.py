@@ -10,7 +10,6 @@ import numpy as np
 import pytest
 
 import vibrocontact as vc
-from vibrocontact import _kernel
 
 
 def _energy(M, K, res):
@@ -260,7 +259,6 @@ def test_results_scale_exactly(s):
     """Lengths (u0, v0, gap, loads, belt speed, prescribed F_N) all scaled by s: the problem is
     homogeneous of degree 1 in them, so u, v, a and all forces scale by s (to round-off), and the
     state sequence is identical: no absolute tolerance in the solver."""
-    n = 3
     M = np.array([[2.0, 0.3, 0.0], [0.3, 1.0, 0.1], [0.0, 0.1, 1.5]])
     K = np.array([[3.0, -1.0, 0.0], [-1.0, 2.0, -1.0], [0.0, -1.0, 1.0]])
     C = 0.02 * K

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 import scipy.sparse as sp
 
-from vibrocontact import Contact, ContactSolverError, Model, SeparableLoad, StabilityWarning, integrate
+from vibrocontact import Contact, Model, SeparableLoad, StabilityWarning, integrate
 from vibrocontact import exact, verification
 from vibrocontact.fe import bar_model
 

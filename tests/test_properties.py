@@ -19,7 +19,6 @@ from __future__ import annotations
 import inspect
 
 import numpy as np
-import pytest
 from hypothesis import HealthCheck, Phase, given, reject, settings
 from hypothesis import strategies as st
 

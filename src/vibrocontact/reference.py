@@ -35,6 +35,7 @@ import scipy.linalg as sla
 from scipy.integrate import solve_ivp
 
 from .model import Contact, Model
+from .problem import check_vector
 from .result import Result
 
 OPEN, STICK, SLIP = 0, 1, 2
@@ -140,15 +141,6 @@ def _check_positive(name, value):
     return value
 
 
-def _vector(name, x, n):
-    x = np.array(x, dtype=float).ravel() if np.ndim(x) else np.full(n, float(x))
-    if x.shape != (n,):
-        raise ValueError(f"{name} must have shape ({n},), got {x.shape}")
-    if not np.all(np.isfinite(x)):
-        raise ValueError(f"{name} has non-finite entries")
-    return x
-
-
 def _impulses(t, force):
     """Impulse of the interval ending at each time (trapezoidal rule; row 0 is zero)."""
     out = np.zeros_like(force)
@@ -221,7 +213,7 @@ def solve_ivp_regularised(model: Model, contacts: Sequence[Contact], u0, v0, t_e
         raise ValueError(f"t_end must be > 0, got {t_end!r}")
     P = _Pairs(model, contacts)
     n, c = P.n, P.c
-    u0, v0 = _vector("u0", u0, n), _vector("v0", v0, n)
+    u0, v0 = check_vector("u0", u0, n), check_vector("v0", v0, n)
     if not 0 < stick_fraction < 1:
         raise ValueError(f"stick_fraction must lie in (0, 1), got {stick_fraction!r}")
     kp_default, meff = default_penalty(model, P.contacts) if c else (np.zeros(0), np.zeros(0))
@@ -231,7 +223,6 @@ def solve_ivp_regularised(model: Model, contacts: Sequence[Contact], u0, v0, t_e
         kp = np.where(P.is_normal, np.broadcast_to(np.asarray(penalty_stiffness, float), (c,)), 0.0)
     cp = 2.0 * penalty_damping_ratio * np.sqrt(kp * meff)
     Minv = np.linalg.inv(P.M)
-    MinvK, MinvC = Minv @ P.K, Minv @ P.C
     Nr, Tr = P.normal, P.tangent
     has_t = P.has_t
     two_pi = 2.0 / math.pi
@@ -508,7 +499,7 @@ def event_driven(model: Model, contacts: Sequence[Contact], u0, v0, t_end: float
         raise ValueError(f"t_end must be > 0, got {t_end!r}")
     P = _Pairs(model, contacts)
     n, c = P.n, P.c
-    u, v = _vector("u0", u0, n).copy(), _vector("v0", v0, n).copy()
+    u, v = check_vector("u0", u0, n).copy(), check_vector("v0", v0, n).copy()
     modes = _Modes(P)
     watch = dict(watch or {})
     start = time.perf_counter()
