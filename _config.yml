@@ -82,6 +82,8 @@ sphinx:
     # pages, and this keeps the CDN scripts out even if one slips through.
     nb_ipywidgets_js: {}
     nb_merge_streams: true
+    # Markdown shown by code cells (display(Markdown(...))) is parsed as MyST, so $...$ is math
+    nb_render_markdown_format: myst
     html_show_sourcelink: false
     # pydata-sphinx-theme reads the colour mode from the page context; left
     # empty, its script logs "Got invalid theme mode" as a console error
