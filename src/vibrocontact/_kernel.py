@@ -50,7 +50,7 @@ def band_cho_solve(L, b, out):
         out[i] = s / L[0, i]
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def small_solve(A, b, m, x, perm, y):
     """Solve the m x m system A x = b in place by Gaussian elimination with complete pivoting.
 
@@ -108,7 +108,7 @@ def small_solve(A, b, m, x, perm, y):
     return True
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def solve_level(D, st, sg, kind, kf, base, target, g_known, g, wsf, wsi):
     """Multipliers of one level for a given active set.
 
@@ -160,7 +160,7 @@ def solve_level(D, st, sg, kind, kf, base, target, g_known, g, wsf, wsi):
     return True
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def known_friction(st, sg, kind, kf, fn, g_known):
     """Friction of slipping prescribed-force pairs: ``mu = k_f s F_N`` (known, not an unknown)."""
     c = st.shape[0]
@@ -171,7 +171,7 @@ def known_friction(st, sg, kind, kf, fn, g_known):
             g_known[2 * j + 1] = kf[j] * sg[j] * fn[j]
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def sliding_coefficient(kf, gamma, ca, cb, cbeta, v):
     """Friction coefficient of a slipping pair with the continuous part of (20).
 
@@ -186,7 +186,7 @@ def sliding_coefficient(kf, gamma, ca, cb, cbeta, v):
     return kf * (1.0 + gamma * (1.0 - ca * np.exp(x) - cb * np.exp(-x)))
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def state_options(j, kind, frictional, closable, active, opt_st, opt_sg):
     """The states pair j may take in an exhaustive search: writes them to opt_st/opt_sg[j].
 
@@ -215,7 +215,7 @@ def state_options(j, kind, frictional, closable, active, opt_st, opt_sg):
     return m
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def search_space(kind, frictional, fn1, fn_prev, nopt, opt_st, opt_sg):
     """Options of every pair for the position/velocity-level search; returns their product."""
     combos = 1
@@ -226,7 +226,7 @@ def search_space(kind, frictional, fn1, fn_prev, nopt, opt_st, opt_sg):
     return combos
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def hold_stuck(st, sg, hist_st, hist_sg, frictional):
     """The fallback state: the warm start with every sliding friction pair held stuck."""
     for j in range(st.shape[0]):
@@ -236,7 +236,7 @@ def hold_stuck(st, sg, hist_st, hist_sg, frictional):
             st[j] = STICK
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def set_combination(index, nopt, opt_st, opt_sg, st, sg):
     """Decode a mixed-radix combination index into the pair states."""
     for j in range(st.shape[0]):
@@ -246,7 +246,7 @@ def set_combination(index, nopt, opt_st, opt_sg, st, sg):
         sg[j] = opt_sg[j, i]
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def same_state(a_st, a_sg, b_st, b_sg):
     for j in range(a_st.shape[0]):
         if a_st[j] != b_st[j]:
@@ -256,7 +256,7 @@ def same_state(a_st, a_sg, b_st, b_sg):
     return True
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def acceleration_level(DM, st_v, vslip, kind, kf, ks, frictional, fn, acc_free_rows, tol_v,
                        max_iter, st, sg, g2, wsf, wsi, moving, g_known, target, hist_st, hist_sg,
                        opt_st, opt_sg, nopt):
