@@ -8,8 +8,17 @@ the tangential force). Because the rows are fixed, every constraint-space matrix
 two Delassus matrices ``DA = rows A^-1 rows^T`` and ``DM = rows M^-1 rows^T``, computed once per dt,
 and the active-set iterations cost O(c^3) with no pass over the DOFs.
 
+A step (:func:`run`): the free increment from one banded solve; the paper's active-set loop
+(warm-started from the state at t_n) on the position level (``lambda0``, pairs placed at t+dt) and
+the velocity jump (``lambda1``), judged on the impulses of the whole step; when it cycles, an
+exhaustive search over the pair states, and where no state is consistent (a Painleve-type case)
+the closed pairs held stuck (counted, reported as a warning); then the forces at t+dt from an
+acceleration-level complementarity solve. Events inside the step (turning point, breakaway,
+impact, an impact that ends in a release) get first-order corrections of their impulses, and a
+loaded pair that opens is redone with its release at t_n, so no old force pushes after it.
+
 Pair state codes: 0 open, 1 stick, 2 slip (``sign`` gives the slip direction).
-Status codes returned: 0 ok, 1 stopped at rest, 2 active-set cycling, 3 iteration cap,
+Status codes returned: 0 ok, 1 stopped at rest, 2 no consistent state, 3 iteration cap,
 4 singular constraint system, 5 non-finite state.
 """
 import numpy as np

@@ -109,8 +109,9 @@ def run(problem: Problem, *, beta0: float = 0.5, beta1: float = 0.5,
         where = f"step {last} (t = {last * dt:.6g})"
         who = f", pair {culprit}" if culprit >= 0 else ""
         if status == 2:
-            raise ContactSolverError(f"active-set loop cycled at {where}{who}: the stick/slip or "
-                                     "open/closed decision alternates; try a smaller dt")
+            raise ContactSolverError(f"active-set loop cycled at {where}{who}: no combination of "
+                                     "stick/slip/open states is consistent (searched all of them); "
+                                     "try a smaller dt")
         if status == 3:
             raise ContactSolverError(f"active-set loop hit max_iterations = {max_iterations} at "
                                      f"{where}{who} (counting the search over pair states after a "
