@@ -23,7 +23,6 @@ the left end and ``-P`` on the right (eq. 17). Friction on each end opposes that
 """
 from __future__ import annotations
 
-import inspect
 import math
 import time
 import warnings
@@ -135,10 +134,6 @@ def rod_matrices(elements: int, damping: float = DEFAULT_DAMPING, damping_form: 
     return transducer.dimensionless_rod(int(elements), damping, damping_form)
 
 
-def _supports_gamma() -> bool:
-    return "friction_gamma" in inspect.signature(Contact).parameters
-
-
 def friction_velocity_factor(velocity_scale: float, beta: float = 10.0) -> float:
     """``beta`` of (20) in 1/velocity units of this scene: ``beta * velocity_scale``."""
     return beta * velocity_scale
@@ -211,13 +206,9 @@ def ukp_model(elements: int = DEFAULT_ELEMENTS, kf_fn: float = PAPER_KF_FN, forc
         normal_force = normal
     extra = {}
     if gamma:
-        if not _supports_gamma():
-            raise NotImplementedError(
-                "gamma != 0 needs Contact(friction_gamma=..., friction_curve=...) in the "
-                "integrator")
         a, b, beta = friction_curve
         extra = {"friction_gamma": float(gamma),
-                     "friction_curve": (a, b, friction_velocity_factor(velocity_scale, beta))}
+                 "friction_curve": (a, b, friction_velocity_factor(velocity_scale, beta))}
     contacts = [Contact(tangent=row, friction=friction_coefficient, normal_force=normal_force,
                         **extra) for row in (left, right)]
     return model, contacts, burst
