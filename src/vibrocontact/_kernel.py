@@ -19,7 +19,7 @@ loaded pair that opens is redone with its release at t_n, so no old force pushes
 
 Pair state codes: 0 open, 1 stick, 2 slip (``sign`` gives the slip direction).
 Status codes returned: 0 ok, 1 stopped at rest, 2 no consistent state, 3 iteration cap,
-4 singular constraint system, 5 non-finite state.
+4 singular constraint system, 5 non-finite state, 6 no consistent initial contact forces.
 """
 import numpy as np
 from numba import njit
@@ -28,7 +28,7 @@ OPEN, STICK, SLIP = 0, 1, 2
 NORMAL, PRESCRIBED = 0, 1
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy", _nrt=False)
 def band_matvec_add(S, x, coef, out):
     """out += coef * A @ x for symmetric A in lower band storage S[d, j] = A[j + d, j]."""
     p = S.shape[0] - 1
@@ -42,7 +42,7 @@ def band_matvec_add(S, x, coef, out):
             out[j] += a * x[j + d]
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy", _nrt=False)
 def band_cho_solve(L, b, out):
     """Solve L L^T x = b with L lower-banded (LAPACK storage L[i - j, j])."""
     p = L.shape[0] - 1
@@ -59,19 +59,37 @@ def band_cho_solve(L, b, out):
         out[i] = s / L[0, i]
 
 
-@njit(cache=True, inline="always")
-def small_solve(A, b, m, x, perm, y):
+@njit(cache=True, error_model="numpy", _nrt=False, inline="always")
+def sliding_coefficient(kf, gamma, ca, cb, cbeta, v):
+    """Friction coefficient of a slipping pair with the continuous part of (20).
+
+    ``k_f (1 + gamma (1 - a e^{beta|v|} - b e^{-beta|v|}))``: the Coulomb part (kept as a
+    constraint while sticking) plus the continuous function of slip speed of eq. (13)/(20).
+    """
+    if gamma == 0.0:
+        return kf
+    x = cbeta * abs(v)
+    if x > 700.0:
+        return -np.inf  # the falling branch without bound: reported as a breakdown
+    return kf * (1.0 + gamma * (1.0 - ca * np.exp(x) - cb * np.exp(-x)))
+
+
+@njit(cache=True, error_model="numpy", _nrt=False, inline="always")
+def small_solve(A, r0, idx, m):
     """Solve the m x m system A x = b in place by Gaussian elimination with complete pivoting.
 
-    ``A`` and ``b`` are overwritten; ``perm`` (int) and ``y`` are scratch of length >= m.
+    Scratch ``A`` holds the matrix in its leading m x m block and b in row ``r0``; x is written
+    to row ``r0 + 1``; row ``r0 + 2`` and ``idx[1]`` (the column permutation) are overwritten. Rows of 2-D scratch arrays rather than separate vectors: every array view or
+    argument of an inlined function costs an atomic reference-count pair in numba's code, and in
+    the time loop those pairs were most of the cost of a step.
     Dependent rows (redundant constraints, e.g. two pairs on one DOF) get a zero multiplier when
     their equation is consistent; returns False when the system is singular and inconsistent.
     """
     for i in range(m):
-        perm[i] = i
+        idx[1, i] = i
     bscale = 0.0
     for i in range(m):
-        bscale = max(bscale, abs(b[i]))
+        bscale = max(bscale, abs(A[r0, i]))
     scale = 0.0
     for i in range(m):
         for j in range(m):
@@ -91,33 +109,33 @@ def small_solve(A, b, m, x, perm, y):
         if bi != k:
             for j in range(m):
                 A[k, j], A[bi, j] = A[bi, j], A[k, j]
-            b[k], b[bi] = b[bi], b[k]
+            A[r0, k], A[r0, bi] = A[r0, bi], A[r0, k]
         if bj != k:
             for i in range(m):
                 A[i, k], A[i, bj] = A[i, bj], A[i, k]
-            perm[k], perm[bj] = perm[bj], perm[k]
+            idx[1, k], idx[1, bj] = idx[1, bj], idx[1, k]
         for i in range(k + 1, m):
             f = A[i, k] / A[k, k]
             if f != 0.0:
                 for j in range(k, m):
                     A[i, j] -= f * A[k, j]
-                b[i] -= f * b[k]
+                A[r0, i] -= f * A[r0, k]
     for i in range(rank, m):
-        if abs(b[i]) > 1e-9 * max(bscale, 1e-300) + 1e-300:
+        if abs(A[r0, i]) > 1e-9 * max(bscale, 1e-300) + 1e-300:
             return False
     for k in range(m):
-        y[k] = 0.0
+        A[r0 + 2, k] = 0.0
     for k in range(rank - 1, -1, -1):
-        s = b[k]
+        s = A[r0, k]
         for j in range(k + 1, rank):
-            s -= A[k, j] * y[j]
-        y[k] = s / A[k, k]
+            s -= A[k, j] * A[r0 + 2, j]
+        A[r0 + 2, k] = s / A[k, k]
     for k in range(m):
-        x[perm[k]] = y[k]
+        A[r0 + 1, idx[1, k]] = A[r0 + 2, k]
     return True
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, error_model="numpy", _nrt=False, inline="always")
 def solve_level(D, st, sg, kind, kf, base, target, g_known, g, wsf, wsi):
     """Multipliers of one level for a given active set.
 
@@ -127,49 +145,46 @@ def solve_level(D, st, sg, kind, kf, base, target, g_known, g, wsf, wsi):
     system matrix is not symmetric. Solves ``sum_r' D[r, r'] g[r'] = base[r] - target[r]`` on the
     active rows and writes the full ``g`` (known prescribed friction included).
     Returns False on an inconsistent singular system. ``wsf`` (2c + 3, 2c) and ``wsi`` (2, 2c)
-    are scratch space, so that a step allocates nothing.
+    are scratch space, so that a step allocates nothing: rows 0..2c-1 of ``wsf`` hold the
+    matrix, rows 2c.. the vectors of :func:`small_solve`, ``wsi[0]`` the active rows.
     """
     c = st.shape[0]
-    rows_act = wsi[0]
     m = 0
     for j in range(c):
         if kind[j] == NORMAL and st[j] != OPEN:
-            rows_act[m] = 2 * j
+            wsi[0, m] = 2 * j
             m += 1
         if st[j] == STICK:
-            rows_act[m] = 2 * j + 1
+            wsi[0, m] = 2 * j + 1
             m += 1
-    W = wsf[: 2 * c]
-    rhs = wsf[2 * c]
-    x = wsf[2 * c + 1]
     for i in range(m):
-        r = rows_act[i]
+        r = wsi[0, i]
         acc = base[r] - target[r]
         for rr in range(2 * c):
             acc -= D[r, rr] * g_known[rr]
-        rhs[i] = acc
+        wsf[2 * c, i] = acc
         for i2 in range(m):
-            r2 = rows_act[i2]
+            r2 = wsi[0, i2]
             col = D[r, r2]
             j2 = r2 // 2
             if r2 % 2 == 0 and st[j2] == SLIP:
                 col += kf[j2] * sg[j2] * D[r, r2 + 1]
-            W[i, i2] = col
+            wsf[i, i2] = col
     if m > 0:
-        if not small_solve(W, rhs, m, x, wsi[1], wsf[2 * c + 2]):
+        if not small_solve(wsf, 2 * c, wsi, m):
             return False
     for r in range(2 * c):
         g[r] = g_known[r]
     for i in range(m):
-        r = rows_act[i]
-        g[r] += x[i]
+        r = wsi[0, i]
+        g[r] += wsf[2 * c + 1, i]
         j = r // 2
         if r % 2 == 0 and st[j] == SLIP:
-            g[r + 1] += kf[j] * sg[j] * x[i]
+            g[r + 1] += kf[j] * sg[j] * wsf[2 * c + 1, i]
     return True
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, error_model="numpy", _nrt=False, inline="always")
 def known_friction(st, sg, kind, kf, fn, g_known):
     """Friction of slipping prescribed-force pairs: ``mu = k_f s F_N`` (known, not an unknown)."""
     c = st.shape[0]
@@ -180,22 +195,7 @@ def known_friction(st, sg, kind, kf, fn, g_known):
             g_known[2 * j + 1] = kf[j] * sg[j] * fn[j]
 
 
-@njit(cache=True, inline="always")
-def sliding_coefficient(kf, gamma, ca, cb, cbeta, v):
-    """Friction coefficient of a slipping pair with the continuous part of (20).
-
-    ``k_f (1 + gamma (1 - a e^{beta|v|} - b e^{-beta|v|}))``: the Coulomb part (kept as a
-    constraint while sticking) plus the continuous function of slip speed of eq. (13)/(20).
-    """
-    if gamma == 0.0:
-        return kf
-    x = cbeta * abs(v)
-    if x > 700.0:
-        return -np.inf  # the falling branch without bound: reported as a breakdown
-    return kf * (1.0 + gamma * (1.0 - ca * np.exp(x) - cb * np.exp(-x)))
-
-
-@njit(cache=True, inline="always")
+@njit(cache=True, error_model="numpy", _nrt=False, inline="always")
 def state_options(j, kind, frictional, closable, active, opt_st, opt_sg):
     """The states pair j may take in an exhaustive search: writes them to opt_st/opt_sg[j].
 
@@ -224,7 +224,7 @@ def state_options(j, kind, frictional, closable, active, opt_st, opt_sg):
     return m
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, error_model="numpy", _nrt=False, inline="always")
 def search_space(kind, frictional, fn1, fn_prev, nopt, opt_st, opt_sg):
     """Options of every pair for the position/velocity-level search; returns their product."""
     combos = 1
@@ -235,7 +235,7 @@ def search_space(kind, frictional, fn1, fn_prev, nopt, opt_st, opt_sg):
     return combos
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, error_model="numpy", _nrt=False, inline="always")
 def hold_stuck(st, sg, hist_st, hist_sg, frictional):
     """The fallback state: the warm start with every sliding friction pair held stuck."""
     for j in range(st.shape[0]):
@@ -245,7 +245,7 @@ def hold_stuck(st, sg, hist_st, hist_sg, frictional):
             st[j] = STICK
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, error_model="numpy", _nrt=False, inline="always")
 def set_combination(index, nopt, opt_st, opt_sg, st, sg):
     """Decode a mixed-radix combination index into the pair states."""
     for j in range(st.shape[0]):
@@ -255,17 +255,21 @@ def set_combination(index, nopt, opt_st, opt_sg, st, sg):
         sg[j] = opt_sg[j, i]
 
 
-@njit(cache=True, inline="always")
-def same_state(a_st, a_sg, b_st, b_sg):
-    for j in range(a_st.shape[0]):
-        if a_st[j] != b_st[j]:
-            return False
-        if a_st[j] == SLIP and a_sg[j] != b_sg[j]:
-            return False
-    return True
+@njit(cache=True, error_model="numpy", _nrt=False, inline="always")
+def seen_before(hist_st, hist_sg, count, st, sg):
+    """Whether the state (st, sg) is among the first ``count`` rows of the history."""
+    for k in range(count):
+        same = True
+        for j in range(st.shape[0]):
+            if hist_st[k, j] != st[j] or (st[j] == SLIP and hist_sg[k, j] != sg[j]):
+                same = False
+                break
+        if same:
+            return True
+    return False
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, error_model="numpy", _nrt=False, inline="always")
 def acceleration_level(DM, st_v, vslip, kind, kf, ks, frictional, fn, acc_free_rows, tol_v,
                        max_iter, st, sg, g2, wsf, wsi, moving, g_known, target, hist_st, hist_sg,
                        opt_st, opt_sg, nopt):
@@ -276,7 +280,7 @@ def acceleration_level(DM, st_v, vslip, kind, kf, ks, frictional, fn, acc_free_r
     Pairs at zero slip velocity stick while ``|mu| <= k_s F_N``, else they slip in the direction the
     force would push; pairs moving tangentially slip against their velocity.
     Returns the number of iterations, or -1 on cycling / cap, -2 on a singular system.
-    ``wsf``, ``wsi``, ``moving`` .. ``hist_sg`` are scratch (see :func:`acceleration_workspace`).
+    ``wsf``, ``wsi``, ``moving`` .. ``hist_sg`` are scratch (allocated once, before the loop).
     """
     c = st_v.shape[0]
     for j in range(c):
@@ -303,8 +307,9 @@ def acceleration_level(DM, st_v, vslip, kind, kf, ks, frictional, fn, acc_free_r
         if searching:
             set_combination(combo, nopt, opt_st, opt_sg, st, sg)
         elif it < max_iter:
-            hist_st[it] = st
-            hist_sg[it] = sg
+            for j in range(c):
+                hist_st[it, j] = st[j]
+                hist_sg[it, j] = sg[j]
         known_friction(st, sg, kind, kf, fn, g_known)
         consistent = solve_level(DM, st, sg, kind, kf, acc_free_rows, target, g_known, g2, wsf, wsi)
         changed = not consistent  # contradictory constraints: reject this combination
@@ -346,10 +351,7 @@ def acceleration_level(DM, st_v, vslip, kind, kf, ks, frictional, fn, acc_free_r
             if combo >= combos:
                 return -1  # no consistent state
             continue
-        cycled = not consistent
-        for k in range(it + 1):
-            if same_state(hist_st[k], hist_sg[k], st, sg):
-                cycled = True
+        cycled = not consistent or seen_before(hist_st, hist_sg, it + 1, st, sg)
         if cycled:
             # the iteration cycles: search every combination of pair states for a consistent one
             searching = True
@@ -372,91 +374,92 @@ def acceleration_level(DM, st_v, vslip, kind, kf, ks, frictional, fn, acc_free_r
     return -1
 
 
-@njit(cache=True)
-def acceleration_workspace(c, max_iter):
-    """Scratch arrays of :func:`solve_level` and :func:`acceleration_level` for c pairs."""
-    return (np.zeros((2 * c + 3, 2 * c)), np.zeros((2, 2 * c), np.int64), np.zeros(c, np.bool_),
-            np.zeros(2 * c), np.zeros(2 * c), np.empty((max_iter + 1, c), np.int64),
-            np.empty((max_iter + 1, c)), np.zeros((c, 4), np.int64), np.ones((c, 4)),
-            np.ones(c, np.int64))
+def workspace(n, c, max_iter):
+    """The scratch arrays of :func:`run` (zeros): rows of a few 2-D arrays, see its start."""
+    h = max_iter + 1
+    return (np.zeros((8, n)), np.zeros((22, 2 * c)), np.zeros((11, c)),
+            np.zeros((7, c), np.int64), np.zeros((3, c), np.bool_),
+            np.zeros((2 * c + 3, 2 * c)), np.zeros((2, 2 * c), np.int64),
+            np.zeros((2, h, c), np.int64), np.zeros((2, h, c)),
+            np.zeros((2, c, 4), np.int64), np.zeros((2, c, 4)))
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy", _nrt=False)
 def run(Lfac, Lm, Ms, Cs, Ks, has_damping, rows, Y, Z, CZ, DA, DM, DCZ,
         kind, has_t, kf, ks, gap, wsurf, cgamma, ca, cb, cbeta, fn_grid, load_grid, load_vecs,
-        load_sig, load_mode, dt, beta0, beta1, u0, v0, a0, g2_0, st0, sg0, rest_from, rest_tol, max_iter,
-        U, V, A, ST, SG, FN, FT, SN, STI, L0, L1, ITERS):
+        load_sig, load_mode, dt, beta0, beta1, u0, v0, a_free0, st_v0, vslip0, kfe0, tol_v0,
+        rest_from, rest_tol, max_iter,
+        U, V, A, ST, SG, FN, FT, SN, STI, L0, L1, ITERS,
+        wn, wr, wc, wci, wcb, wsf, wsi, whi, whf, woi, wof):
     """Integrate from step 0 to the last row of U.
 
-    Returns (status, last_step, info_pair, steps_with_forced_stick)."""
+    The initial contact forces come from the acceleration level with the free accelerations
+    ``a_free0`` and the closed pairs ``st_v0``. Returns (status, last_step, info_pair,
+    steps_with_forced_stick).
+
+    Compiled without numba's reference counting (``_nrt=False``), like its helpers: each array
+    argument of a call, each view, costs an atomic increment and decrement that numba's pruning
+    pass did not remove here, and those were most of the cost of a step (0.8 of 0.9 us on one
+    DOF, found with perf). So nothing in here allocates; the scratch comes from :func:`workspace`.
+    """
     nsteps = U.shape[0] - 1
     n = U.shape[1]
     c = kind.shape[0]
     b0 = 0.5 * beta0 * dt * dt
     b1 = beta1 * dt
     gam = beta1
-    u = u0.copy()
-    v = v0.copy()
-    a = a0.copy()
-    U[0] = u
-    V[0] = v
-    A[0] = a
-    g2_prev = g2_0.copy()
-    st_prev = st0.copy()
-    sg_prev = sg0.copy()
-    fn_prev = np.zeros(c)
+    # every array of the loop is a row of the workspace (zeros, from :func:`workspace`): this
+    # function allocates nothing, so it is compiled without numba's reference counting
+    u, v, a, G, dfree, R, q0, q1 = wn[0], wn[1], wn[2], wn[3], wn[4], wn[5], wn[6], wn[7]
+    (g2_0, acc_rows0, g2_prev, g0, g1, g2, g_known, rfree, rq0, rq1, ra, rv, ru, g1_known,
+     target, vrow, vtarget, S, accrow, acc_known, acc_target, rnorm) = (
+        wr[0], wr[1], wr[2], wr[3], wr[4], wr[5], wr[6], wr[7], wr[8], wr[9], wr[10], wr[11],
+        wr[12], wr[13], wr[14], wr[15], wr[16], wr[17], wr[18], wr[19], wr[20], wr[21])
+    sg0, fn0, sg_prev, fn_prev, sg, sg_acc, fn1, kfe, kfe_n, vslip, tol_v = (
+        wc[0], wc[1], wc[2], wc[3], wc[4], wc[5], wc[6], wc[7], wc[8], wc[9], wc[10])
+    st0, st_prev, st, st_acc, acc_nopt, nopt, st_vel = (
+        wci[0], wci[1], wci[2], wci[3], wci[4], wci[5], wci[6])
+    frictional, moving, graze = wcb[0], wcb[1], wcb[2]
+    hist_st, acc_hist_st, hist_sg, acc_hist_sg = whi[0], whi[1], whf[0], whf[1]
+    opt_st, acc_opt_st, opt_sg, acc_opt_sg = woi[0], woi[1], wof[0], wof[1]
     for j in range(c):
+        frictional[j] = has_t[j] and kf[j] > 0.0  # by the Coulomb coefficient, not the sliding one
+        sg0[j] = sg[j] = sg_acc[j] = 1.0
+        kfe[j] = kfe_n[j] = kf[j]  # sliding coefficients with the continuous part (now, at t_n)
+        nopt[j] = acc_nopt[j] = 1
+        fn0[j] = fn_grid[0, j]
+        for q in range(4):
+            opt_sg[j, q] = acc_opt_sg[j, q] = 1.0
+    # initial state: the contact forces the initial state needs, and consistent accelerations
+    for r in range(2 * c):
+        for i in range(n):
+            acc_rows0[r] += rows[r, i] * a_free0[i]
+    if acceleration_level(DM, st_v0, vslip0, kind, kfe0, ks, frictional, fn0, acc_rows0, tol_v0,
+                          max_iter, st0, sg0, g2_0, wsf, wsi, moving, acc_known, acc_target,
+                          acc_hist_st, acc_hist_sg, acc_opt_st, acc_opt_sg, acc_nopt) < 0:
+        return 6, 0, -1, 0
+    for i in range(n):
+        u[i] = u0[i]
+        v[i] = v0[i]
+        a[i] = a_free0[i]
+        for r in range(2 * c):
+            a[i] -= Z[i, r] * g2_0[r]
+        U[0, i] = u[i]
+        V[0, i] = v[i]
+        A[0, i] = a[i]
+    for r in range(2 * c):
+        g2_prev[r] = g2_0[r]
+    for j in range(c):
+        st_prev[j] = st0[j]
+        sg_prev[j] = sg0[j]
         ST[0, j] = st0[j]
         SG[0, j] = sg0[j]
         fn_prev[j] = g2_0[2 * j] if kind[j] == NORMAL else fn_grid[0, j]
         FN[0, j] = fn_prev[j]
         FT[0, j] = -g2_0[2 * j + 1]
-    G = np.zeros(n)
-    dfree = np.zeros(n)
-    R = np.zeros(n)
-    q0 = np.zeros(n)
-    q1 = np.zeros(n)
-    st = np.zeros(c, np.int64)
-    sg = np.ones(c)
-    st_acc = np.zeros(c, np.int64)
-    sg_acc = np.ones(c)
-    g0 = np.zeros(2 * c)
-    g1 = np.zeros(2 * c)
-    g2 = np.zeros(2 * c)
-    g_known = np.zeros(2 * c)
-    rfree = np.zeros(2 * c)
-    rq0 = np.zeros(2 * c)
-    rq1 = np.zeros(2 * c)
-    ra = np.zeros(2 * c)
-    rv = np.zeros(2 * c)
-    ru = np.zeros(2 * c)
-    g1_known = np.zeros(2 * c)
-    target = np.zeros(2 * c)
-    vrow = np.zeros(2 * c)
-    vtarget = np.zeros(2 * c)
-    S = np.zeros(2 * c)
-    accrow = np.zeros(2 * c)
-    fn1 = np.zeros(c)
-    kfe = kf.copy()  # sliding coefficients with the continuous part, at the current slip speed
-    kfe_n = kf.copy()  # the same at t_n
-    vslip = np.zeros(c)
-    tol_v = np.zeros(c)
-    hist_st = np.empty((max_iter + 1, c), np.int64)
-    hist_sg = np.empty((max_iter + 1, c))
-    (wsf, wsi, moving, acc_known, acc_target, acc_hist_st, acc_hist_sg, acc_opt_st, acc_opt_sg,
-     acc_nopt) = acceleration_workspace(c, max_iter)
-    opt_st = np.zeros((c, 4), np.int64)
-    opt_sg = np.ones((c, 4))
-    nopt = np.ones(c, np.int64)
     forced = 0
-    frictional = np.zeros(c, np.bool_)  # decided by the Coulomb coefficient, not the sliding one
-    for j in range(c):
-        frictional[j] = has_t[j] and kf[j] > 0.0
-    graze = np.zeros(c, np.bool_)
-    st_vel = np.zeros(c, np.int64)
     rest_count = 0
     vpeak = 0.0
-    rnorm = np.zeros(2 * c)
     for r in range(2 * c):
         for i in range(n):
             rnorm[r] += abs(rows[r, i])
@@ -726,11 +729,7 @@ def run(Lfac, Lm, Ms, Cs, Ks, has_damping, rows, Y, Z, CZ, DA, DM, DCZ,
                         forcing = True
                         hold_stuck(st, sg, hist_st, hist_sg, frictional)
                     continue
-                cycled = False
-                for kk in range(it):
-                    if same_state(hist_st[kk], hist_sg[kk], st, sg):
-                        cycled = True
-                if cycled:
+                if seen_before(hist_st, hist_sg, it, st, sg):
                     # the active-set iteration cycles: search all combinations of pair states
                     searching = True
                     combos = search_space(kind, frictional, fn1, fn_prev, nopt, opt_st, opt_sg)
@@ -839,11 +838,11 @@ def run(Lfac, Lm, Ms, Cs, Ks, has_damping, rows, Y, Z, CZ, DA, DM, DCZ,
                 finite = False
         if not finite:
             return 5, k + 1, -1, forced
-        U[k + 1] = u
-        V[k + 1] = v
         for i in range(n):
+            U[k + 1, i] = u[i]
+            V[k + 1, i] = v[i]
+            A[k + 1, i] = a[i]
             vpeak = max(vpeak, abs(v[i]))
-        A[k + 1] = a
         for j in range(c):
             ST[k + 1, j] = st_acc[j]
             SG[k + 1, j] = sg_acc[j]

@@ -66,7 +66,8 @@ def run(problem: Problem, *, beta0: float = 0.5, beta1: float = 0.5,
     Y, Z, CZ = (np.ascontiguousarray(x) for x in (Y, Z, CZ))
     DA, DM, DCZ = rows @ Y, rows @ Z, rows @ CZ
 
-    # initial state: consistent accelerations and the contact forces the initial state needs
+    # initial state: the free accelerations and the closed pairs; the kernel finds the contact
+    # forces this state needs (acceleration level) and the consistent accelerations
     u0, v0 = P.u0, P.v0
     a_free = P.solve_mass(P.load_at(0) - C @ v0 - P.model.K @ u0)
     closed = P.initially_closed()
@@ -74,18 +75,8 @@ def run(problem: Problem, *, beta0: float = 0.5, beta1: float = 0.5,
     vslip = rows[1::2] @ v0 - P.wsurf
     tol_v = (1e-10 * (np.abs(P.wsurf) + np.abs(rows[1::2] @ v0))
              + 1e-12 * P.dt * np.abs(rows @ a_free).max(initial=0.0) + 1e-300)
-    st0, sg0, g2_0 = np.zeros(c, np.int64), np.ones(c), np.zeros(2 * c)
-    if c:
-        kfe0 = np.array([_kernel.sliding_coefficient(P.kf[j], P.cgamma[j], P.ca[j], P.cb[j],
-                                                     P.cbeta[j], vslip[j]) for j in range(c)])
-        na = _kernel.acceleration_level(DM, st_v, vslip, P.kind, kfe0, P.ks, P.has_t & (P.kf > 0),
-                                        P.fn_grid[0], rows @ a_free, tol_v, int(max_iterations),
-                                        st0, sg0, g2_0,
-                                        *_kernel.acceleration_workspace(c, int(max_iterations)))
-        if na < 0:
-            raise ContactSolverError("the initial contact forces could not be found "
-                                     "(redundant or inconsistent constraints at t = 0)")
-    a0 = a_free - Z @ g2_0
+    kfe0 = np.array([_kernel.sliding_coefficient(P.kf[j], P.cgamma[j], P.ca[j], P.cb[j],
+                                                 P.cbeta[j], vslip[j]) for j in range(c)], float)
 
     N1 = P.nsteps + 1
     U, V, A = np.zeros((N1, n)), np.zeros((N1, n)), np.zeros((N1, n))
@@ -101,10 +92,14 @@ def run(problem: Problem, *, beta0: float = 0.5, beta1: float = 0.5,
     status, last, culprit, forced = _kernel.run(
         Lfac, P.Lm, P.Ms, P.Cs, P.Ks, P.has_damping, rows, Y, Z, CZ, DA, DM, DCZ,
         P.kind, P.has_t, P.kf, P.ks, P.gap, P.wsurf, P.cgamma, P.ca, P.cb, P.cbeta, P.fn_grid,
-        P.load_grid, P.load_vecs, P.load_sig, P.load_mode, dt, beta0, beta1, u0, v0, a0, g2_0,
-        st0, sg0, rest_from, rest_tol, int(max_iterations),
-        U, V, A, ST, SG, FN, FT, SN, STI, L0, L1, ITERS)
+        P.load_grid, P.load_vecs, P.load_sig, P.load_mode, dt, beta0, beta1, u0, v0, a_free, st_v,
+        vslip, kfe0, tol_v, rest_from, rest_tol, int(max_iterations),
+        U, V, A, ST, SG, FN, FT, SN, STI, L0, L1, ITERS,
+        *_kernel.workspace(n, c, int(max_iterations)))
     wall = time.perf_counter() - t_run
+    if status == 6:
+        raise ContactSolverError("the initial contact forces could not be found "
+                                 "(redundant or inconsistent constraints at t = 0)")
     if status >= 2:
         where = f"step {last} (t = {last * dt:.6g})"
         who = f", pair {culprit}" if culprit >= 0 else ""
