@@ -99,3 +99,17 @@ def test_machine_names_the_cpu():
 def test_unknown_quantity():
     with pytest.raises(ValueError):
         wp.reference_value("nope")
+
+
+def test_bar_outputs_locates_impact_and_release_inside_their_steps():
+    """Linear flight to the wall and away from it: the in-step estimate is exact, the samples
+    alone are off by a fraction of the step."""
+    t = np.arange(0.0, 2.0001, 0.1)
+    t_impact, t_release = 0.33, 1.27
+    gap = np.where(t < t_impact, t_impact - t, np.where(t > t_release, 0.5 * (t - t_release), 0.0))
+    velocity = np.where(t < t_impact, -1.0, np.where(t > t_release, 0.5, 0.0))
+    closed = (t >= t_impact) & (t <= t_release)
+    duration, _ = wp.bar_outputs(t, closed, np.zeros_like(t), gap, velocity)
+    assert abs(duration - (t_release - t_impact)) < 1e-12
+    on_grid, _ = wp.bar_outputs(t, closed, np.zeros_like(t))
+    assert abs(on_grid - (t_release - t_impact)) > 0.03

@@ -93,13 +93,28 @@ def bar_problem(elements: int = BAR["elements"]):
             np.full(n, -BAR["speed"]), BAR["t_end"])
 
 
-def bar_outputs(t, state_closed, momentum_over_mass):
-    """Contact duration (first closed sample to the first open one after the last closed) and
-    rebound velocity (the last momentum/mass) from a bar run's histories."""
+def bar_outputs(t, state_closed, momentum_over_mass, gap=None, velocity=None):
+    """Contact duration and rebound velocity (the last momentum/mass) from a bar run's histories.
+
+    The duration runs from the impact to the release. The impact lies in the step before the
+    first closed sample, the release in the step before the first open sample after the last
+    closed one. With the end node's ``gap`` and ``velocity`` histories both are located inside
+    their steps by free flight (to the wall from the open sample before the impact, back to it
+    from the open sample after the release), else they are those samples. Every family's output
+    goes through this same estimate (Siconos' too).
+    """
     closed = np.nonzero(state_closed)[0]
     if closed.size == 0 or closed[-1] + 1 >= t.size:
         return math.inf, float(momentum_over_mass[-1])
-    return float(t[closed[-1] + 1] - t[closed[0]]), float(momentum_over_mass[-1])
+    first, k = closed[0], closed[-1] + 1
+    impact, release = t[first], t[k]
+    if gap is not None:
+        if first > 0 and velocity[first - 1] < 0:
+            step = t[first] - t[first - 1]
+            impact = t[first - 1] + min(max(gap[first - 1] / -velocity[first - 1], 0.0), step)
+        if velocity[k] > 0:
+            release -= min(max(gap[k] / velocity[k], 0.0), t[k] - t[k - 1])
+    return float(release - impact), float(momentum_over_mass[-1])
 
 
 # ------------------------------------------------------------------ references
@@ -161,7 +176,10 @@ def _integrate_quantity(quantity: str, method: str, dt: float, options: dict):
     """``(value, cpu)`` of a time-stepping family (``integrate(..., method)``) on a quantity."""
     if quantity == "coulomb_stop":
         model, contacts, u0, v0, t_end = coulomb_problem()
-        res = integrate(model, contacts, u0, v0, t_end, dt, method=method, **options)
+        opts = dict(options)
+        if method == "penalty":
+            opts.setdefault("tangent_stiffness", 1e3)  # k_k of law (6): 1000 k
+        res = integrate(model, contacts, u0, v0, t_end, dt, method=method, **opts)
         return float(res.u[-1, 0]), res.stats["wall_time"]
     if quantity in ("bar_duration", "bar_rebound"):
         model, contacts, u0, v0, t_end = bar_problem()
@@ -170,7 +188,8 @@ def _integrate_quantity(quantity: str, method: str, dt: float, options: dict):
             opts["normal_stiffness"] = float(default_penalty(model, contacts)[0][0])
         res = integrate(model, contacts, u0, v0, t_end, dt, method=method, **opts)
         M = model.M
-        d, r = bar_outputs(res.t, res.state[:, 0] != 0, (res.v @ M).sum(axis=1) / M.sum())
+        d, r = bar_outputs(res.t, res.state[:, 0] != 0, (res.v @ M).sum(axis=1) / M.sum(),
+                           res.u[:, 0], res.v[:, 0])
         return (d if quantity == "bar_duration" else r), res.stats["wall_time"]
     if quantity == "ukp_psi_max":
         U = _ukp_module()
@@ -223,7 +242,8 @@ def _solve_ivp_quantity(quantity: str, rtol: float, alpha: float, method: str,
         model, contacts, u0, v0, t_end = bar_problem()
         res = solve_ivp_regularised(model, contacts, u0, v0, t_end, **kw)
         M = model.M
-        d, r = bar_outputs(res.t, res.normal_force[:, 0] > 0, (res.v @ M).sum(axis=1) / M.sum())
+        d, r = bar_outputs(res.t, res.normal_force[:, 0] > 0, (res.v @ M).sum(axis=1) / M.sum(),
+                           res.u[:, 0], res.v[:, 0])
         return (d if quantity == "bar_duration" else r), res.stats["wall_time"]
     if quantity == "ukp_psi_max":
         U = _ukp_module()
@@ -325,8 +345,15 @@ def _siconos_quantity(quantity: str, dt: float, repeat: int):
         if not out or not out.get("available"):
             raise RuntimeError("Siconos not available")
         o = out["outputs"]
-        value = o["contact_duration"] if quantity == "bar_duration" else o["rebound_velocity"]
-        value = math.inf if value is None else value
+        if quantity == "bar_rebound":
+            value = o["rebound_velocity"]
+        elif o.get("release_window") is None:
+            value = math.inf  # never released
+        else:  # the release located in its step as for every family: bar_outputs
+            w = o["release_window"]
+            value = bar_outputs(np.array([o["first_contact_time"]] + w["t"]),
+                                np.array([True, True, False]), np.zeros(3),
+                                np.array([0.0] + w["gap"]), np.array([-1.0] + w["velocity"]))[0]
     else:
         raise ValueError(f"the Siconos peer has no case for {quantity!r}")
     return float(value), float(out["time_per_step_s"] * out["steps"])
@@ -368,6 +395,8 @@ def family_variants(quantity: str) -> list[tuple[str, str, dict]]:
     variants = [("constraint", "constraint", {})]
     if "moreau-jean" in METHODS:
         variants.append(("moreau-jean", "moreau-jean", {}))
+    if "penalty" in METHODS:
+        variants.append(("penalty", "penalty", {}))
     if "arctan" in METHODS:
         for alpha in (1e3, 1e5):
             variants.append((f"arctan alpha={alpha:g}", "arctan", dict(alpha=alpha)))
