@@ -265,3 +265,19 @@ def test_stop_at_rest(method, options):
     assert res.status == 1 and "rest" in res.message
     assert 4 * math.pi < res.t[-1] < 4 * math.pi + 0.5
     assert res.u.shape[0] == res.t.size == res.stats["steps"] + 1
+
+
+@pytest.mark.parametrize("method, options", [("arctan", {}), ("penalty", dict(tangent_stiffness=1e3)),
+                                             ("moreau-jean", {})])
+def test_methods_without_a_continuous_part_refuse_friction_gamma(method, options):
+    """Families 2, 3 and 5 have no continuous friction part: they say so instead of running
+    plain Coulomb friction in its place; family 4 runs it."""
+    model = Model([[1.0]], [[1.0]])
+    pair = Contact(tangent=[1.0], friction=0.1, normal_force=1.0, friction_gamma=0.3,
+                      friction_curve=(3 / 7, 4 / 7, 1.0))
+    with pytest.raises(ValueError, match="continuous friction part"):
+        integrate(model, [pair], [1.05], [0.0], 1.0, 0.01, method=method, **options)
+    plus = integrate(model, [pair], [1.05], [0.0], 1.0, 0.01, method="coulomb-plus")
+    plain = integrate(model, [Contact(tangent=[1.0], friction=0.1, normal_force=1.0)],
+                         [1.05], [0.0], 1.0, 0.01)
+    assert abs(plus.u[-1, 0] - plain.u[-1, 0]) > 1e-4  # the continuous part changes the motion

@@ -9,6 +9,6 @@ from .result import (ContactSolverError, ContactWarning, EnergyGrowthWarning, Re
                      StabilityWarning)
 from .model import Contact, Model, SeparableLoad
 
-__version__ = "0.1.0"
+__version__ = "0.2.0"
 __all__ = ["Model", "Contact", "SeparableLoad", "integrate", "Result",
            "ContactSolverError", "ContactWarning", "EnergyGrowthWarning", "StabilityWarning"]

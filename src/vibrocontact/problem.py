@@ -44,6 +44,16 @@ def check_vector(name: str, x, n: int) -> np.ndarray:
     return x
 
 
+def reject_continuous_part(problem: "Problem", method: str) -> None:
+    """Methods without the continuous friction part (20) refuse pairs that have one, rather
+    than integrate plain Coulomb friction in its place."""
+    pairs = np.nonzero(problem.cgamma > 0.0)[0]
+    if pairs.size:
+        raise ValueError(f"method={method!r} has no continuous friction part (13)/(20), but "
+                         f"pair(s) {pairs.tolist()} set friction_gamma > 0: use "
+                         "method='coulomb-plus' (family 4)")
+
+
 def check_scalar(name: str, x) -> float:
     try:
         x = float(x)

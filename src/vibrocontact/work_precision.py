@@ -25,7 +25,8 @@ time that reaches a target error; :func:`recommend` picks the cheapest family pe
 :func:`measure_all` caches every curve on disk through :mod:`vibrocontact.sweep`.
 
 Families: ``"constraint"`` (1, the paper's method), ``"arctan"`` (2), ``"penalty"`` (3),
-``"moreau-jean"`` (5), ``"solve_ivp"`` (6, Radau/LSODA on (3') with a penalty normal law),
+``"coulomb-plus"`` (4, on ``coulomb_plus_stop``, the one quantity with a continuous friction
+part), ``"moreau-jean"`` (5), ``"solve_ivp"`` (6, Radau/LSODA on (3') with a penalty normal law),
 ``"event-driven"`` (7), ``"siconos"`` (Siconos 4.4 Moreau-Jean via ``benchmarks/siconos_peer.py``,
 only the bar and the Coulomb oscillator). Families the package does not provide (not in
 ``METHODS``) are skipped; a run that raises is recorded with its message.
@@ -52,7 +53,7 @@ from .methods import METHODS
 from .model import Contact, Model
 from .reference import default_penalty, event_driven, solve_ivp_regularised
 
-QUANTITIES = ("coulomb_stop", "bar_duration", "bar_rebound", "ukp_psi_max",
+QUANTITIES = ("coulomb_stop", "coulomb_plus_stop", "bar_duration", "bar_rebound", "ukp_psi_max",
               "vibromotor_link_step")
 TARGETS = (1e-2, 1e-3)
 
@@ -61,6 +62,10 @@ SICONOS_SCRIPT = Path(__file__).resolve().parents[2] / "benchmarks" / "siconos_p
 SYSTEM_PYTHON = "/usr/bin/python3"
 
 COULOMB = dict(x0=1.05, f_over_k=0.1, t_end=20.0)
+#: The continuous part (20) of family 4's quantity: beta = 1 keeps the oscillator's slip speeds
+#: (up to ~1) on the rising part of the curve; with the default beta = 10 they are far on the
+#: falling branch, where the sliding coefficient turns negative and no solver gets through.
+COULOMB_PLUS = dict(friction_gamma=0.3, friction_curve=(3 / 7, 4 / 7, 1.0))
 BAR = dict(elements=20, speed=1.0, t_end=4.0)
 UKP_ELEMENTS = 20
 
@@ -76,10 +81,12 @@ def _vibromotor_module():
 # ------------------------------------------------------------------ the scenes as models
 
 
-def coulomb_problem():
-    """``(model, contacts, u0, v0, t_end)`` of the Coulomb oscillator quantity."""
+def coulomb_problem(continuous: bool = False):
+    """``(model, contacts, u0, v0, t_end)`` of the Coulomb oscillator quantity; with
+    ``continuous``, the friction law has the continuous part :data:`COULOMB_PLUS` (family 4)."""
     model = Model([[1.0]], [[1.0]])
-    pair = Contact(tangent=[1.0], friction=COULOMB["f_over_k"], normal_force=1.0)
+    pair = Contact(tangent=[1.0], friction=COULOMB["f_over_k"], normal_force=1.0,
+                   **(COULOMB_PLUS if continuous else {}))
     return model, [pair], np.array([COULOMB["x0"]]), np.zeros(1), COULOMB["t_end"]
 
 
@@ -126,6 +133,11 @@ def reference_value(quantity: str) -> dict:
     if quantity == "coulomb_stop":
         _, t_stop, x_stop = exact.coulomb_oscillator(COULOMB["x0"], 1.0, COULOMB["f_over_k"])
         return dict(value=x_stop, kind="exact", scale=COULOMB["x0"], stop_time=t_stop)
+    if quantity == "coulomb_plus_stop":
+        model, contacts, u0, v0, t_end = coulomb_problem(continuous=True)
+        res = event_driven(model, contacts, u0, v0, t_end, rtol=1e-12)
+        return dict(value=float(res.u[-1, 0]), kind="event-driven", scale=COULOMB["x0"],
+                    events=len(res.events))
     if quantity in ("bar_duration", "bar_rebound"):
         model, contacts, u0, v0, t_end = bar_problem()
         res = event_driven(model, contacts, u0, v0, t_end, rtol=1e-12)
@@ -174,8 +186,8 @@ def _best_time(fn, repeat: int):
 
 def _integrate_quantity(quantity: str, method: str, dt: float, options: dict):
     """``(value, cpu)`` of a time-stepping family (``integrate(..., method)``) on a quantity."""
-    if quantity == "coulomb_stop":
-        model, contacts, u0, v0, t_end = coulomb_problem()
+    if quantity in ("coulomb_stop", "coulomb_plus_stop"):
+        model, contacts, u0, v0, t_end = coulomb_problem(quantity == "coulomb_plus_stop")
         opts = dict(options)
         if method == "penalty":
             opts.setdefault("tangent_stiffness", 1e3)  # k_k of law (6): 1000 k
@@ -234,8 +246,8 @@ def _solve_ivp_quantity(quantity: str, rtol: float, alpha: float, method: str,
                         reference: dict | None = None):
     """``(value, cpu)`` of family 6 (:func:`solve_ivp_regularised`) on a quantity."""
     kw = dict(alpha=alpha, method=method, rtol=rtol, atol=rtol * 1e-3)
-    if quantity == "coulomb_stop":
-        model, contacts, u0, v0, t_end = coulomb_problem()
+    if quantity in ("coulomb_stop", "coulomb_plus_stop"):
+        model, contacts, u0, v0, t_end = coulomb_problem(quantity == "coulomb_plus_stop")
         res = solve_ivp_regularised(model, contacts, u0, v0, t_end, **kw)
         return float(res.u[-1, 0]), res.stats["wall_time"]
     if quantity in ("bar_duration", "bar_rebound"):
@@ -269,8 +281,8 @@ def _solve_ivp_quantity(quantity: str, rtol: float, alpha: float, method: str,
 
 def _event_driven_quantity(quantity: str, rtol: float):
     """``(value, cpu)`` of family 7 at tolerance ``rtol``."""
-    if quantity == "coulomb_stop":
-        model, contacts, u0, v0, t_end = coulomb_problem()
+    if quantity in ("coulomb_stop", "coulomb_plus_stop"):
+        model, contacts, u0, v0, t_end = coulomb_problem(quantity == "coulomb_plus_stop")
         res = event_driven(model, contacts, u0, v0, t_end, rtol=rtol)
         return float(res.u[-1, 0]), res.stats["wall_time"]
     if quantity in ("bar_duration", "bar_rebound"):
@@ -365,6 +377,7 @@ def _siconos_quantity(quantity: str, dt: float, repeat: int):
 #: knob values. ``dt`` in the quantity's time unit; ``rtol`` for solve_ivp/event-driven.
 _DT = {
     "coulomb_stop": np.geomspace(0.2, 2e-4, 11),
+    "coulomb_plus_stop": np.geomspace(0.2, 2e-4, 11),
     "bar_duration": np.geomspace(0.05, 5e-5, 10),
     "bar_rebound": np.geomspace(0.05, 5e-5, 10),
     "ukp_psi_max": 2 * math.pi / np.array([25, 50, 100, 200, 400, 800, 1600, 3200]),
@@ -379,8 +392,8 @@ def knob_values(quantity: str, family: str) -> np.ndarray:
         return _RTOL.copy()
     if family == "solve_ivp":
         # the scenes' stiff penalty/regularised ODEs get very slow below 1e-6
-        return np.geomspace(1e-3, 1e-8, 6) if quantity in ("coulomb_stop", "bar_duration",
-                                                           "bar_rebound") \
+        return np.geomspace(1e-3, 1e-8, 6) if quantity in ("coulomb_stop", "coulomb_plus_stop",
+                                                           "bar_duration", "bar_rebound") \
             else np.geomspace(1e-3, 1e-6, 4)
     if quantity == "vibromotor_link_step":
         period = _vibromotor_module().setup().period
@@ -391,8 +404,11 @@ def knob_values(quantity: str, family: str) -> np.ndarray:
 
 
 def family_variants(quantity: str) -> list[tuple[str, str, dict]]:
-    """``(label, family, options)`` of every variant measured on ``quantity``."""
-    variants = [("constraint", "constraint", {})]
+    """``(label, family, options)`` of every variant measured on ``quantity``. On
+    ``coulomb_plus_stop`` the constraint runner is family 4 ("coulomb-plus"); the families
+    without a continuous friction part are run too and record that they refuse it."""
+    family1 = "coulomb-plus" if quantity == "coulomb_plus_stop" else "constraint"
+    variants = [(family1, family1, {})]
     if "moreau-jean" in METHODS:
         variants.append(("moreau-jean", "moreau-jean", {}))
     if "penalty" in METHODS:
@@ -612,7 +628,7 @@ def plot_work_precision(measurement: dict, ax=None, targets=TARGETS):
 
     if ax is None:
         _, ax = plt.subplots(figsize=(6.4, 4.4))
-    markers = {"constraint": "o", "moreau-jean": "s", "arctan": "^", "solve_ivp": "v",
+    markers = {"constraint": "o", "coulomb-plus": "o", "moreau-jean": "s", "arctan": "^", "solve_ivp": "v",
                "event-driven": "D", "siconos": "P", "penalty": "x"}
     for c in measurement["curves"]:
         keep = np.isfinite(c.error) & (c.cpu > 0)
@@ -620,7 +636,7 @@ def plot_work_precision(measurement: dict, ax=None, targets=TARGETS):
             continue
         err = np.maximum(c.error[keep], 1e-16)  # an exact hit is drawn at round-off
         ax.loglog(c.cpu[keep], err, marker=markers.get(c.family, "."), ms=4, label=c.label,
-                  lw=2.4 if c.family == "constraint" else 1.2)
+                  lw=2.4 if c.family in ("constraint", "coulomb-plus") else 1.2)
     for t in targets:
         ax.axhline(t, color="0.6", lw=0.8, ls="--")
     ax.set_xlabel("CPU time of the integration [s]")

@@ -34,7 +34,7 @@ import scipy.linalg as sla
 from numba import njit
 
 from .._kernel import band_cho_solve, band_matvec_add
-from ..problem import NORMAL, Problem, band, check_scalar
+from ..problem import NORMAL, Problem, band, check_scalar, reject_continuous_part
 from ..result import ContactSolverError, Result, STATUS_MESSAGES
 from .stability import check_energy
 
@@ -279,6 +279,7 @@ def run(problem: Problem, *, theta: float = 0.5, restitution: float = 0.0,
     """
     t_setup = time.perf_counter()
     P = problem
+    reject_continuous_part(P, "moreau-jean")
     theta = check_scalar("theta", theta)
     if not 0.5 <= theta <= 1.0:
         raise ValueError(f"theta must be in [1/2, 1] (theta < 1/2 is unstable), got {theta}")

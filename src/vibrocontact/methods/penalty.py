@@ -38,7 +38,7 @@ import scipy.linalg as sla
 from numba import njit
 
 from .._kernel import band_cho_solve, band_matvec_add
-from ..problem import NORMAL, Problem, band, check_scalar
+from ..problem import NORMAL, Problem, band, check_scalar, reject_continuous_part
 from ..result import ContactSolverError, Result, STATUS_MESSAGES
 from .constraint import check_newmark
 from .stability import check_energy
@@ -351,6 +351,7 @@ def run_forces(problem: Problem, *, method: str, law: int, beta0: float, beta1: 
     """Shared runner of families 2 and 3 (validated options in, Result out)."""
     t_setup = time.perf_counter()
     P = problem
+    reject_continuous_part(P, method)
     beta0, beta1 = check_newmark(P, beta0, beta1, stacklevel=5)
     newton_tol = check_scalar("newton_tol", newton_tol)
     if not newton_tol > 0:
