@@ -29,9 +29,8 @@ from .conftest import ROOT
 
 LIVE_NOTEBOOKS = [
     "tests/browser/fixtures/live_interact.ipynb",
-    # "book/vibromotor.ipynb": its view re-runs with more steps where a run needed forced-stick
-    # steps; three key presses then outlast OUTPUT_TIMEOUT on 2 cores (measured: timeout)
     "book/ukp.ipynb",  # the UKP scene: the printed step and the plot follow the slider
+    "book/vibromotor.ipynb",  # the vibromotor view
 ]
 
 SERVER_START_TIMEOUT = 90  # s
@@ -118,8 +117,10 @@ INTERACT_OUTPUT = """(box) => {
     const out = box.querySelector('.widget-output, .jupyter-widgets-output-area');
     if (!out) return null;
     const img = out.querySelector('img');
-    return {text: out.innerText.trim(), image: img ? img.getAttribute('src') : null,
-            readout: (box.querySelector('.widget-readout') || {}).innerText || null};
+    // textContent, not innerText: JupyterLab does not lay out cells scrolled out of its
+    // window, and innerText of an element that is not laid out is empty
+    return {text: out.textContent.trim(), image: img ? img.getAttribute('src') : null,
+            readout: (box.querySelector('.widget-readout') || {}).textContent || null};
 }"""
 
 
@@ -158,6 +159,7 @@ def test_slider_changes_the_output(jupyterlab, browser_context, notebook):
         assert error is None, f"a cell of {notebook} raised:\n{error}"
         box = page.locator(".widget-interact").first
         box.wait_for(state="visible", timeout=KERNEL_TIMEOUT)
+        box.scroll_into_view_if_needed()  # as a reader would, before moving a slider
         page.wait_for_function(KERNEL_IDLE, timeout=KERNEL_TIMEOUT)
         handle = box.element_handle()
         page.wait_for_function(
