@@ -75,21 +75,18 @@ def sliding_coefficient(kf, gamma, ca, cb, cbeta, v):
 
 
 @njit(cache=True, error_model="numpy", _nrt=False, inline="always")
-def small_solve(A, r0, idx, m):
+def small_solve(A, b, m, x, perm, y):
     """Solve the m x m system A x = b in place by Gaussian elimination with complete pivoting.
 
-    Scratch ``A`` holds the matrix in its leading m x m block and b in row ``r0``; x is written
-    to row ``r0 + 1``; row ``r0 + 2`` and ``idx[1]`` (the column permutation) are overwritten. Rows of 2-D scratch arrays rather than separate vectors: every array view or
-    argument of an inlined function costs an atomic reference-count pair in numba's code, and in
-    the time loop those pairs were most of the cost of a step.
+    ``A`` and ``b`` are overwritten; ``perm`` (int) and ``y`` are scratch of length >= m.
     Dependent rows (redundant constraints, e.g. two pairs on one DOF) get a zero multiplier when
     their equation is consistent; returns False when the system is singular and inconsistent.
     """
     for i in range(m):
-        idx[1, i] = i
+        perm[i] = i
     bscale = 0.0
     for i in range(m):
-        bscale = max(bscale, abs(A[r0, i]))
+        bscale = max(bscale, abs(b[i]))
     scale = 0.0
     for i in range(m):
         for j in range(m):
@@ -109,29 +106,29 @@ def small_solve(A, r0, idx, m):
         if bi != k:
             for j in range(m):
                 A[k, j], A[bi, j] = A[bi, j], A[k, j]
-            A[r0, k], A[r0, bi] = A[r0, bi], A[r0, k]
+            b[k], b[bi] = b[bi], b[k]
         if bj != k:
             for i in range(m):
                 A[i, k], A[i, bj] = A[i, bj], A[i, k]
-            idx[1, k], idx[1, bj] = idx[1, bj], idx[1, k]
+            perm[k], perm[bj] = perm[bj], perm[k]
         for i in range(k + 1, m):
             f = A[i, k] / A[k, k]
             if f != 0.0:
                 for j in range(k, m):
                     A[i, j] -= f * A[k, j]
-                A[r0, i] -= f * A[r0, k]
+                b[i] -= f * b[k]
     for i in range(rank, m):
-        if abs(A[r0, i]) > 1e-9 * max(bscale, 1e-300) + 1e-300:
+        if abs(b[i]) > 1e-9 * max(bscale, 1e-300) + 1e-300:
             return False
     for k in range(m):
-        A[r0 + 2, k] = 0.0
+        y[k] = 0.0
     for k in range(rank - 1, -1, -1):
-        s = A[r0, k]
+        s = b[k]
         for j in range(k + 1, rank):
-            s -= A[k, j] * A[r0 + 2, j]
-        A[r0 + 2, k] = s / A[k, k]
+            s -= A[k, j] * y[j]
+        y[k] = s / A[k, k]
     for k in range(m):
-        A[r0 + 1, idx[1, k]] = A[r0 + 2, k]
+        x[perm[k]] = y[k]
     return True
 
 
@@ -145,42 +142,45 @@ def solve_level(D, st, sg, kind, kf, base, target, g_known, g, wsf, wsi):
     system matrix is not symmetric. Solves ``sum_r' D[r, r'] g[r'] = base[r] - target[r]`` on the
     active rows and writes the full ``g`` (known prescribed friction included).
     Returns False on an inconsistent singular system. ``wsf`` (2c + 3, 2c) and ``wsi`` (2, 2c)
-    are scratch space, so that a step allocates nothing: rows 0..2c-1 of ``wsf`` hold the
-    matrix, rows 2c.. the vectors of :func:`small_solve`, ``wsi[0]`` the active rows.
+    are scratch space, so that a step allocates nothing.
     """
     c = st.shape[0]
+    rows_act = wsi[0]
     m = 0
     for j in range(c):
         if kind[j] == NORMAL and st[j] != OPEN:
-            wsi[0, m] = 2 * j
+            rows_act[m] = 2 * j
             m += 1
         if st[j] == STICK:
-            wsi[0, m] = 2 * j + 1
+            rows_act[m] = 2 * j + 1
             m += 1
+    W = wsf[: 2 * c]
+    rhs = wsf[2 * c]
+    x = wsf[2 * c + 1]
     for i in range(m):
-        r = wsi[0, i]
+        r = rows_act[i]
         acc = base[r] - target[r]
         for rr in range(2 * c):
             acc -= D[r, rr] * g_known[rr]
-        wsf[2 * c, i] = acc
+        rhs[i] = acc
         for i2 in range(m):
-            r2 = wsi[0, i2]
+            r2 = rows_act[i2]
             col = D[r, r2]
             j2 = r2 // 2
             if r2 % 2 == 0 and st[j2] == SLIP:
                 col += kf[j2] * sg[j2] * D[r, r2 + 1]
-            wsf[i, i2] = col
+            W[i, i2] = col
     if m > 0:
-        if not small_solve(wsf, 2 * c, wsi, m):
+        if not small_solve(W, rhs, m, x, wsi[1], wsf[2 * c + 2]):
             return False
     for r in range(2 * c):
         g[r] = g_known[r]
     for i in range(m):
-        r = wsi[0, i]
-        g[r] += wsf[2 * c + 1, i]
+        r = rows_act[i]
+        g[r] += x[i]
         j = r // 2
         if r % 2 == 0 and st[j] == SLIP:
-            g[r + 1] += kf[j] * sg[j] * wsf[2 * c + 1, i]
+            g[r + 1] += kf[j] * sg[j] * x[i]
     return True
 
 
@@ -256,17 +256,13 @@ def set_combination(index, nopt, opt_st, opt_sg, st, sg):
 
 
 @njit(cache=True, error_model="numpy", _nrt=False, inline="always")
-def seen_before(hist_st, hist_sg, count, st, sg):
-    """Whether the state (st, sg) is among the first ``count`` rows of the history."""
-    for k in range(count):
-        same = True
-        for j in range(st.shape[0]):
-            if hist_st[k, j] != st[j] or (st[j] == SLIP and hist_sg[k, j] != sg[j]):
-                same = False
-                break
-        if same:
-            return True
-    return False
+def same_state(a_st, a_sg, b_st, b_sg):
+    for j in range(a_st.shape[0]):
+        if a_st[j] != b_st[j]:
+            return False
+        if a_st[j] == SLIP and a_sg[j] != b_sg[j]:
+            return False
+    return True
 
 
 @njit(cache=True, error_model="numpy", _nrt=False, inline="always")
@@ -307,7 +303,7 @@ def acceleration_level(DM, st_v, vslip, kind, kf, ks, frictional, fn, acc_free_r
         if searching:
             set_combination(combo, nopt, opt_st, opt_sg, st, sg)
         elif it < max_iter:
-            for j in range(c):
+            for j in range(c):  # element-wise: a slice assignment needs numba's runtime
                 hist_st[it, j] = st[j]
                 hist_sg[it, j] = sg[j]
         known_friction(st, sg, kind, kf, fn, g_known)
@@ -351,7 +347,10 @@ def acceleration_level(DM, st_v, vslip, kind, kf, ks, frictional, fn, acc_free_r
             if combo >= combos:
                 return -1  # no consistent state
             continue
-        cycled = not consistent or seen_before(hist_st, hist_sg, it + 1, st, sg)
+        cycled = not consistent
+        for k in range(it + 1):
+            if same_state(hist_st[k], hist_sg[k], st, sg):
+                cycled = True
         if cycled:
             # the iteration cycles: search every combination of pair states for a consistent one
             searching = True
@@ -729,7 +728,11 @@ def run(Lfac, Lm, Ms, Cs, Ks, has_damping, rows, Y, Z, CZ, DA, DM, DCZ,
                         forcing = True
                         hold_stuck(st, sg, hist_st, hist_sg, frictional)
                     continue
-                if seen_before(hist_st, hist_sg, it, st, sg):
+                cycled = False
+                for kk in range(it):
+                    if same_state(hist_st[kk], hist_sg[kk], st, sg):
+                        cycled = True
+                if cycled:
                     # the active-set iteration cycles: search all combinations of pair states
                     searching = True
                     combos = search_space(kind, frictional, fn1, fn_prev, nopt, opt_st, opt_sg)
