@@ -184,20 +184,30 @@ def _best_time(fn, repeat: int):
     return value, best
 
 
+def _stiffness_options(method: str, options: dict, normal=None, tangent=None) -> dict:
+    """Options of a run with the quantity's default penalty stiffnesses (normal: arctan and
+    penalty; tangent, ``k_k`` of law (6): penalty), each times the variant's ``stiffness_scale``.
+    ``normal`` may be a callable, evaluated only when needed."""
+    opts = dict(options)
+    scale = float(opts.pop("stiffness_scale", 1.0))
+    if method in ("arctan", "penalty") and normal is not None:
+        opts.setdefault("normal_stiffness", scale * float(normal() if callable(normal) else normal))
+    if method == "penalty" and tangent is not None:
+        opts.setdefault("tangent_stiffness", scale * float(tangent))
+    return opts
+
+
 def _integrate_quantity(quantity: str, method: str, dt: float, options: dict):
     """``(value, cpu)`` of a time-stepping family (``integrate(..., method)``) on a quantity."""
     if quantity in ("coulomb_stop", "coulomb_plus_stop"):
         model, contacts, u0, v0, t_end = coulomb_problem(quantity == "coulomb_plus_stop")
-        opts = dict(options)
-        if method == "penalty":
-            opts.setdefault("tangent_stiffness", 1e3)  # k_k of law (6): 1000 k
+        opts = _stiffness_options(method, options, tangent=1e3)  # k_k = 1000 k
         res = integrate(model, contacts, u0, v0, t_end, dt, method=method, **opts)
         return float(res.u[-1, 0]), res.stats["wall_time"]
     if quantity in ("bar_duration", "bar_rebound"):
         model, contacts, u0, v0, t_end = bar_problem()
-        opts = dict(options)
-        if method in ("arctan", "penalty") and "normal_stiffness" not in opts:
-            opts["normal_stiffness"] = float(default_penalty(model, contacts)[0][0])
+        opts = _stiffness_options(method, options,
+                                  normal=lambda: default_penalty(model, contacts)[0][0])
         res = integrate(model, contacts, u0, v0, t_end, dt, method=method, **opts)
         M = model.M
         d, r = bar_outputs(res.t, res.state[:, 0] != 0, (res.v @ M).sum(axis=1) / M.sum(),
@@ -209,9 +219,7 @@ def _integrate_quantity(quantity: str, method: str, dt: float, options: dict):
             run = U.ukp(elements=UKP_ELEMENTS, dt=dt)
             return run.psi_max, run.result.stats["wall_time"]
         model, contacts, burst = U.ukp_model(elements=UKP_ELEMENTS)
-        opts = dict(options)
-        if method == "penalty":
-            opts.setdefault("tangent_stiffness", 100.0)
+        opts = _stiffness_options(method, options, tangent=100.0)
         res = integrate(model, contacts, np.zeros(model.n), np.zeros(model.n), burst + 400.0, dt,
                         method=method, stop_at_rest=burst,
                         rest_velocity=U.DEFAULT_REST_VELOCITY, **opts)
@@ -226,11 +234,8 @@ def _integrate_quantity(quantity: str, method: str, dt: float, options: dict):
             run = V.vibromotor(steps=max(int(round(10 * sc.period / dt)), 1))
             return run.link_step, run.result.stats["wall_time"]
         sc = V.setup()
-        opts = dict(options)
-        if method in ("arctan", "penalty") and "normal_stiffness" not in opts:
-            opts["normal_stiffness"] = float(default_penalty(sc.model, [sc.contact])[0][0])
-        if method == "penalty":
-            opts.setdefault("tangent_stiffness", opts["normal_stiffness"])
+        k_normal = float(default_penalty(sc.model, [sc.contact])[0][0])
+        opts = _stiffness_options(method, options, normal=k_normal, tangent=k_normal)
         steps = max(int(round(10 * sc.period / dt)), 1)
         dt = 10 * sc.period / steps
         res = integrate(sc.model, [sc.contact], sc.u_static, np.zeros(sc.model.n),
@@ -413,6 +418,7 @@ def family_variants(quantity: str) -> list[tuple[str, str, dict]]:
         variants.append(("moreau-jean", "moreau-jean", {}))
     if "penalty" in METHODS:
         variants.append(("penalty", "penalty", {}))
+        variants.append(("penalty stiffness x100", "penalty", dict(stiffness_scale=100.0)))
     if "arctan" in METHODS:
         for alpha in (1e3, 1e5):
             variants.append((f"arctan alpha={alpha:g}", "arctan", dict(alpha=alpha)))
