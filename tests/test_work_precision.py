@@ -11,6 +11,16 @@ import pytest  # noqa: E402
 from vibrocontact import work_precision as wp  # noqa: E402
 
 
+def test_cost_at_error_ignores_a_lucky_cheap_point():
+    """A coarse run that hits the target by luck, with a finer one above it, does not count."""
+    err = np.array([5e-3, 5e-2, 1e-3])
+    cpu = np.array([1e-4, 1e-3, 1e-2])
+    cost = wp.cost_at_error(err, cpu, 1e-2)
+    assert 1e-3 < cost < 1e-2
+    w = math.log(1e-2 / 5e-2) / math.log(1e-3 / 5e-2)
+    assert math.isclose(cost, 10 ** (-3 + w), rel_tol=1e-12)
+
+
 def test_cost_at_error_interpolates_in_log_log():
     cpu = np.array([1e-4, 1e-3, 1e-2])
     err = np.array([1e-1, 1e-2, 1e-3])  # error ~ 1e-5 / cpu

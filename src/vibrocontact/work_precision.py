@@ -525,12 +525,14 @@ def measure_all(quantities=QUANTITIES, **kwargs) -> dict:
 
 
 def cost_at_error(error, cpu, target: float) -> float:
-    """CPU time at which a work-precision curve first reaches ``error <= target``.
+    """CPU time from which a work-precision curve stays at ``error <= target``.
 
     The points are taken in order of increasing CPU time; between the last point above the
-    target and the first point at or below it, ``log cpu`` is interpolated linearly in
-    ``log error``. If the cheapest point already reaches the target its CPU time is returned (an
-    upper bound); NaN if no point reaches it.
+    target and the next one, ``log cpu`` is interpolated linearly in ``log error``. A cheap
+    point that is below the target by luck (an error that changes sign on the way) does not
+    count while a dearer one is above it, as in :func:`knob_at_error`. If every point reaches
+    the target the cheapest one's CPU time is returned (an upper bound); NaN if the dearest
+    point misses it.
     """
     error, cpu = np.asarray(error, float), np.asarray(cpu, float)
     keep = np.isfinite(error) & np.isfinite(cpu) & (cpu > 0)
@@ -539,10 +541,10 @@ def cost_at_error(error, cpu, target: float) -> float:
         return math.nan
     order = np.argsort(cpu)
     error, cpu = error[order], cpu[order]
-    hit = np.nonzero(error <= target)[0]
-    if hit.size == 0:
+    above = np.nonzero(error > target)[0]
+    k = above[-1] + 1 if above.size else 0
+    if k == error.size:
         return math.nan
-    k = hit[0]
     if k == 0:
         return float(cpu[0])
     e0, e1 = max(error[k - 1], 1e-300), max(error[k], 1e-300)
