@@ -644,7 +644,8 @@ def plot_work_precision(measurement: dict, ax=None, targets=TARGETS):
             continue
         err = np.maximum(c.error[keep], 1e-16)  # an exact hit is drawn at round-off
         ax.loglog(c.cpu[keep], err, marker=markers.get(c.family, "."), ms=4, label=c.label,
-                  lw=2.4 if c.family in ("constraint", "coulomb-plus") else 1.2)
+                  lw=2.4 if c.family in ("constraint", "coulomb-plus") else 1.2,
+                  color="k" if c.family == "siconos" else None)  # the 11th curve: not C0 again
     for t in targets:
         ax.axhline(t, color="0.6", lw=0.8, ls="--")
     ax.set_xlabel("CPU time of the integration [s]")
