@@ -86,6 +86,7 @@ def run(problem: Problem, *, beta0: float = 0.5, beta1: float = 0.5,
     ITERS = np.zeros(N1, np.int64)
     rest_from = math.inf if stop_at_rest is None else check_scalar("stop_at_rest", stop_at_rest)
     rest_tol = -1.0 if rest_velocity is None else check_scalar("rest_velocity", rest_velocity)
+    scratch = _kernel.workspace(n, c, int(max_iterations))
     setup_time = time.perf_counter() - t_setup
 
     t_run = time.perf_counter()
@@ -94,8 +95,7 @@ def run(problem: Problem, *, beta0: float = 0.5, beta1: float = 0.5,
         P.kind, P.has_t, P.kf, P.ks, P.gap, P.wsurf, P.cgamma, P.ca, P.cb, P.cbeta, P.fn_grid,
         P.load_grid, P.load_vecs, P.load_sig, P.load_mode, dt, beta0, beta1, u0, v0, a_free, st_v,
         vslip, kfe0, tol_v, rest_from, rest_tol, int(max_iterations),
-        U, V, A, ST, SG, FN, FT, SN, STI, L0, L1, ITERS,
-        *_kernel.workspace(n, c, int(max_iterations)))
+        U, V, A, ST, SG, FN, FT, SN, STI, L0, L1, ITERS, *scratch)
     wall = time.perf_counter() - t_run
     if status == 6:
         raise ContactSolverError("the initial contact forces could not be found "
