@@ -48,7 +48,7 @@ LAW_SPRING, LAW_ARCTAN = 0, 1  # tangential law codes of the compiled loop
 RESET_SATURATED, RESET_ZERO = 0, 1
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy", _nrt=False)
 def dense_solve(J, rhs, x, A, b):
     """Solve the small dense system ``J x = rhs`` (Gauss, partial pivoting); False if singular.
     ``A``, ``b`` are scratch of J's and rhs's shapes (no allocation inside the time loop)."""
@@ -85,7 +85,7 @@ def dense_solve(J, rhs, x, A, b):
     return True
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy", _nrt=False)
 def contact_forces(x, w, t1, kind, has_t, kf, gap, wsurf, fn1, law, alpha, kN, cN, kT, cT,
                    anchor, phi, Jx, Jw, saturated, branch, force_stick):
     """Row-space contact forces ``phi`` at row displacements ``x`` and velocities ``w``.
@@ -144,12 +144,22 @@ def contact_forces(x, w, t1, kind, has_t, kf, gap, wsurf, fn1, law, alpha, kN, c
                 Jw[rt, rn] = -kf[j] * sgn * dfn_dw
 
 
-@njit(cache=True)
+def force_workspace(n: int, c: int):
+    """The scratch arrays of :func:`run_force_laws` (zeros): rows of a few 2-D arrays."""
+    m2 = 2 * c
+    return (np.zeros((8, n)), np.zeros((11, m2)), np.zeros((4, m2, m2)), np.zeros((2, c)),
+            np.zeros((3, c), np.bool_), np.zeros((2, c), np.int64))
+
+
+# no reference counting (nothing in here allocates): each array argument of a call costs an
+# atomic increment and decrement otherwise, as in the constraint kernel (vibrocontact._kernel)
+@njit(cache=True, error_model="numpy", _nrt=False)
 def run_force_laws(Lfac, Ms, Cs, Ks, has_damping, rows, Y, DA, kind, has_t, kf, gap, wsurf,
                    fn_grid, load_grid, load_vecs, load_sig, load_mode, dt, beta0, beta1,
                    u0, v0, a0, phi0, law, alpha, kN, cN, kT, cT, reset, anchor0, newton_tol,
                    newton_max, stick_velocity, rest_from, rest_tol,
-                   U, V, A, ST, SG, FN, FT, SN, STI, ANCH, ITERS):
+                   U, V, A, ST, SG, FN, FT, SN, STI, ANCH, ITERS,
+                   wn, wr, wm, wc, wcb, wci):
     """GN22 time loop with contact forces solved by Newton in row space.
 
     Returns ``(status, last_step)``: status 0 ok, 1 stopped at rest (after ``rest_from``, all
@@ -164,39 +174,21 @@ def run_force_laws(Lfac, Ms, Cs, Ks, has_damping, rows, Y, DA, kind, has_t, kf, 
     m2 = 2 * c
     b0 = 0.5 * beta0 * dt * dt
     b1 = beta1 * dt
-    u = u0.copy()
-    v = v0.copy()
-    a = a0.copy()
-    U[0] = u
-    V[0] = v
-    A[0] = a
-    anchor = anchor0.copy()
-    phi = phi0.copy()
-    phi_prev = phi0.copy()
-    F = np.zeros(m2)
-    Jx = np.zeros((m2, m2))
-    Jw = np.zeros((m2, m2))
-    J = np.zeros((m2, m2))
-    J_work = np.zeros((m2, m2))
-    res = np.zeros(m2)
-    res_work = np.zeros(m2)
-    dphi = np.zeros(m2)
-    x = np.zeros(m2)
-    w = np.zeros(m2)
-    saturated = np.zeros(c, np.bool_)
-    branch = np.zeros(c, np.int64)
-    branch_prev = np.zeros(c, np.int64)
-    force_stick = np.zeros(c, np.bool_)
-    no_force = np.zeros(c, np.bool_)
-    rfree = np.zeros(m2)
-    rq0 = np.zeros(m2)
-    rq1 = np.zeros(m2)
-    G = np.zeros(n)
-    d0 = np.zeros(n)
-    q0 = np.zeros(n)
-    q1 = np.zeros(n)
-    R = np.zeros(n)
-    fn_prev = np.zeros(c)
+    # every array of the loop is a row of the workspace (zeros, from force_workspace)
+    u, v, a, G, d0, q0, q1, R = wn[0], wn[1], wn[2], wn[3], wn[4], wn[5], wn[6], wn[7]
+    phi, phi_prev, F, res, res_work, dphi, x, w, rfree, rq0, rq1 = (
+        wr[0], wr[1], wr[2], wr[3], wr[4], wr[5], wr[6], wr[7], wr[8], wr[9], wr[10])
+    Jx, Jw, J, J_work = wm[0], wm[1], wm[2], wm[3]
+    anchor, fn_prev = wc[0], wc[1]
+    saturated, force_stick, no_force = wcb[0], wcb[1], wcb[2]
+    branch, branch_prev = wci[0], wci[1]
+    for i in range(n):  # element-wise copies: a slice assignment needs numba's runtime
+        u[i], v[i], a[i] = u0[i], v0[i], a0[i]
+        U[0, i], V[0, i], A[0, i] = u0[i], v0[i], a0[i]
+    for r in range(m2):
+        phi[r] = phi_prev[r] = phi0[r]
+    for j in range(c):
+        anchor[j] = anchor0[j]
     for j in range(c):
         fn_prev[j] = -phi0[2 * j] if kind[j] == NORMAL else fn_grid[0, j]
         FN[0, j] = fn_prev[j]
@@ -299,9 +291,8 @@ def run_force_laws(Lfac, Ms, Cs, Ks, has_damping, rows, Y, DA, kind, has_t, kf, 
                 finite = False
         if not finite:
             return 5, k + 1
-        U[k + 1] = u
-        V[k + 1] = v
-        A[k + 1] = a
+        for i in range(n):
+            U[k + 1, i], V[k + 1, i], A[k + 1, i] = u[i], v[i], a[i]
         for j in range(c):
             rn, rt = 2 * j, 2 * j + 1
             fn = -phi[rn] if kind[j] == NORMAL else fn_grid[k + 1, j]
@@ -400,6 +391,7 @@ def run_forces(problem: Problem, *, method: str, law: int, beta0: float, beta1: 
     ITERS = np.zeros(N1, np.int64)
     rest_from = math.inf if stop_at_rest is None else check_scalar("stop_at_rest", stop_at_rest)
     rest_tol = -1.0 if rest_velocity is None else check_scalar("rest_velocity", rest_velocity)
+    scratch = force_workspace(n, c)
     setup_time = time.perf_counter() - t_setup
 
     t_run = time.perf_counter()
@@ -408,7 +400,7 @@ def run_forces(problem: Problem, *, method: str, law: int, beta0: float, beta1: 
         P.wsurf, P.fn_grid, P.load_grid, P.load_vecs, P.load_sig, P.load_mode, dt, beta0, beta1,
         P.u0, P.v0, a0, phi0, law, float(alpha), kN, cN, kT, cT, reset, anchor0,
         newton_tol, int(newton_max), float(stick_velocity), rest_from, rest_tol,
-        U, V, A, ST, SG, FN, FT, SN, STI, ANCH, ITERS)
+        U, V, A, ST, SG, FN, FT, SN, STI, ANCH, ITERS, *scratch)
     wall = time.perf_counter() - t_run
     where = f"step {last} (t = {last * dt:.6g})"
     if status == 3:
