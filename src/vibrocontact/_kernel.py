@@ -246,6 +246,17 @@ def hold_stuck(st, sg, hist_st, hist_sg, frictional):
 
 
 @njit(cache=True, error_model="numpy", _nrt=False, inline="always")
+def next_combination(combo, combos, st, sg, hist_st, hist_sg, frictional):
+    """Advance the exhaustive search; past its last combination no pair state is consistent and
+    the pairs are held stuck (:func:`hold_stuck`). Returns ``(combo, still_searching)``."""
+    combo += 1
+    if combo < combos:
+        return combo, True
+    hold_stuck(st, sg, hist_st, hist_sg, frictional)
+    return combo, False
+
+
+@njit(cache=True, error_model="numpy", _nrt=False, inline="always")
 def set_combination(index, nopt, opt_st, opt_sg, st, sg):
     """Decode a mixed-radix combination index into the pair states."""
     for j in range(st.shape[0]):
@@ -592,11 +603,9 @@ def run(Lfac, Lm, Ms, Cs, Ks, has_damping, rows, Y, Z, CZ, DA, DM, DCZ,
                         status = 4
                         break
                     if searching:
-                        combo += 1
-                        if combo >= combos:
-                            searching = False
-                            forcing = True
-                            hold_stuck(st, sg, hist_st, hist_sg, frictional)
+                        combo, searching = next_combination(combo, combos, st, sg, hist_st,
+                                                            hist_sg, frictional)
+                        forcing = not searching
                         continue
                     searching = True
                     combos = search_space(kind, frictional, fn1, fn_prev, nopt, opt_st, opt_sg)
@@ -719,14 +728,12 @@ def run(Lfac, Lm, Ms, Cs, Ks, has_damping, rows, Y, Z, CZ, DA, DM, DCZ,
                     converged = True
                     break
                 if searching:
-                    combo += 1
-                    if combo >= combos:
-                        # no combination of pair states satisfies Coulomb's law with this step (a
-                        # Painleve-type inconsistency): hold the closed friction pairs stuck, which
-                        # dissipates, decide only the normal set, and report it (stats, warning)
-                        searching = False
-                        forcing = True
-                        hold_stuck(st, sg, hist_st, hist_sg, frictional)
+                    # past the last combination no pair state satisfies Coulomb's law with this
+                    # step (a Painleve-type inconsistency): the closed friction pairs are held
+                    # stuck, which dissipates, only the normal set is decided, and it is reported
+                    combo, searching = next_combination(combo, combos, st, sg, hist_st, hist_sg,
+                                                        frictional)
+                    forcing = not searching
                     continue
                 cycled = False
                 for kk in range(it):
