@@ -1,4 +1,4 @@
-"""Tests of benchmarks/siconos_peer.py (the Siconos peer of the benchmarks).
+"""Tests of vibrocontact/siconos_peer.py (the Siconos peer of the benchmarks).
 
 The script runs under the system interpreter /usr/bin/python3 (Debian python3-siconos);
 these tests run in the venv and call it through subprocess.  They skip if the system
@@ -15,7 +15,7 @@ from pathlib import Path
 import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
-SCRIPT = ROOT / "benchmarks" / "siconos_peer.py"
+SCRIPT = ROOT / "src" / "vibrocontact" / "siconos_peer.py"
 SYS_PY = "/usr/bin/python3"
 
 

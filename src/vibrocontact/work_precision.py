@@ -27,7 +27,7 @@ time that reaches a target error; :func:`recommend` picks the cheapest family pe
 Families: ``"constraint"`` (1, the paper's method), ``"arctan"`` (2), ``"penalty"`` (3),
 ``"coulomb-plus"`` (4, on ``coulomb_plus_stop``, the one quantity with a continuous friction
 part), ``"moreau-jean"`` (5), ``"solve_ivp"`` (6, Radau/LSODA on (3') with a penalty normal law),
-``"event-driven"`` (7), ``"siconos"`` (Siconos 4.4 Moreau-Jean via ``benchmarks/siconos_peer.py``,
+``"event-driven"`` (7), ``"siconos"`` (Siconos 4.4 Moreau-Jean via ``vibrocontact/siconos_peer.py``,
 only the bar and the Coulomb oscillator). Families the package does not provide (not in
 ``METHODS``) are skipped; a run that raises is recorded with its message.
 """
@@ -58,7 +58,7 @@ QUANTITIES = ("coulomb_stop", "coulomb_plus_stop", "bar_duration", "bar_rebound"
 TARGETS = (1e-2, 1e-3)
 
 #: Siconos peer script (run with the system interpreter, see benchmarks/README.md).
-SICONOS_SCRIPT = Path(__file__).resolve().parents[2] / "benchmarks" / "siconos_peer.py"
+SICONOS_SCRIPT = Path(__file__).resolve().with_name("siconos_peer.py")
 SYSTEM_PYTHON = "/usr/bin/python3"
 
 COULOMB = dict(x0=1.05, f_over_k=0.1, t_end=20.0)
@@ -330,7 +330,7 @@ def siconos_available() -> tuple[bool, str]:
 
 def siconos_run(case: str, dt: float, t_end: float | None = None, repeat: int = 3,
                 **extra) -> dict | None:
-    """Run ``benchmarks/siconos_peer.py`` (system Python, one BLAS thread); its JSON or None."""
+    """Run ``vibrocontact/siconos_peer.py`` (system Python, one BLAS thread); its JSON or None."""
     cmd = [SYSTEM_PYTHON, str(SICONOS_SCRIPT), "--case", case, "--dt", repr(float(dt)),
            "--repeat", str(int(repeat)), "--threads", "1"]
     if t_end is not None:

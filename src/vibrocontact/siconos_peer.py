@@ -3,8 +3,8 @@
 
 Run with the *system* interpreter (Debian's ``python3-siconos`` is not in the venv)::
 
-    /usr/bin/python3 benchmarks/siconos_peer.py --case bar --dofs 21 --dt 1e-3 --t-end 4 --repeat 3
-    /usr/bin/python3 benchmarks/siconos_peer.py --case coulomb --dt 1e-3 --t-end 20
+    /usr/bin/python3 src/vibrocontact/siconos_peer.py --case bar --dofs 21 --dt 1e-3 --t-end 4 --repeat 3
+    /usr/bin/python3 src/vibrocontact/siconos_peer.py --case coulomb --dt 1e-3 --t-end 20
 
 Prints ONE JSON object on stdout and exits 0.  If siconos cannot be imported it prints
 ``{"available": false, "reason": ...}`` (still exit 0).  Bad arguments: exit 2.
