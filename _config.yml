@@ -73,10 +73,26 @@ sphinx:
       - sphinx_book_theme
       # Serves MathJax 3 from _static/mathjax instead of a CDN.
       - sphinx-mathjax-offline
+      # Exercises with toggled solutions, the algorithm box, the bibliography: each adds
+      # only a local stylesheet (no script, no CDN).
+      - sphinx_exercise
+      - sphinx_proof
+      - sphinxcontrib.bibtex
+    # The toc is numbered, so the book's own equations and figures are numbered per
+    # chapter, (3.2) and Fig. 5.1, and cannot be mistaken for the paper's (17) or Fig. 3
+    # (which the text always cites in words: "paper, eq. (17)").
     numfig: true
     math_numfig: true
     math_eqref_format: "({number})"
     numfig_secnum_depth: 1
+    numfig_format:
+      figure: "Fig. %s"
+      table: "Table %s"
+      code-block: "Listing %s"
+    bibtex_bibfiles:
+      - book/references.bib
+    bibtex_reference_style: author_year
+    bibtex_default_style: plain
     # myst-nb would load require.js and the widget html-manager from CDNs on any
     # page with widget state; display.interact keeps widgets out of the built
     # pages, and this keeps the CDN scripts out even if one slips through.

@@ -72,3 +72,36 @@ def test_sliding_impact_matches_the_row_replacement():
     # the step's impulses (position and velocity levels together) equal the derived jump's
     assert res.normal_impulse[1, 0] == pytest.approx(lam[0], rel=1e-12)
     assert -res.tangent_impulse[1, 0] == pytest.approx(mu[0], rel=1e-12)
+
+
+# ---- the book's helpers for the GN22 chapter ---------------------------------------------------
+
+def test_package_matches_scheme_at_other_numbers():
+    from vibrocontact.derived import package_matches_scheme
+    for args in ((0.02, 0.6, 0.55, 0.1, -2.0, 30.0), (1e-3, 0.5, 0.5, -1.0, 3.0, -7.0)):
+        for name, (symbolic, package) in package_matches_scheme(*args).items():
+            assert symbolic.shape == package.shape and np.allclose(symbolic, package,
+                                                                   rtol=1e-12), name
+
+
+@pytest.mark.parametrize("dt, gap", [(0.05, 0.01), (0.02, 0.005), (0.05, 0.02)])
+def test_wall_impact_step_closes_the_momentum_balance(dt, gap):
+    from vibrocontact.derived import wall_impact_step
+    out = wall_impact_step(dt=dt, gap=gap)
+    assert out["kkt_error"] < 1e-10 and out["wall_error"] < 1e-12
+    assert out["momentum_error"] < 1e-12
+    assert out["lambda0"] > 0 and out["impulse"] > 0
+    # the impulse is the arrival momentum less what the springs took over the step
+    assert abs(out["impulse"] - out["arrival_momentum"]) < 0.05 * out["arrival_momentum"]
+
+
+def test_wall_impact_step_against_integrate():
+    """The reference step and the solver agree on the first step of the same chain."""
+    from vibrocontact.derived import wall_impact_step
+    out = wall_impact_step(dt=0.05, gap=0.01)
+    K = np.array([[2.0, -1.0, 0.0], [-1.0, 2.0, -1.0], [0.0, -1.0, 1.0]])
+    model = Model(np.eye(3), K, 0.02 * K)
+    wall = Contact(normal=[0.0, 0.0, 1.0], gap=0.01)
+    res = integrate(model, [wall], np.zeros(3), [0.0, 0.0, 0.5], 0.05, 0.05)
+    assert np.allclose(res.u[1], out["U"], rtol=1e-9, atol=1e-14)
+    assert np.isclose(res.normal_impulse[1, 0], out["impulse"], rtol=1e-9)

@@ -238,3 +238,57 @@ def test_one_percent_frequency():
         assert x_value == pytest.approx(6.3**0.25, rel=3e-3)
     with pytest.raises(ValueError):
         eddy.one_percent_frequency(1e-3, 1.0, 1e-3, tolerance=0.0)
+
+
+# ---- rectangular bar and the UKP's own drive -------------------------------------------------
+
+def test_bar_loss_coefficient_limits_and_symmetry():
+    # a wide bar is a sheet: c -> a^2/12 (the factor of instantaneous_loss)
+    assert np.isclose(eddy.bar_loss_coefficient(1e-3, 1.0), 1e-6 / 12, rtol=1e-3)
+    # square of side a: Prandtl's torsion constant J = 0.140577 a^4, c = J/(4 a^2)
+    assert np.isclose(eddy.bar_loss_coefficient(2.0, 2.0), 0.140577 * 2.0**2 / 4, rtol=1e-5)
+    assert eddy.bar_loss_coefficient(1.0, 3.0) == eddy.bar_loss_coefficient(3.0, 1.0)
+    # below the sheet value and above the round rod's b^2/32 for the inscribed circle
+    assert 1 / 32 < eddy.bar_loss_coefficient(1.0, 1.0) < 1 / 12
+    with pytest.raises(ValueError, match="width"):
+        eddy.bar_loss_coefficient(0.0, 1.0)
+
+
+def test_bar_instantaneous_loss_against_finite_differences():
+    # solve laplacian(psi) = -1 on the 1 x 2 rectangle, psi = 0 on the edge, 5-point stencil
+    nx, ny = 40, 80
+    h = 1.0 / nx
+    N = (nx - 1) * (ny - 1)
+    import scipy.sparse as sparse
+    import scipy.sparse.linalg as spla
+    lap1 = lambda m: sparse.diags([1.0, -2.0, 1.0], [-1, 0, 1], shape=(m - 1, m - 1)) / h**2
+    L = sparse.kronsum(lap1(nx), lap1(ny))
+    psi = spla.spsolve(L.tocsc(), -np.ones(N))
+    # E = curl(psi z) with laplacian(psi) = dB/dt: (1/A) int |E|^2 = (dB/dt)^2 int psi1/A
+    coefficient_fd = psi.sum() * h * h / (1.0 * 2.0)
+    assert np.isclose(eddy.bar_loss_coefficient(1.0, 2.0), coefficient_fd, rtol=2e-3)
+    assert np.isclose(eddy.bar_instantaneous_loss(3.0, 1.0, 2.0, 0.5, 2.0),
+                      coefficient_fd * 9.0 * 2.0 / 0.5, rtol=2e-3)
+
+
+def test_ukp_core_flux_density_reproduces_the_normal_force():
+    from vibrocontact import transducer
+    case = transducer.example_ferrite_ukp()
+    B_dc, B_ac = eddy.ukp_core_flux_density(case)
+    # the flux Phi = B S1 crosses each gap of area S2: F_N = (Phi/S2)^2 S2/(2 mu0)
+    gap_B = B_dc * case.core_area_m2 / case.gap_area_m2
+    assert np.isclose(transducer.normal_force_of(case),
+                      gap_B**2 * case.gap_area_m2 / (2 * transducer.MU0), rtol=1e-12)
+    assert np.isclose(B_ac / B_dc, case.ac_current_A / case.bias_current_A, rtol=1e-12)
+
+
+def test_ukp_drive_budget_scales_with_resistivity_and_the_drive_does_work():
+    from vibrocontact import transducer
+    from vibrocontact.scenes import ukp
+    case = transducer.example_ferrite_ukp()
+    run = ukp(elements=2, steps_per_period=60)
+    low, high = (eddy.ukp_drive_budget(case, run, rho) for rho in (1.0, 100.0))
+    assert low["drive_work_J"] > 0 and low["drive_work_J"] == high["drive_work_J"]
+    assert np.isclose(low["eddy_loss_W"] / high["eddy_loss_W"], 100.0, rtol=1e-12)
+    assert np.isclose(low["frequency_Hz"], case.omega_rad_per_s / (2 * np.pi))
+    assert low["skin_depth_m"] > 10 * case.width_m        # low-frequency law applies

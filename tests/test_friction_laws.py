@@ -162,3 +162,27 @@ def test_family20_derivative_matches_finite_differences_and_sympy():
 @given(v=st.floats(-0.2, 0.2).filter(lambda x: abs(x) > 1e-9), gamma=st.floats(0, 80))
 def test_family20_is_odd(v, gamma):
     assert fl.family20(-v, 1.0, gamma) == pytest.approx(-fl.family20(v, 1.0, gamma), rel=1e-12)
+
+
+# ------------------------------------------------------------ the chapter's studies
+
+def test_arctan_step_study_stable_unstable_and_implicit():
+    study = fl.arctan_step_study(push=0.1, alpha=200.0, factors=(0.8, 1.2))
+    creep = study["creep"]
+    assert np.isclose(study["explicit"][0.8][-1], creep, rtol=1e-6)
+    assert abs(study["explicit"][1.2][-1] - creep) > 0.1 * creep
+    assert np.isclose(study["implicit"][-1], creep, rtol=1e-9)
+    # the creep velocity balances the push: -F_T(v_creep) = push
+    assert np.isclose(-fl.arctan_friction(creep, 1.0, 200.0), 0.1, rtol=1e-12)
+    with pytest.raises(ValueError, match="push"):
+        fl.arctan_step_study(push=1.5)
+
+
+def test_spring_dashpot_cycles_work_ordering_and_parallelogram():
+    out = fl.spring_dashpot_cycles(kf_fn=1.0, k_contact=10.0, amplitude=0.5)
+    work = out["work"]
+    assert np.isclose(work["saturated"], 2 * 1.0 * (2 * 0.5 - 2 * 1.0 / 10.0), rtol=2e-3)
+    assert work["zero"] < work["saturated"] < work["coulomb"] == 2.0
+    assert work["damped"] > work["saturated"]      # the dashpot adds dissipation
+    stiff = fl.spring_dashpot_cycles(kf_fn=1.0, k_contact=1000.0, amplitude=0.5)
+    assert abs(stiff["work"]["saturated"] - 2.0) < 0.01

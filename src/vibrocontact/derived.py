@@ -327,3 +327,83 @@ def normal_impulse_of_step(normal_force_start, lambda0, lambda1, dt, beta1):
 
     return (dt * ((1.0 - beta1) * np.asarray(normal_force_start, dtype=float)
                   + beta1 * np.asarray(lambda0, dtype=float)) + np.asarray(lambda1, dtype=float))
+
+
+def package_matches_scheme(dt=0.02, beta0=0.6, beta1=0.55, u=0.1, v=-2.0, a=30.0):
+    """The sympy GN22 predictors and coefficients against :mod:`vibrocontact.newmark`.
+
+    Evaluates :func:`gn22_scheme` at one set of numbers and returns
+    ``{name: (sympy values, package values)}`` for ``"q"`` (predictors), ``"b"``
+    (coefficients) and ``"b*, q*"`` (the normalised ``b1*, b2*, q1*, q2*``).
+    """
+    import numpy as np
+    import sympy as sp
+
+    from . import newmark
+
+    scheme = gn22_scheme(2)
+    (b0, b1, _), (U0, U1, U2) = scheme["beta"], scheme["U"]
+    numbers = {scheme["dt"]: dt, b0: beta0, b1: beta1, U0: u, U1: v, U2: a}
+
+    def value(e):
+        return float(sp.sympify(e).subs(numbers))
+
+    (b1s, b2s), (q1s, q2s) = newmark.normalised(dt, beta0, beta1, u, v, a)
+    return {
+        "q": (np.array([value(e) for e in scheme["q"]]),
+              np.asarray(newmark.predictors(u, v, a, dt), float)),
+        "b": (np.array([value(e) for e in scheme["b"]]),
+              np.asarray(newmark.coefficients(dt, beta0, beta1), float)),
+        "b*, q*": (np.array([value(e) for e in scheme["b_star"][1:] + scheme["q_star"][1:]]),
+                   np.array([b1s, b2s, q1s, q2s], float)),
+    }
+
+
+def wall_impact_step(dt=0.05, gap=0.01, speed=0.5, beta0=0.5, beta1=0.5):
+    """One constrained GN22 step of a 3-mass chain whose free end reaches a wall.
+
+    The chain (unit masses, springs ``[2 -1 0; -1 2 -1; 0 -1 1]``, damping ``0.02 K``, fixed at
+    the left) starts at rest except the free end, moving at ``speed`` towards a wall ``gap``
+    away; :func:`constrained_step_function` takes one step of ``dt`` with the wall's row
+    enforced. Returns a dict: ``U``, ``lambda0`` [force], ``lambda1`` [impulse]; ``kkt_error``
+    (largest difference from a direct solve of the KKT system (the paper's eq. 12)),
+    ``momentum_error`` (of the momentum balance with the impulse of
+    :func:`normal_impulse_of_step`); ``impulse`` (that ``S_N``), ``arrival_momentum``
+    (``m v`` of the free end) and ``end_force_reading`` (``(F_N(t) + F_N(t+dt)) dt/2 +
+    lambda1`` with ``F_N(t+dt) = lambda0 + lambda2``, the other reading of the scan).
+    """
+    import numpy as np
+
+    from . import newmark
+
+    step = constrained_step_function()
+    M = np.eye(3)
+    K = np.array([[2.0, -1.0, 0.0], [-1.0, 2.0, -1.0], [0.0, -1.0, 1.0]])
+    C = 0.02 * K
+    wall = np.array([[0.0, 0.0, 1.0]])
+    gaps = np.array([gap])
+    u, v = np.zeros(3), np.array([0.0, 0.0, speed])
+    a = np.linalg.solve(M, -(C @ v + K @ u))           # consistent at t, pair open
+    U, lambda0, lambda1 = step(M, C, K, np.zeros(3), wall, gaps, u, v, a, dt, beta0, beta1)
+    (b1s, b2s), (q1s, q2s) = newmark.normalised(dt, beta0, beta1, u, v, a)
+    A = b2s * M + b1s * C + K
+    G = -(M @ q2s + C @ q1s)
+    kkt = np.linalg.solve(np.block([[A, wall.T], [wall, np.zeros((1, 1))]]), np.r_[G, gaps])
+    v_minus = q1s + b1s * U
+    v_plus = v_minus - np.linalg.solve(M, wall.T @ lambda1)
+    start_force = np.zeros(1)                           # open at t: F_N(t) = 0
+    impulse = normal_impulse_of_step(start_force, lambda0, lambda1, dt, beta1)
+
+    def elastic(uu, vv):
+        return -(C @ vv + K @ uu)
+
+    balance = M @ (v_plus - v) - dt * ((1 - beta1) * elastic(u, v) + beta1 * elastic(U, v_minus))
+    a_minus = q2s + b2s * U
+    lambda2 = np.linalg.solve(wall @ np.linalg.solve(M, wall.T), wall @ a_minus)
+    end_reading = (start_force + lambda0 + lambda2) / 2 * dt + lambda1
+    return dict(U=U, lambda0=float(lambda0[0]), lambda1=float(lambda1[0]),
+                kkt_error=float(np.abs(np.r_[U, lambda0] - kkt).max()),
+                wall_error=float(abs(wall @ U - gaps)[0]),
+                momentum_error=float(np.abs(balance + wall.T @ impulse).max()),
+                impulse=float(impulse[0]), arrival_momentum=float(M[2, 2] * v[2]),
+                end_force_reading=float(end_reading[0]))

@@ -308,3 +308,118 @@ def sheet_loss_time_domain(mean_B, t, b, rho, mu, V, n_cells=100):
         previous, current = current, advance(bdf2, rhs, mean_B[step] / mu)
         loss[step] = loss_of(current)
     return loss
+
+
+def bar_loss_coefficient(width, height, terms=200):
+    """``c`` of the low-frequency eddy loss of a rectangular bar, ``p = c (dB/dt)^2 V/rho``.
+
+    A bar of cross-section ``width x height`` (m, any order) with the flux density ``B(t)``
+    along its axis, uniform over the section (low frequency). The eddy field is the curl of a
+    stream function ``psi`` with ``laplacian(psi) = -dB/dt`` and ``psi = 0`` on the surface,
+    the same problem as Prandtl's torsion of the bar, so the loss per volume is
+    ``(dB/dt)^2 J/(4 rho A)`` with the torsion constant
+    ``J = a^3 c [1/3 - (64 a/(pi^5 c)) sum_{n odd} tanh(n pi c/(2a))/n^5]`` (``a <= c`` the
+    sides, ``A = a c``). Returns ``c = J/(4A)`` in m^2: ``a^2/12`` for a sheet (``c >> a``,
+    the factor of :func:`instantaneous_loss`) and ``0.03515 a^2`` for a square.
+    """
+    a, c = sorted((float(width), float(height)))
+    if not a > 0:
+        raise ValueError(f"width and height must be > 0 m, got {width!r}, {height!r}")
+    n = np.arange(1, 2 * terms, 2, dtype=float)
+    series = np.sum(np.tanh(n * math.pi * c / (2 * a)) / n**5)
+    torsion = a**3 * c * (1 / 3 - 64 * a / (math.pi**5 * c) * series)
+    return torsion / (4 * a * c)
+
+
+def bar_instantaneous_loss(dB_dt, width, height, rho, V):
+    """Instantaneous low-frequency eddy loss [W] of a rectangular bar (a rod of the UKP).
+
+    ``p(t) = c (dB/dt)^2 V/rho`` with ``c`` from :func:`bar_loss_coefficient`; ``dB_dt``
+    in T/s (scalar or array), ``width``, ``height`` in m, ``rho`` in ohm m, ``V`` in m^3.
+    Valid while the skin depth stays large against the section (see :func:`skin_depth`).
+    """
+    if not rho > 0 or not V > 0:
+        raise ValueError(f"rho and V must be > 0, got rho={rho!r}, V={V!r}")
+    return bar_loss_coefficient(width, height) * np.square(dB_dt) * V / rho
+
+
+def ukp_core_flux_density(case):
+    """``(B_c, B_a)`` [T]: the DC part and the AC amplitude of the flux density in the rod of a
+    UKP (:class:`vibrocontact.transducer.UKPCase`), ``B = mu_r mu0 H`` with ``H`` from the
+    reluctance network of :func:`vibrocontact.transducer.field_amplitudes`."""
+    from . import transducer
+
+    H_c, H_a = transducer.field_amplitudes(
+        case.bias_current_A, case.ac_current_A, case.turns, case.length_m, case.core_area_m2,
+        case.gap_m, case.gap_area_m2, case.relative_permeability)
+    mu = case.relative_permeability * transducer.MU0
+    return mu * H_c, mu * H_a
+
+
+def ukp_drive_budget(case, run, rho):
+    """Eddy loss of a UKP's own drive against the mechanical work of one step.
+
+    ``case``: the physical :class:`~vibrocontact.transducer.UKPCase` whose dimensionless
+    groups the scene ``run`` (a :class:`~vibrocontact.scenes.ukp.UKPRun`) simulates; ``rho``
+    the core's resistivity [ohm m] (a ferrite's is not in the case: pass it). Over the
+    burst of ``periods`` drive periods the function returns a dict (SI units):
+
+    ``frequency_Hz``, ``B_dc_T``, ``B_ac_T``; ``skin_depth_m`` (at the drive frequency);
+    ``eddy_loss_W`` (mean of :func:`bar_instantaneous_loss` over a period, B_dc does not
+    dissipate) and ``eddy_energy_J`` over the burst; ``drive_work_J``, the work of the
+    end-force pair ``[P, 0, ..., -P] sin(omega t)`` on the rod over the burst (from the
+    run's end velocities), and ``drive_power_W`` (over the burst); ``step_work_J``, the pull
+    ``F`` times the step ``psi_max``; and ``eddy_over_drive``, ``eddy_energy_J/drive_work_J``.
+    """
+    from . import transducer
+
+    units = transducer.paper_units(case)
+    frequency = case.omega_rad_per_s / (2 * math.pi)
+    B_dc, B_ac = ukp_core_flux_density(case)
+    volume = case.core_area_m2 * case.length_m
+    coefficient = bar_loss_coefficient(case.width_m, case.height_m)
+    omega = case.omega_rad_per_s
+    eddy_loss = coefficient * (omega * B_ac) ** 2 / 2 * volume / rho   # mean of cos^2 = 1/2
+    burst = run.burst_duration * units.time_s
+    p = run.parameters
+    t = run.t
+    drive = p["drive_sign"] * p["damping"] * np.where(t < run.burst_duration,
+                                                       np.sin(p["omega"] * t), 0.0)
+    power = drive * (run.left_velocity - run.right_velocity)        # +P left, -P right
+    work = float(np.trapezoid(power, t)) * units.force_N * units.displacement_m
+    step_work = (p["force"] * units.force_N) * (run.psi_max * units.displacement_m)
+    mu = case.relative_permeability * transducer.MU0
+    return dict(frequency_Hz=frequency, B_dc_T=B_dc, B_ac_T=B_ac,
+                skin_depth_m=skin_depth(rho, frequency, mu), eddy_loss_W=eddy_loss,
+                eddy_energy_J=eddy_loss * burst, burst_s=burst, drive_work_J=work,
+                drive_power_W=work / burst, step_work_J=step_work,
+                eddy_over_drive=eddy_loss * burst / work)
+
+
+def format_frequency(value):
+    """A frequency [Hz] with an SI prefix, for tables and labels (``"60.6 kHz"``)."""
+    for scale, unit in ((1e9, "GHz"), (1e6, "MHz"), (1e3, "kHz"), (1.0, "Hz")):
+        if value >= scale:
+            return f"{value / scale:.3g} {unit}"
+    return f"{value:.3g} Hz"
+
+
+def biased_sine_sheet_losses(x_value, b, rho, mu, B_dc, B_ac, periods=4, steps=400):
+    """The instantaneous loss of a sheet under ``B = B_dc + B_ac sin(wt)``, two ways.
+
+    The drive frequency is the one at which the sheet (full thickness ``b`` m, resistivity
+    ``rho`` ohm m, permeability ``mu`` H/m) is ``x_value`` skin depths thick. Runs
+    :func:`sheet_loss_time_domain` over ``periods`` periods of ``steps`` steps and returns,
+    over the last period, ``(phase t/T, B, p_law, p_diffusion)``: the flux density [T] and
+    the low-frequency law :func:`instantaneous_loss` and the diffusion solution, both over
+    the mean of :func:`classical_loss` for the AC amplitude alone.
+    """
+    f_drive = rho * x_value**2 / (math.pi * mu * b**2)
+    times = np.arange(periods * steps + 1) / (steps * f_drive)
+    flux, flux_rate = biased_sine_flux_density(times, B_dc, B_ac, f_drive)
+    law = instantaneous_loss(flux_rate, b, rho, 1.0)
+    diffusion = sheet_loss_time_domain(flux, times, b=b, rho=rho, mu=mu, V=1.0)
+    mean_classical = classical_loss(B_ac, f_drive, b, rho, 1.0)
+    last = slice(-steps - 1, None)
+    phase = times[last] * f_drive - (periods - 1)
+    return phase, flux[last], law[last] / mean_classical, diffusion[last] / mean_classical

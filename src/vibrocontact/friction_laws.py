@@ -185,7 +185,7 @@ def _family20_bracket(s, a, b, beta):
 
 
 def family20(v, kf_fn, gamma, a=3 / 7, b=4 / 7, beta=10.0, velocity_scale=1.0):
-    """The full friction law (20), read literally (METHOD.md section 3)::
+    """The full friction law (20), read literally::
 
         F_T = -kf_fn sign(v) [1 + gamma (1 - a e^{beta|s|} - b e^{-beta|s|})],  s = velocity_scale v
 
@@ -247,3 +247,52 @@ def family20_bracket_zero(a=3 / 7, b=4 / 7, beta=10.0, velocity_scale=1.0):
     literally, falls without bound.
     """
     return math.log(b / a) / (beta * velocity_scale)
+
+
+# ------------------------------------------------------------ the chapter's two studies
+
+
+def arctan_step_study(push=0.1, mass=1.0, kf_fn=1.0, alpha=200.0, n_steps=60,
+                      factors=(0.8, 1.2), implicit_factor=20.0):
+    """A block under ``push`` on the law (3'), stepped explicitly and implicitly.
+
+    The steps are multiples of the explicit limit ``2 mass/c`` (``c`` from
+    :func:`arctan_slope`): :func:`arctan_block_explicit` at each of ``factors`` and
+    :func:`arctan_block_implicit` (Newton) at ``implicit_factor``. Returns a dict with
+    ``dt_limit``, ``creep`` (the steady slip ``tan(pi push/(2 kf_fn))/alpha`` where the
+    regularised force balances the push), ``explicit`` ``{factor: velocities}``,
+    ``implicit`` (velocities) and ``newton_iterations`` (per step).
+    """
+    if not 0 <= push < kf_fn:
+        raise ValueError(f"push must lie in [0, kf_fn) (below the friction limit), got {push!r}")
+    dt_limit = 2 * mass / arctan_slope(kf_fn, alpha)
+    creep = math.tan(math.pi * push / (2 * kf_fn)) / alpha
+    explicit = {f: arctan_block_explicit(0.0, push, mass, kf_fn, alpha, f * dt_limit, n_steps)
+                for f in factors}
+    implicit, iterations = arctan_block_implicit(0.0, push, mass, kf_fn, alpha,
+                                                 implicit_factor * dt_limit, n_steps)
+    return dict(dt_limit=dt_limit, creep=creep, explicit=explicit, implicit=implicit,
+                implicit_factor=implicit_factor, newton_iterations=iterations)
+
+
+def spring_dashpot_cycles(kf_fn=1.0, k_contact=10.0, amplitude=0.5, c_contact=2.0,
+                          cycles=2, samples=8001):
+    """The law (6) along a prescribed slip ``x = amplitude sin t`` over ``cycles`` cycles.
+
+    Returns a dict: ``slip`` and ``time`` of the last cycle, ``force`` ``{"zero",
+    "saturated", "damped"}`` (the literal reset, the elasto-plastic reset, and the
+    elasto-plastic one with the dashpot ``c_contact``; forces on the body), and ``work``
+    per cycle of each (:func:`dissipated_work`), with ``coulomb`` ``4 kf_fn amplitude``.
+    """
+    time = np.linspace(0.0, cycles * 2 * math.pi, samples)
+    slip = amplitude * np.sin(time)
+    dt = time[1]
+    force = {reset: spring_dashpot_history(slip, dt, kf_fn, k_contact, 0.0, reset=reset)
+             for reset in ("zero", "saturated")}
+    force["damped"] = spring_dashpot_history(slip, dt, kf_fn, k_contact, c_contact,
+                                             reset="saturated")
+    last = time >= (cycles - 1) * 2 * math.pi
+    work = {name: dissipated_work(slip[last], f[last]) for name, f in force.items()}
+    work["coulomb"] = 4 * kf_fn * amplitude
+    return dict(time=time[last], slip=slip[last],
+                force={name: f[last] for name, f in force.items()}, work=work)

@@ -30,14 +30,15 @@ def observed_order(dts, errors) -> float:
     return float(np.polyfit(np.log(dts[keep]), np.log(errors[keep]), 1)[0])
 
 
-def coulomb_oscillator_case(dt: float, x0: float = 1.0, f_over_k: float = 0.1, periods: float = 4.0):
+def coulomb_oscillator_case(dt: float, x0: float = 1.0, f_over_k: float = 0.1, periods: float = 4.0,
+                            **options):
     """``x'' + x = -F sign(x')``, ``m = k = 1``: free decay from rest at ``x0``.
 
     ``error``: max over the run of ``|x - x_exact| / x0``. Also the stop position and time.
     """
     model = Model([[1.0]], [[1.0]])
     pair = Contact(tangent=[1.0], friction=f_over_k, normal_force=1.0)
-    res = integrate(model, [pair], [x0], [0.0], periods * 2 * math.pi, dt)
+    res = integrate(model, [pair], [x0], [0.0], periods * 2 * math.pi, dt, **options)
     x = res.u[:, 0]
     x_ex = exact.coulomb_oscillator_x(res.t, x0, 1.0, f_over_k)
     _, t_stop, x_stop = exact.coulomb_oscillator(x0, 1.0, f_over_k)
@@ -49,7 +50,7 @@ def coulomb_oscillator_case(dt: float, x0: float = 1.0, f_over_k: float = 0.1, p
 
 
 def ramp_block_case(dt: float, rate: float = 1.0, kf_fn: float = 0.5, ks_fn: float | None = None,
-                    mass: float = 1.0, t_end: float = 2.0):
+                    mass: float = 1.0, t_end: float = 2.0, **options):
     """Block under ``F = rate t``; ``error``: ``|x(t_end) - exact| / exact``.
 
     Also the breakaway time (first time the pair is reported slipping), the push there, and the
@@ -58,7 +59,7 @@ def ramp_block_case(dt: float, rate: float = 1.0, kf_fn: float = 0.5, ks_fn: flo
     ks_fn = kf_fn if ks_fn is None else ks_fn
     model = Model([[mass]], [[0.0]], load=SeparableLoad([rate], lambda t: t))
     pair = Contact(tangent=[1.0], friction=kf_fn, static_friction=ks_fn, normal_force=1.0)
-    res = integrate(model, [pair], [0.0], [0.0], t_end, dt)
+    res = integrate(model, [pair], [0.0], [0.0], t_end, dt, **options)
     x_ex, tb = exact.ramp_block(res.t, mass, rate, kf_fn, ks_fn)
     first = int(np.argmax(res.state[:, 0] == 2))
     return dict(result=res, error=float(abs(res.u[-1, 0] - x_ex[-1]) / x_ex[-1]),
@@ -68,7 +69,7 @@ def ramp_block_case(dt: float, rate: float = 1.0, kf_fn: float = 0.5, ks_fn: flo
 
 
 def den_hartog_case(steps_per_period: int, frequency_ratio: float = 1.5,
-                    friction_ratio: float = 0.6, periods: int = 12):
+                    friction_ratio: float = 0.6, periods: int = 12, **options):
     """Forced Coulomb oscillator (``m = k = P = 1``) started on Den Hartog's periodic orbit.
 
     ``error``: relative error of the amplitude over the last two forcing periods.
@@ -79,7 +80,7 @@ def den_hartog_case(steps_per_period: int, frequency_ratio: float = 1.5,
     pair = Contact(tangent=[1.0], friction=r, normal_force=1.0)
     T = 2 * math.pi / b
     dt = T / steps_per_period
-    res = integrate(model, [pair], [X], [0.0], periods * T, dt)
+    res = integrate(model, [pair], [X], [0.0], periods * T, dt, **options)
     tail = res.t >= (periods - 2) * T
     amp = float(np.abs(res.u[tail, 0]).max())
     A = exact.den_hartog_amplitude(b, r)
@@ -88,7 +89,7 @@ def den_hartog_case(steps_per_period: int, frequency_ratio: float = 1.5,
 
 
 def oblique_impact_case(dt: float, v_tangent: float, v_normal: float = 1.0, friction: float = 0.5,
-                        height: float = 0.1, g: float = 9.81, t_end: float = 1.0):
+                        height: float = 0.1, g: float = 9.81, t_end: float = 1.0, **options):
     """Point mass thrown at a floor (``y >= 0``): plastic impact with friction, slide to rest.
 
     With ``g = 0`` the impact is pure and ``error`` is that of the tangential speed after impact
@@ -97,7 +98,8 @@ def oblique_impact_case(dt: float, v_tangent: float, v_normal: float = 1.0, fric
     load = SeparableLoad([0.0, -g], _ones) if g else None
     model = Model(np.eye(2), np.zeros((2, 2)), load=load)
     floor = Contact(tangent=[1.0, 0.0], normal=[0.0, -1.0], gap=0.0, friction=friction)
-    res = integrate(model, [floor], [0.0, height], [v_tangent, -v_normal], t_end, dt)
+    res = integrate(model, [floor], [0.0, height], [v_tangent, -v_normal], t_end, dt,
+                    **options)
     k = int(np.argmax(res.state[:, 0] > 0))
     if g == 0:
         v_after = exact.oblique_plastic_impact(v_tangent, v_normal, friction)
@@ -132,7 +134,7 @@ def bar_impact_case(n_elements: int, dt: float, speed: float = 1.0, t_end: float
 
 
 def belt_case(dt: float, kf_fn: float = 0.3, ks_fn: float = 0.5, belt_speed: float = 0.1,
-              cycles: int = 3):
+              cycles: int = 3, **options):
     """Mass-spring on a belt (``m = k = 1``): stick and slip durations of the limit cycle.
 
     Starts at the beginning of a sticking phase. ``error``: the larger error of the last cycle's
@@ -144,7 +146,8 @@ def belt_case(dt: float, kf_fn: float = 0.3, ks_fn: float = 0.5, belt_speed: flo
     model = Model([[1.0]], [[1.0]])
     pair = Contact(tangent=[1.0], friction=kf_fn, static_friction=ks_fn, normal_force=1.0,
                    surface_velocity=belt_speed)
-    res = integrate(model, [pair], [ref["x_stick"]], [belt_speed], (cycles + 0.5) * period, dt)
+    res = integrate(model, [pair], [ref["x_stick"]], [belt_speed], (cycles + 0.5) * period, dt,
+                    **options)
     stick = res.state[:, 0] == 1
     edges = np.nonzero(np.diff(stick.astype(int)))[0] + 1  # indices where stick flips
     times = res.t[edges]
@@ -166,3 +169,82 @@ def convergence_study(case, steps, **params):
     """Run ``case(step, **params)`` for each step size; return (steps, errors, observed order)."""
     errors = [case(s, **params)["error"] for s in steps]
     return np.asarray(steps, float), np.asarray(errors), observed_order(steps, errors)
+
+
+#: The convergence studies of the book's verification chapter: name -> (case, steps, params).
+#: Steps are time steps, except for Den Hartog's case (steps per forcing period).
+CONVERGENCE_STUDIES = {
+    "Coulomb oscillator": (coulomb_oscillator_case,
+                           [2 * math.pi / n for n in (100, 200, 400, 800)], {}),
+    "ramp, k_s = k_f": (ramp_block_case, [1.1e-2, 5.3e-3, 2.7e-3, 1.3e-3], {}),
+    "ramp, k_s > k_f": (ramp_block_case, [1.1e-2, 5.3e-3, 2.7e-3, 1.3e-3], {"ks_fn": 0.7}),
+    "impact, slide to rest": (lambda dt, **options: oblique_impact_case(dt, 2.0, **options),
+                              [1e-2, 5e-3, 2.5e-3, 1.25e-3], {}),
+    "belt stick-slip": (belt_case, [2 * math.pi / n for n in (100, 200, 400, 800)], {}),
+    "Den Hartog": (den_hartog_case, [100, 200, 400, 800], {}),
+}
+
+
+def convergence_studies(names=None, progress=False, **options):
+    """Run the book's convergence studies (:data:`CONVERGENCE_STUDIES`).
+
+    ``options`` go to :func:`vibrocontact.integrate` (e.g. ``contact_solve="lcp"``).
+    Returns ``{name: (dts, errors, order)}`` with ``dts`` the time steps (for Den Hartog's
+    case converted from steps per forcing period to the step, ``T_forcing/steps``).
+    ``progress=True`` prints one line per finished study.
+    """
+    names = list(CONVERGENCE_STUDIES) if names is None else list(names)
+    out = {}
+    for name in names:
+        case, steps, params = CONVERGENCE_STUDIES[name]
+        steps_out, errors, order = convergence_study(case, steps, **params, **options)
+        if name == "Den Hartog":
+            steps_out = 2 * math.pi / 1.5 / np.asarray(steps, float)
+            order = observed_order(steps_out, errors)
+        out[name] = (steps_out, errors, order)
+        if progress:
+            print(f"{name}: order {order:.2f}")
+    return out
+
+
+def single_pair_cases(dt_fraction: float = 400):
+    """The verification cases with exactly one contact pair, each run once.
+
+    ``dt_fraction``: steps per period ``2 pi`` of the unit oscillators (the other cases use
+    their own default steps). Returns ``{name: Result}``; the results' ``iterations`` (the
+    active-set iterations of each step) are what :func:`iteration_histogram` counts.
+    """
+    dt = 2 * math.pi / dt_fraction
+    return {
+        "Coulomb oscillator": coulomb_oscillator_case(dt)["result"],
+        "ramp, k_s > k_f": ramp_block_case(2.7e-3, ks_fn=0.7)["result"],
+        "Den Hartog": den_hartog_case(int(dt_fraction))["result"],
+        "oblique impact": oblique_impact_case(2 * math.pi / 4000, 2.0)["result"],
+        "belt stick-slip": belt_case(dt)["result"],
+        "bar on a wall": bar_impact_case(20, 1.0 / 80)["result"],
+    }
+
+
+def iteration_histogram(results: dict, largest: int = 4):
+    """Active-set iterations per step of each result, counted.
+
+    Returns ``{name: counts}`` with ``counts[k]`` the number of steps that took ``k``
+    iterations for ``k = 1 .. largest - 1`` and ``counts[largest]`` those that took
+    ``largest`` or more (row 0, the initial state, is left out); ``counts["state
+    changes"]`` the steps at which a pair changed state (open, stick, slip, or the slip's
+    direction) and
+    ``counts["extra at a change"]`` how many of those took more than one iteration.
+    """
+    out = {}
+    for name, res in results.items():
+        it = np.asarray(res.iterations[1:], dtype=int)
+        counts = {k: int(np.sum(it == k)) for k in range(1, largest)}
+        counts[largest] = int(np.sum(it >= largest))
+        state = np.asarray(res.state)
+        sign = np.asarray(res.slip_sign)
+        reversed_slip = (state[1:] == 2) & (state[:-1] == 2) & (sign[1:] != sign[:-1])
+        changed = np.any((state[1:] != state[:-1]) | reversed_slip, axis=1)
+        counts["state changes"] = int(changed.sum())
+        counts["extra at a change"] = int(np.sum(it[changed] > 1))
+        out[name] = counts
+    return out
