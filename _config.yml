@@ -9,6 +9,8 @@ exclude_patterns:
   - src/*
   - tests/*
   - .venv/*
+  - .venv-*/*
+  - build/*
   - _build/*
   - benchmarks/*
   - tools/*

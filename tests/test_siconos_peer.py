@@ -1,6 +1,7 @@
 """Tests of vibrocontact/siconos_peer.py (the Siconos peer of the benchmarks).
 
-The script runs under the system interpreter /usr/bin/python3 (Debian python3-siconos);
+The script runs under the system interpreter /usr/bin/python3 (Debian python3-siconos;
+$VIBROCONTACT_SICONOS_PYTHON overrides);
 these tests run in the venv and call it through subprocess.  They skip if the system
 interpreter cannot import siconos.
 """
@@ -12,11 +13,12 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
 
-ROOT = Path(__file__).resolve().parents[1]
-SCRIPT = ROOT / "src" / "vibrocontact" / "siconos_peer.py"
-SYS_PY = "/usr/bin/python3"
+from vibrocontact._paths import SICONOS_PEER as SCRIPT, siconos_python
+
+SYS_PY = siconos_python()  # $VIBROCONTACT_SICONOS_PYTHON overrides /usr/bin/python3
 
 
 def _siconos_ok() -> tuple[bool, str]:
@@ -130,3 +132,44 @@ def test_coulomb_stop(x0):
     for a, b in zip(tp, tp[1:]):
         assert abs(a) - abs(b) == pytest.approx(2 * f / k, abs=1e-4)
         assert a * b < 0
+
+
+# ---- the frame landing --------------------------------------------------------------------------
+
+def test_frame_matrices_are_the_package_frame():
+    """The peer builds the frame again (it runs without scipy); it must be fe.frame_model's."""
+    from vibrocontact import fe, siconos_peer
+    M, K = siconos_peer.frame_matrices(9, 1.3, 2e3, 7.0, 0.8)
+    M_fe, K_fe, dofs = fe.frame_model(8, 1.3, 2e3, 7.0, 0.8, clamped_left=False)
+    assert np.array_equal(dofs.ravel(), np.arange(27))
+    assert np.allclose(M, M_fe, rtol=1e-14, atol=0) and np.allclose(K, K_fe, rtol=1e-14, atol=0)
+
+
+@needs_siconos
+def test_frame_landing_matches_our_moreau_jean():
+    """Siconos' Moreau-Jean (theta = 1/2, plastic impacts, NSGS at 1e-9) and ours integrate the
+    same scheme on the same scene: the centre of mass's history agrees closely at equal dt,
+    and the landing outputs read from it agree to 1e-5."""
+    from vibrocontact import multi_contact as mc
+    from vibrocontact.scenes import frame_landing as fl
+    dt = 1e-3
+    d = run_peer("--case", "frame", "--pairs", 8, "--dt", dt, "--repeat", 1)
+    _check_timing_fields(d, round(fl.DEFAULTS["t_end"] / dt))
+    assert d["fc_solver"] == "nsgs" and d["pairs"] == 8 and d["dofs"] == 24
+    o = d["outputs"]
+    assert len(o["com_x"]) == len(o["t"]) == d["steps"] + 1
+    ours = fl.run(fl.frame_landing(8), dt, method="moreau-jean")
+    assert np.allclose(o["com_y"], ours["com_y"], atol=1e-6 * fl.DEFAULTS["drop"])
+    assert o["final_position"] == pytest.approx(ours["final_position"], rel=1e-5)
+    assert o["rebound"] == pytest.approx(ours["rebound"], rel=1e-5)
+    # the package's reader of the peer gives the same numbers
+    sic = mc.siconos_frame(8, dt)
+    assert sic["rebound"] == pytest.approx(o["rebound"], rel=1e-12)
+    assert sic["final_position"] == pytest.approx(o["final_position"], rel=1e-12)
+
+
+@needs_siconos
+def test_frame_bad_arguments_exit_2():
+    r = subprocess.run([SYS_PY, str(SCRIPT), "--case", "frame", "--pairs", "1"],
+                       capture_output=True, text=True, timeout=60)
+    assert r.returncode == 2 and "pairs" in r.stderr

@@ -1,33 +1,33 @@
 #!/usr/bin/env bash
-# Create .venv/ at the repository root (if missing) and install the package
-# with the pinned versions of constraints.txt.
+# Create a virtual environment (if missing) and install the package into it with
+# the pinned versions of constraints.txt.
 #   usage: tools/setup-venv.sh [book|test]      (default: test)
-# PYTHON may name the interpreter (default: python3.11, else python3 if 3.11).
+# PYTHON names the interpreter (any Python 3.11-3.13; default: python3.11 on the
+# PATH, else python3.12, python3.13; see tools/find-python.sh).
+# VENV names the folder (default .venv, at the repository root).
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 extras="${1:-test}"
+venv="${VENV:-.venv}"
 cd "$root"
 
-if [[ ! -x .venv/bin/python ]]; then
-    python="${PYTHON:-}"
-    if [[ -z "$python" ]]; then
-        if command -v python3.11 >/dev/null; then python=python3.11; else python=python3; fi
-    fi
-    if ! "$python" -c 'import sys; sys.exit(sys.version_info[:2] != (3, 11))'; then
-        echo "error: $python is not Python 3.11 (set PYTHON=/path/to/python3.11)" >&2
+if [[ ! -x "$venv/bin/python" ]]; then
+    python="${PYTHON:-$(tools/find-python.sh preferred)}"
+    if ! "$python" -c 'import sys; sys.exit(not (3, 11) <= sys.version_info[:2] <= (3, 13))'; then
+        echo "error: $python is not Python 3.11, 3.12 or 3.13 (set PYTHON=/path/to/python3.11)" >&2
         exit 1
     fi
-    echo "== creating .venv with $("$python" --version)"
-    "$python" -m venv .venv
+    echo "== creating $venv with $("$python" --version) ($python)"
+    "$python" -m venv "$venv"
 fi
 
 # Skip pip when nothing it reads has changed since the last successful install.
-stamp=".venv/.installed-$extras"
+stamp="$venv/.installed-$extras"
 want="$(cat constraints.txt pyproject.toml | sha256sum | cut -d' ' -f1)"
 if [[ -f "$stamp" && "$(cat "$stamp")" == "$want" ]]; then
-    echo "== .venv is up to date ($extras)"
+    echo "== $venv is up to date ($extras, $("$venv/bin/python" --version))"
     exit 0
 fi
-echo "== installing -e .[$extras] with constraints.txt"
-.venv/bin/python -m pip install --quiet -c constraints.txt -e ".[$extras]"
+echo "== installing -e .[$extras] with constraints.txt into $venv ($("$venv/bin/python" --version))"
+"$venv/bin/python" -m pip install --quiet -c constraints.txt -e ".[$extras]"
 echo "$want" > "$stamp"

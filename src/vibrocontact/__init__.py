@@ -9,6 +9,11 @@ from .result import (ContactSolverError, ContactWarning, EnergyGrowthWarning, Re
                      StabilityWarning)
 from .model import Contact, Model, SeparableLoad
 
-__version__ = "0.2.0"
+from importlib.metadata import PackageNotFoundError, version as _version
+
+try:  # the version is written only in pyproject.toml
+    __version__ = _version("vibrocontact")
+except PackageNotFoundError:  # a source tree that was never installed
+    __version__ = "0+unknown"
 __all__ = ["Model", "Contact", "SeparableLoad", "integrate", "Result",
            "ContactSolverError", "ContactWarning", "EnergyGrowthWarning", "StabilityWarning"]

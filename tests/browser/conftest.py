@@ -1,9 +1,10 @@
 """Fixtures for the browser tests: the built site, a local web server, Chromium.
 
-The tests drive Debian's /usr/bin/chromium through python playwright (its own
-browser download needs the internet). They skip with a message when Chromium or
-the built site is missing, unless VIBROCONTACT_REQUIRE_BROWSER is set (as
-tools/test.sh does when Chromium is present): then they fail instead.
+The tests drive Debian's /usr/bin/chromium ($VIBROCONTACT_CHROMIUM overrides, see
+vibrocontact._paths) through python playwright (its own browser download needs the
+internet). They skip with a message when Chromium, playwright or the built site is
+missing, unless VIBROCONTACT_REQUIRE_BROWSER is set (as tools/test.sh always does):
+then they fail instead.
 """
 
 from __future__ import annotations
@@ -16,10 +17,12 @@ from pathlib import Path
 
 import pytest
 
+from vibrocontact._paths import chromium
+
 ROOT = Path(__file__).resolve().parents[2]
 SITE = ROOT / "_build" / "html"
 SCREENSHOTS = ROOT / "_build" / "screenshots"
-CHROMIUM = Path(os.environ.get("VIBROCONTACT_CHROMIUM", "/usr/bin/chromium"))
+CHROMIUM = Path(chromium())
 CHROMIUM_ARGS = [
     "--no-sandbox",
     "--disable-gpu",

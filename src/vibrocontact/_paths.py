@@ -1,0 +1,24 @@
+"""Where the external programs are: the one place their environment overrides are read.
+
+* ``VIBROCONTACT_SICONOS_PYTHON``: an interpreter that can ``import siconos`` (default
+  ``/usr/bin/python3``, Debian's ``python3-siconos``); it runs :data:`SICONOS_PEER`.
+* ``VIBROCONTACT_CHROMIUM``: the Chromium the browser tests drive (default
+  ``/usr/bin/chromium``, Debian's ``chromium``).
+"""
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+#: The Siconos peer script, shipped inside the package (an installed copy finds it too).
+SICONOS_PEER = Path(__file__).resolve().with_name("siconos_peer.py")
+
+
+def siconos_python() -> str:
+    """``$VIBROCONTACT_SICONOS_PYTHON`` or ``/usr/bin/python3``."""
+    return os.environ.get("VIBROCONTACT_SICONOS_PYTHON") or "/usr/bin/python3"
+
+
+def chromium() -> str:
+    """``$VIBROCONTACT_CHROMIUM`` or ``/usr/bin/chromium``."""
+    return os.environ.get("VIBROCONTACT_CHROMIUM") or "/usr/bin/chromium"
