@@ -280,3 +280,114 @@ def test_results_scale_exactly(s):
                  "tangent_impulse"):
         a, b = getattr(sc, name) / s, getattr(ref, name)
         assert np.allclose(a, b, rtol=1e-9, atol=1e-9 * np.abs(b).max()), name
+
+
+# ---- refused at the door: bad input found by the audit (see also test_api_fuzz.py) --------------
+
+def test_a_run_too_large_for_the_memory_is_refused_before_it_starts():
+    """3e8 steps of a one-DOF model with one pair ran 64 s and died in a MemoryError naming
+    neither dt nor t_end; now the estimate is checked first (nothing is allocated)."""
+    from vibrocontact import problem
+    model, pair = _block()
+    if problem.run_bytes(1, 1, 300_000_000) <= problem.memory_limit():
+        pytest.skip("this machine has room for 3e8 steps")
+    with pytest.raises(ValueError) as info:
+        vc.integrate(model, [pair], [0.0], [0.0], 3e5, 1e-3)
+    message = str(info.value)
+    for word in ("dt = 0.001", "t_end = 300000", "3e+08 steps", "GB", "larger dt",
+                 "shorter t_end"):
+        assert word in message, message
+    assert problem.run_bytes(1, 1, 10) == 8 * 11 * (3 + 2 + 12)
+
+
+def test_the_memory_estimate_covers_what_a_run_allocates():
+    """run_bytes() against the arrays of a real result (every step saved)."""
+    from vibrocontact import problem
+    M = np.diag([1.0, 2.0, 3.0])
+    model = vc.Model(M, np.eye(3))
+    pairs = [vc.Contact(normal=[1.0, 0, 0], tangent=[0, 1.0, 0], gap=0.1, friction=0.2),
+             vc.Contact(tangent=[0, 0, 1.0], friction=0.1, normal_force=1.0)]
+    res = vc.integrate(model, pairs, np.zeros(3), np.ones(3), 1.0, 0.01)
+    stored = sum(getattr(res, f).nbytes for f in (
+        "t", "u", "v", "a", "state", "slip_sign", "normal_force", "tangent_force",
+        "normal_impulse", "tangent_impulse", "lambda0", "lambda1", "iterations"))
+    assert stored <= problem.run_bytes(3, 2, res.t.size - 1) <= 1.2 * stored + 8 * 3 * res.t.size
+
+
+@pytest.mark.parametrize("scale", [1e-300, 1e200])
+def test_rows_scaled_beyond_float_range_are_refused(scale):
+    """Rows scaled to 1e-300 or 1e200 were silently ignored (no wall)."""
+    with pytest.raises(ValueError, match="contact row normal"):
+        vc.Contact(normal=[scale], gap=0.5 * scale)
+    with pytest.raises(ValueError, match="contact row tangent"):
+        vc.Contact(tangent=[scale], friction=0.3, normal_force=1.0)
+
+
+@pytest.mark.parametrize("scale", [1e-12, 1e12])
+def test_rows_far_from_the_models_scale_are_refused_by_integrate(scale):
+    model = vc.Model([[1.0]], [[1.0]])
+    with pytest.raises(ValueError, match=r"contacts\[0\]\.normal has size"):
+        vc.integrate(model, [vc.Contact(normal=[scale], gap=0.5 * scale)], [0.0], [1.0], 1.0, 0.1)
+
+
+@pytest.mark.parametrize("method", [
+    "constraint",
+    pytest.param("moreau-jean", marks=pytest.mark.xfail(
+        strict=False, reason="the rewritten moreau-jean solver (Lemke) is not scale invariant: "
+                             "at 1e-7 its states differ, at 1e7 Lemke ends on a ray"))])
+@pytest.mark.parametrize("s", [1e-7, 1e7])
+def test_rows_inside_the_accepted_scale_give_the_same_motion(method, s):
+    """Rows times s with the gap times s, the belt speed times s and the prescribed F_N over s
+    is the same mechanical problem: inside the accepted 1e-8..1e8 the motion is the same to
+    round-off and the states are identical (the refusal outside is not needed for these
+    methods down to 1e-150 / up to 1e150, but moreau-jean's reported states change below 1e-12)."""
+    M = np.array([[2.0, 0.3, 0.0], [0.3, 1.0, 0.1], [0.0, 0.1, 1.5]])
+    K = np.array([[3.0, -1.0, 0.0], [-1.0, 2.0, -1.0], [0.0, -1.0, 1.0]])
+    load = vc.SeparableLoad(np.array([[0.5], [0.0], [0.2]]), [lambda t: np.sin(2 * t)])
+    model = vc.Model(M, K, 0.02 * K, load=load)
+
+    def build(x):
+        wall = vc.Contact(normal=x * np.r_[0.0, 0.0, 1.0], tangent=x * np.r_[0.0, 1.0, 0.0],
+                          gap=x * 0.3, friction=0.3, static_friction=0.3)
+        belt = vc.Contact(tangent=x * np.r_[1.0, 0.0, 0.0], friction=0.2, normal_force=0.5 / x,
+                          surface_velocity=x * 0.1)
+        pairs = [wall, belt] if method == "constraint" else [wall]
+        return vc.integrate(model, pairs, np.array([0.1, 0.0, 0.2]), np.array([0.0, 0.5, 1.0]),
+                            8.0, 0.01, method=method)
+
+    ref, scaled = build(1.0), build(s)
+    assert np.any(ref.state != 0)
+    assert np.array_equal(scaled.state, ref.state)
+    assert np.allclose(scaled.u, ref.u, rtol=0, atol=1e-12 * np.abs(ref.u).max())
+    assert np.allclose(scaled.normal_force * s, ref.normal_force, rtol=0,
+                       atol=1e-12 * np.abs(ref.normal_force).max())
+
+
+def test_energy_tolerance_nan_no_longer_switches_the_check_off():
+    model, pair = _block()
+    for bad in (np.nan, -1.0):
+        with pytest.raises(ValueError, match="energy_tolerance"):
+            vc.integrate(model, [pair], [1.0], [0.0], 1.0, 0.1, energy_tolerance=bad)
+    with pytest.raises(TypeError, match="energy_tolerance"):
+        vc.integrate(model, [pair], [1.0], [0.0], 1.0, 0.1, energy_tolerance="0.01")
+
+
+def test_unknown_options_name_the_methods_options():
+    """It ended in 'run() got an unexpected keyword argument'."""
+    model, pair = _block()
+    with pytest.raises(TypeError, match=r"method='constraint' has no option 'beta'; its options "
+                                        r"are beta0, beta1, .*max_iterations"):
+        vc.integrate(model, [pair], [1.0], [0.0], 1.0, 0.1, beta=0.25)
+    with pytest.raises(TypeError, match=r"'max_iterations'.*theta, restitution"):
+        vc.integrate(model, [pair], [1.0], [0.0], 1.0, 0.1, method="moreau-jean",
+                     max_iterations=3)
+
+
+@pytest.mark.parametrize("value", ["0.1", True, None, [0.1]])
+def test_numeric_strings_bools_none_and_lists_are_type_errors(value):
+    """'0.1' and True were accepted as dt; None and lists gave numpy's errors."""
+    model, pair = _block()
+    with pytest.raises(TypeError, match="dt"):
+        vc.integrate(model, [pair], [1.0], [0.0], 1.0, value)
+    with pytest.raises(TypeError, match="friction"):
+        vc.Contact(tangent=[1.0], normal_force=1.0, friction=value)

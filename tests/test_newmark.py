@@ -5,9 +5,10 @@ import math
 import numpy as np
 import pytest
 import sympy as sp
-from hypothesis import given, settings, strategies as st
+from hypothesis import HealthCheck, assume, given, settings, strategies as st
 
 from vibrocontact import derived, newmark
+from strategies import systems
 
 
 @pytest.fixture(scope="module")
@@ -225,3 +226,162 @@ def test_step_impulse_closes_the_momentum_balance_at_an_impact(step, beta0, beta
     balance = M @ (v_plus - v) - dt * ((1 - beta1) * elastic_start + beta1 * elastic_end)
     np.testing.assert_allclose(balance, -wall.T @ impulse, atol=1e-12)
     assert lambda1[0] < 0 < impulse[0]  # the jump alone has the wrong sign here
+
+
+# ------------------------------------------- the discrete energy balance of GN22 with gamma = 1/2
+#
+# One step of GN22 with beta1 = gamma = 1/2 and beta0 = 2 beta, written with
+#     du = u1 - u0,  vbar = (v0 + v1)/2,  ubar = (u0 + u1)/2,  abar = (a0 + a1)/2,  [a] = a1 - a0:
+#     v1 = v0 + dt abar,     du = dt vbar + dt^2 (beta - 1/4) [a].
+# The equation of motion at both ends of the step, averaged: M abar + C vbar + K ubar = Fbar, with
+# F = R + f the load plus the contact forces on the structure (f = -n F_N + tau F_T per pair).
+# With E = 1/2 v'Mv + 1/2 u'Ku:
+#     dE = vbar' M dv + ubar' K du = dt vbar' M abar + ubar' K du,
+#     dt vbar' M abar = du' M abar - dt^2 (beta - 1/4) [a]' M abar
+#                     = du' (Fbar - C vbar) - du' K ubar - dt^2 (beta - 1/4) d(1/2 a'Ma),
+# so, exactly (no approximation, any M, C, K, loads):
+#     E*_1 - E*_0 = du' (Fbar - C vbar),   E* = E + (beta - 1/4) dt^2 1/2 a'Ma.            (*)
+# For the trapezoidal rule (beta = 1/4) du = dt vbar and E* = E:
+#     E_1 - E_0 = -dt vbar' C vbar + dt vbar' Fbar:
+# damping removes energy at every step, the loads do their trapezoidal work. For beta != 1/4 the
+# damping term -du' C vbar = -dt vbar' C vbar - dt^2 (beta - 1/4) [a]' C vbar has no sign: E* of
+# a passive damped system can rise (the statement "E* never grows on quiet steps of a passive
+# system" is wrong as soon as C != 0; see the damped oscillator below).
+#
+# (*) holds for the saved states on every step that is one plain GN22 step of the equation of
+# motion with the reported forces: "quiet" steps below (no pair changes state or slip direction,
+# no open pair transmits an impulse, the contact problem is solved at the first active-set
+# iteration, and the same for the step before, whose end is this step's start).
+
+ROUND_OFF = 1e-12  # relative to the energy scale of the run (round-off is ~1e-15 here)
+
+
+def loads_on_grid(model, t):
+    if model.load is None:
+        return np.zeros((t.size, model.n))
+    if hasattr(model.load, "signals"):
+        return model.load.signals(t) @ model.load.vectors.T
+    return np.array([model.load(tk) for tk in t])
+
+
+def contact_forces(contacts, res):
+    f = np.zeros_like(res.u)
+    for j, pair in enumerate(contacts):
+        if pair.normal is not None:
+            f -= np.outer(res.normal_force[:, j], pair.normal)
+        if pair.tangent is not None:
+            f += np.outer(res.tangent_force[:, j], pair.tangent)
+    return f
+
+
+def energy_balance(model, contacts, res, beta0, dt):
+    """Per step: the two sides of (*), the residuals of the GN22 relations and of the equation
+    of motion, and the run's energy scale."""
+    M, C, K = model.M, model.C, model.K
+    u, v, a = res.u, res.v, res.a
+    beta = beta0 / 2
+    quad = lambda X, A: np.einsum("ki,ij,kj->k", X, A, X)  # noqa: E731
+    E_star = 0.5 * quad(v, M) + 0.5 * quad(u, K) + (beta - 0.25) * dt**2 * 0.5 * quad(a, M)
+    F = loads_on_grid(model, res.t) + contact_forces(contacts, res)
+    du, vbar = np.diff(u, axis=0), 0.5 * (v[1:] + v[:-1])
+    work = np.einsum("ki,ki->k", du, 0.5 * (F[1:] + F[:-1]) - vbar @ C)
+    gn22_u = u[1:] - u[:-1] - dt * v[:-1] - dt**2 * ((0.5 - beta) * a[:-1] + beta * a[1:])
+    gn22_v = v[1:] - v[:-1] - 0.5 * dt * (a[:-1] + a[1:])
+    motion = a @ M + v @ C + u @ K - F
+    av, au, aa = np.abs(v), np.abs(u), np.abs(a)
+    scale = float((0.5 * quad(av, np.abs(M)) + 0.5 * quad(au, np.abs(K))
+                   + abs(beta - 0.25) * dt**2 * 0.5 * quad(aa, np.abs(M))).max()
+                  + np.abs(du).sum(axis=1).max(initial=0.0)
+                  * (np.abs(F).max() + np.abs(C).max() * av.max())) + 1e-300
+    return np.diff(E_star), work, (gn22_u, gn22_v, motion), scale
+
+
+def quiet_steps(res) -> np.ndarray:
+    """Per step k -> k+1: True when it is one plain GN22 step (see above)."""
+    steps = res.t.size - 1
+    if res.state.shape[1] == 0:
+        return np.ones(steps, bool)
+    st, sg = res.state, res.slip_sign
+    event = np.any(st[1:] != st[:-1], axis=1)
+    event |= np.any((st[1:] == 2) & (sg[1:] != sg[:-1]), axis=1)
+    event |= np.any((st[1:] == 0) & ((res.normal_impulse[1:] != 0)
+                                      | (res.tangent_impulse[1:] != 0)), axis=1)
+    event |= res.iterations[1:] > 1
+    event[1:] |= event[:-1]
+    return ~event
+
+
+def run_quietly(system, **options):
+    """Integrate; None when the random configuration is ill-posed for the solver (its errors
+    are judged in test_properties.py) or the run blows up (conditionally stable beta0)."""
+    import warnings
+    import vibrocontact as vc
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            res = system.run(**options)
+    except (vc.ContactSolverError, FloatingPointError):
+        return None
+    finite = all(np.all(np.isfinite(x)) for x in (res.u, res.v, res.a))
+    return res if finite and np.abs(res.u).max() < 1e100 else None
+
+
+@settings(deadline=None, suppress_health_check=list(HealthCheck))
+@given(system=systems(max_pairs=0), beta0=st.sampled_from([0.5, 0.6, 1.0, 2.0]))
+def test_newmark_energy_identity_with_damping_and_loads(system, beta0):
+    """(*) at every step of a structure without contacts: random M, damping C, stiffness K,
+    separable loads; trapezoidal (beta0 = 1/2) and three other unconditionally stable beta0."""
+    res = run_quietly(system, beta0=beta0)
+    assume(res is not None)
+    dE, work, (gu, gv, motion), scale = energy_balance(system.model(), [], res, beta0, system.dt)
+    assert np.abs(dE - work).max(initial=0.0) <= ROUND_OFF * scale, system.repro()
+    if beta0 == 0.5:  # E itself: damping can only remove energy beyond the loads' work
+        vbar = 0.5 * (res.v[1:] + res.v[:-1])
+        dissipated = system.dt * np.einsum("ki,ij,kj->k", vbar, system.C, vbar)
+        assert np.all(dissipated >= -ROUND_OFF * scale)
+
+
+@pytest.mark.slow
+@settings(deadline=None, suppress_health_check=list(HealthCheck))
+@given(system=systems(sparse_rows=None), beta0=st.sampled_from([0.5, 1.0]))
+def test_newmark_half_conserves_its_algorithmic_energy(system, beta0):
+    """With contacts, loads and damping, GN22 with beta1 = 1/2 (beta0 = 1: classical Newmark
+    beta = 1/2, the default before 4ac8445; beta0 = 1/2: the trapezoidal rule): on every quiet
+    step the saved states are one GN22 step of the equation of motion with the reported contact
+    forces, and the algorithmic energy E* changes by exactly the work (*) of the loads, the
+    contact forces and the damping, to round-off. (E* alone is not monotone when C != 0: that
+    is what the former version of this test assumed.)"""
+    res = run_quietly(system, beta0=beta0)
+    assume(res is not None)
+    model, contacts = system.model(), system.contacts()
+    dE, work, (gu, gv, motion), scale = energy_balance(model, contacts, res, beta0, system.dt)
+    quiet = quiet_steps(res)
+    su = 1.0 + np.abs(res.u).max()
+    sv = 1.0 + np.abs(res.v).max()
+    sf = 1.0 + np.abs(res.a @ system.M).max() + np.abs(motion + res.a @ system.M).max()
+    assert np.abs(gu[quiet]).max(initial=0.0) <= ROUND_OFF * su, system.repro()
+    assert np.abs(gv[quiet]).max(initial=0.0) <= ROUND_OFF * sv, system.repro()
+    assert np.abs(motion).max() <= 1e-10 * sf, system.repro()  # at every saved time
+    assert np.abs(dE - work)[quiet].max(initial=0.0) <= ROUND_OFF * scale, system.repro()
+
+
+def test_algorithmic_energy_of_a_damped_oscillator_can_rise():
+    """m = k = 1, critically damped (c = 2), classical Newmark beta = 1/2 (beta0 = 1), dt = 2,
+    from u = 1 at rest: in the first step E* rises by 32 % of its initial value (the damping
+    term of (*) has no sign for beta != 1/4), while (*) holds to round-off. The trapezoidal rule
+    on the same oscillator loses exactly dt c vbar^2 per step."""
+    import warnings
+    import vibrocontact as vc
+    model = vc.Model([[1.0]], [[1.0]], C=[[2.0]])
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # the run's energy check also flags the rise
+        res = vc.integrate(model, [], [1.0], [0.0], 20.0, 2.0, beta0=1.0)
+    dE, work, _, scale = energy_balance(model, [], res, 1.0, 2.0)
+    E0 = 0.5 + 0.25 * 4 * 0.5 * res.a[0, 0] ** 2
+    assert dE[0] == pytest.approx(0.32 * E0, rel=1e-12)
+    assert np.abs(dE - work).max() <= ROUND_OFF * scale
+    res = vc.integrate(model, [], [1.0], [0.0], 20.0, 2.0)
+    E = 0.5 * res.v[:, 0] ** 2 + 0.5 * res.u[:, 0] ** 2
+    vbar = 0.5 * (res.v[1:, 0] + res.v[:-1, 0])
+    np.testing.assert_allclose(np.diff(E), -2.0 * 2.0 * vbar**2, rtol=0, atol=1e-15)
+    assert np.all(np.diff(E) <= 0)

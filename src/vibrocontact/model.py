@@ -9,6 +9,15 @@ Sign conventions (used everywhere in the package):
 * A pair's tangent row ``tau`` measures the slip velocity ``tau @ U' - surface_velocity``. The
   friction force on the structure is ``+tau * F_T``; it opposes slip, so ``F_T = -k_f F_N`` while
   slipping in the ``+tau`` direction, and ``|F_T| <= k_s F_N`` while sticking.
+
+:class:`Model`, :class:`Contact` and :class:`SeparableLoad` are frozen once built: their
+attributes cannot be re-assigned and their arrays are read-only copies, so a checked input stays
+checked. To change one, build a new one, e.g. ``dataclasses.replace(pair, friction=0.2)``.
+
+Argument checks follow one rule throughout the package: a wrong *type* (a string, also a numeric
+one, a bool where a number is wanted, ``None`` where a value is required, a list where a number is
+wanted) raises :class:`TypeError`; a wrong *value* (NaN, infinity, out of range, wrong shape)
+raises :class:`ValueError`; both name the argument.
 """
 from __future__ import annotations
 
@@ -20,11 +29,97 @@ import numpy as np
 import scipy.sparse as sp
 
 
+# ---- argument checks shared by the package (TypeError for types, ValueError for values) ---------
+
+def _type_name(x) -> str:
+    return type(x).__name__
+
+
+def _is_number(x) -> bool:
+    """A real number that is not a bool (numpy scalars and 0-d real arrays included)."""
+    if isinstance(x, (bool, np.bool_)):
+        return False
+    if isinstance(x, numbers.Real):
+        return True
+    return isinstance(x, np.ndarray) and x.ndim == 0 and x.dtype.kind in "iuf"
+
+
+def _real(name: str, x, *, low: float | None = None, high: float | None = None,
+          low_open: bool = False, high_open: bool = False, finite: bool = True) -> float:
+    """``x`` as a float: TypeError unless a real number (not a bool or a string), ValueError if
+    NaN, infinite (unless ``finite=False``) or outside ``[low, high]`` (open ends on request)."""
+    if not _is_number(x):
+        raise TypeError(f"{name} must be a real number, got {x!r} ({_type_name(x)})")
+    v = float(x)
+    if np.isnan(v) or (finite and not np.isfinite(v)):
+        raise ValueError(f"{name} must be finite, got {v}")
+    if low is not None and (v <= low if low_open else v < low):
+        raise ValueError(f"{name} must be {'>' if low_open else '>='} {low:g}, got {v:g}")
+    if high is not None and (v >= high if high_open else v > high):
+        raise ValueError(f"{name} must be {'<' if high_open else '<='} {high:g}, got {v:g}")
+    return v
+
+
+def _integer(name: str, x, *, low: int | None = None, high: int | None = None) -> int:
+    """``x`` as an int: TypeError unless an integer (not a bool, not a float such as 2.0),
+    ValueError outside ``[low, high]``."""
+    if isinstance(x, (bool, np.bool_)) or not isinstance(x, numbers.Integral):
+        raise TypeError(f"{name} must be an integer, got {x!r} ({_type_name(x)})")
+    v = int(x)
+    if low is not None and v < low:
+        raise ValueError(f"{name} must be >= {low}, got {v}")
+    if high is not None and v > high:
+        raise ValueError(f"{name} must be <= {high}, got {v}")
+    return v
+
+
+def _flag(name: str, x) -> bool:
+    """A bool (Python or numpy); TypeError for anything else (``"False"`` is not False)."""
+    if not isinstance(x, (bool, np.bool_)):
+        raise TypeError(f"{name} must be True or False, got {x!r} ({_type_name(x)})")
+    return bool(x)
+
+
+def _real_array(name: str, a) -> np.ndarray:
+    """A float copy of the array-like ``a`` (dense or scipy.sparse) of real numbers.
+
+    TypeError for ``None``, strings, bools and anything that is not numbers (numeric strings
+    included: ``["1.0"]`` is refused); ValueError for a ragged nesting."""
+    if a is None or isinstance(a, (str, bytes)):
+        raise TypeError(f"{name} must be an array of real numbers, got {a!r}")
+    if sp.issparse(a):
+        if a.dtype.kind not in "iuf":
+            raise TypeError(f"{name} must hold real numbers, got dtype {a.dtype}")
+        return np.array(a.toarray(), dtype=float)
+    if isinstance(a, (dict, set)) or callable(a):
+        raise TypeError(f"{name} must be an array of real numbers, got {_type_name(a)}")
+    try:
+        arr = np.asarray(a)
+    except (ValueError, TypeError) as err:
+        raise ValueError(f"{name} is not a regular array of numbers ({err})") from None
+    if arr.dtype.kind == "O":
+        if not all(_is_number(x) for x in arr.ravel()):
+            bad = next(x for x in arr.ravel() if not _is_number(x))
+            raise TypeError(f"{name} must hold real numbers, got {bad!r} ({_type_name(bad)})")
+    elif arr.dtype.kind not in "iuf":
+        kind = "bools" if arr.dtype.kind == "b" else f"dtype {arr.dtype}"
+        raise TypeError(f"{name} must hold real numbers, got {kind}")
+    return np.array(arr, dtype=float)
+
+
+def _frozen(a: np.ndarray) -> np.ndarray:
+    a.setflags(write=False)
+    return a
+
+
+def _ones(t):
+    """Time factor 1 of a constant load (vectorised)."""
+    return np.ones_like(np.asarray(t, dtype=float))
+
+
 def _as_matrix(name: str, a, n: int | None = None) -> np.ndarray:
     """Dense float copy of ``a`` (dense or scipy.sparse), checked square and finite."""
-    if sp.issparse(a):
-        a = a.toarray()
-    a = np.array(a, dtype=float)
+    a = _real_array(name, a)
     if a.ndim == 0 and n == 1:
         a = a.reshape(1, 1)
     if a.ndim != 2 or a.shape[0] != a.shape[1]:
@@ -37,61 +132,87 @@ def _as_matrix(name: str, a, n: int | None = None) -> np.ndarray:
 
 
 def _check_symmetric(name: str, a: np.ndarray) -> None:
-    scale = max(np.abs(a).max(), np.finfo(float).tiny)
-    if np.abs(a - a.T).max() > 1e-10 * scale:
+    scale = max(np.abs(a).max(initial=0.0), np.finfo(float).tiny)
+    if np.abs(a - a.T).max(initial=0.0) > 1e-10 * scale:
         raise ValueError(f"{name} must be symmetric (max |{name} - {name}.T| = "
                          f"{np.abs(a - a.T).max():.3g})")
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class SeparableLoad:
     """A load ``R(t) = sum_k vectors[:, k] * functions[k](t)`` evaluated on the whole time grid.
 
-    ``vectors``: array ``(n,)`` or ``(n, k)`` of spatial load shapes (force units).
-    ``functions``: one callable or a list of ``k`` callables, each vectorised: it takes the array of
-    grid times and returns an array of the same length (dimensionless factors).
+    Parameters
+    ----------
+    vectors : (n,) or (n, k) array
+        Spatial load shapes (force units), one column per time function.
+    functions : callable or sequence of k callables
+        Each is vectorised: it takes the array of grid times and returns an array of the same
+        length (dimensionless factors).
 
     This is the fast form: the integrator evaluates each function once on the grid, so no Python
-    call happens inside the time loop. Example: a harmonic end force ``P sin(w t)`` on DOF 0 is
+    call happens inside the time loop. A harmonic end force ``P sin(w t)`` on DOF 0 is
     ``SeparableLoad(P * e0, np.sin)`` with ``e0`` the unit vector (take ``w`` inside the function).
+    The vectors are stored as a read-only ``(n, k)`` float array.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import vibrocontact as vc
+    >>> load = vc.SeparableLoad([[2.0], [0.0]], np.cos)  # 2 cos(t) on DOF 0 of a 2-DOF model
+    >>> load.vectors.shape
+    (2, 1)
+    >>> load(0.0)
+    array([2., 0.])
+    >>> load.signals(np.array([0.0, np.pi]))[:, 0]
+    array([ 1., -1.])
     """
 
     vectors: np.ndarray
     functions: tuple
 
     def __init__(self, vectors, functions):
-        v = np.array(vectors, dtype=float)
+        v = _real_array("SeparableLoad vectors", vectors)
         if v.ndim == 1:
             v = v[:, None]
         if callable(functions):
             functions = (functions,)
+        if isinstance(functions, (str, bytes)) or not hasattr(functions, "__iter__"):
+            raise TypeError("SeparableLoad functions must be a callable or a sequence of "
+                            f"callables t_array -> array, got {functions!r}")
         functions = tuple(functions)
-        if v.ndim != 2 or v.shape[1] != len(functions):
+        bad = [f for f in functions if not callable(f)]
+        if bad:
+            raise TypeError("SeparableLoad functions must be callables t_array -> array, got "
+                            f"{bad[0]!r} ({_type_name(bad[0])})")
+        if v.ndim != 2 or v.shape[1] != len(functions) or v.shape[0] == 0:
             raise ValueError("SeparableLoad needs one time function per load vector "
-                             f"(got {v.shape[1] if v.ndim == 2 else '?'} vectors, "
-                             f"{len(functions)} functions)")
-        if not all(callable(f) for f in functions):
-            raise ValueError("SeparableLoad functions must be callables t_array -> array")
+                             f"(got vectors of shape {v.shape}, {len(functions)} functions)")
         if not np.all(np.isfinite(v)):
             raise ValueError("SeparableLoad vectors have non-finite entries")
-        object.__setattr__(self, "vectors", v)
+        object.__setattr__(self, "vectors", _frozen(v))
         object.__setattr__(self, "functions", functions)
 
     def signals(self, t: np.ndarray) -> np.ndarray:
         """Return the ``(len(t), k)`` array of time factors on the grid ``t``."""
+        t = np.asarray(t, dtype=float)
         out = np.empty((t.size, len(self.functions)))
         for k, f in enumerate(self.functions):
-            val = np.asarray(f(t), dtype=float)
-            out[:, k] = np.broadcast_to(val, t.shape)
+            try:
+                val = np.asarray(f(t), dtype=float)
+                out[:, k] = np.broadcast_to(val, t.shape)
+            except (TypeError, ValueError) as err:
+                raise ValueError(f"the load's time function {k} ({f!r}) must return one real "
+                                 f"number per grid time ({err})") from None
         if not np.all(np.isfinite(out)):
             raise ValueError("the load is not finite on the time grid")
         return out
 
     def __call__(self, t: float) -> np.ndarray:
-        return self.vectors @ self.signals(np.atleast_1d(float(t)))[0]
+        return self.vectors @ self.signals(np.atleast_1d(_real("t", t)))[0]
 
 
-@dataclass
+@dataclass(frozen=True, eq=False)
 class Model:
     """A linear structure ``M U'' + C U' + K U = R(t)``.
 
@@ -104,7 +225,33 @@ class Model:
     load : optional
         External force ``R(t)`` (force units): a callable ``t -> (n,)`` (simple, one Python call per
         step), a :class:`SeparableLoad` (fast, evaluated on the whole grid at once), or a constant
-        ``(n,)`` vector.
+        ``(n,)`` vector (stored as a :class:`SeparableLoad`).
+
+    Attributes
+    ----------
+    n : int
+        Number of DOFs. ``M``, ``K``, ``C`` are stored as read-only dense float copies.
+
+    The model is frozen: ``model.K = ...`` raises ``dataclasses.FrozenInstanceError`` and
+    ``model.K[0, 0] = ...`` raises ``ValueError`` (read-only array). Build a changed copy with
+    ``dataclasses.replace(model, K=new_K)``; it is checked like a new model.
+
+    Examples
+    --------
+    >>> import dataclasses
+    >>> import vibrocontact as vc
+    >>> model = vc.Model(M=[[1.0]], K=[[4.0]], C=[[0.1]], load=[0.5])
+    >>> model.n
+    1
+    >>> model.K
+    array([[4.]])
+    >>> model.K[0, 0] = 5.0
+    Traceback (most recent call last):
+    ...
+    ValueError: assignment destination is read-only
+    >>> stiffer = dataclasses.replace(model, K=[[5.0]])
+    >>> float(stiffer.K[0, 0])
+    5.0
     """
 
     M: np.ndarray
@@ -128,33 +275,43 @@ class Model:
         _check_symmetric("K", K)
         C = np.zeros((n, n)) if self.C is None else _as_matrix("C", self.C, n)
         _check_symmetric("C", C)
-        self.M, self.K, self.C, self.n = M, K, C, n
-        if self.load is not None and not (callable(self.load) or isinstance(self.load, SeparableLoad)):
-            vec = np.array(self.load, dtype=float)
+        load = self.load
+        if load is not None and not (callable(load) or isinstance(load, SeparableLoad)):
+            vec = _real_array("load", load)
             if vec.shape != (n,):
                 raise ValueError(f"a constant load must have shape ({n},), got {vec.shape}")
             if not np.all(np.isfinite(vec)):
                 raise ValueError("the load has non-finite entries")
-            self.load = SeparableLoad(vec, lambda t: np.ones_like(t))
-        if isinstance(self.load, SeparableLoad) and self.load.vectors.shape[0] != n:
-            raise ValueError(f"SeparableLoad vectors must have {n} rows like M, "
-                             f"got {self.load.vectors.shape[0]}")
+            load = SeparableLoad(vec, _ones)
+        if isinstance(load, SeparableLoad) and load.vectors.shape[0] != n:
+            raise ValueError(f"load: SeparableLoad vectors must have {n} rows like M, "
+                             f"got {load.vectors.shape[0]}")
+        for name, value in (("M", _frozen(M)), ("K", _frozen(K)), ("C", _frozen(C)),
+                            ("load", load), ("n", n)):
+            object.__setattr__(self, name, value)
 
 
-def _row(name: str, row, n: int | None) -> np.ndarray | None:
+def _row(name: str, row) -> np.ndarray | None:
     if row is None:
         return None
-    r = np.array(row, dtype=float).ravel()
-    if n is not None and r.size != n:
-        raise ValueError(f"contact row {name} has length {r.size}, the model has {n} DOFs")
+    r = _real_array(f"contact row {name}", row)
+    if r.ndim > 2 or (r.ndim == 2 and 1 not in r.shape):
+        raise ValueError(f"contact row {name} must be a vector, got shape {r.shape}")
+    r = r.ravel()
+    if r.size == 0:
+        raise ValueError(f"contact row {name} is empty")
     if not np.all(np.isfinite(r)):
         raise ValueError(f"contact row {name} has non-finite entries")
     if not np.any(r):
         raise ValueError(f"contact row {name} is all zeros")
-    return r
+    norm = float(np.linalg.norm(r))
+    if not 1e-150 < norm < 1e150:  # its square must be a normal float (see problem.ROW_SCALE)
+        raise ValueError(f"contact row {name} has norm {norm:.3g}: scale it to the model's "
+                         "units (with the pair's gap, normal_force and surface_velocity)")
+    return _frozen(r)
 
 
-@dataclass
+@dataclass(frozen=True, eq=False)
 class Contact:
     """One contact pair: a unilateral normal constraint or a prescribed normal force, with friction.
 
@@ -185,7 +342,28 @@ class Contact:
         Default ``gamma = 0``: plain Coulomb. ``(a, b, beta) = (3/7, 4/7, 10)`` as in Fig. 3.
         Sticking is still decided by the Coulomb coefficients (the constraint part, eq. 13).
 
-    Exactly one of ``normal`` and ``normal_force`` must be given.
+    Exactly one of ``normal`` and ``normal_force`` must be given. Rows are stored as read-only
+    float vectors; their length is checked against the model, and their size against the
+    model's scale, by :func:`vibrocontact.integrate` (rows scaled far from the model's units are
+    refused there, never ignored). The pair is frozen: build a changed copy with
+    ``dataclasses.replace(pair, friction=0.2)`` (pass ``static_friction=None`` too to let it
+    follow the new ``friction``).
+
+    Examples
+    --------
+    >>> import vibrocontact as vc
+    >>> wall = vc.Contact(normal=[1.0], gap=0.5)  # the admissible set u <= 0.5
+    >>> floor = vc.Contact(tangent=[1.0], friction=0.3, normal_force=2.0)
+    >>> floor.static_friction
+    0.3
+    >>> floor.friction = -0.3
+    Traceback (most recent call last):
+    ...
+    dataclasses.FrozenInstanceError: cannot assign to field 'friction'
+    >>> vc.Contact(normal=[1.0], gap=float("nan"))
+    Traceback (most recent call last):
+    ...
+    ValueError: gap must be finite, got nan
     """
 
     tangent: np.ndarray | None = None
@@ -199,38 +377,51 @@ class Contact:
     friction_curve: tuple = (3 / 7, 4 / 7, 10.0)
 
     def __post_init__(self):
-        self.tangent = _row("tangent", self.tangent, None)
-        self.normal = _row("normal", self.normal, None)
-        for name in ("gap", "friction", "surface_velocity", "friction_gamma"):
-            val = getattr(self, name)
-            if not isinstance(val, numbers.Real) or not np.isfinite(val):
-                raise ValueError(f"Contact {name} must be a finite number, got {val!r}")
-        if self.friction < 0:
-            raise ValueError(f"friction must be >= 0, got {self.friction}")
-        if self.friction_gamma < 0:
-            raise ValueError(f"friction_gamma must be >= 0, got {self.friction_gamma}")
-        curve = tuple(float(x) for x in self.friction_curve)
-        if len(curve) != 3 or not all(np.isfinite(curve)) or curve[0] < 0 or curve[1] < 0 \
-                or curve[2] < 0:
-            raise ValueError(f"friction_curve must be (a, b, beta) with a, b, beta >= 0, "
-                             f"got {self.friction_curve!r}")
-        self.friction_curve = curve
+        tangent, normal = _row("tangent", self.tangent), _row("normal", self.normal)
+        gap = _real("gap", self.gap)
+        friction = _real("friction", self.friction, low=0.0)
+        surface_velocity = _real("surface_velocity", self.surface_velocity)
+        friction_gamma = _real("friction_gamma", self.friction_gamma, low=0.0)
+        curve = self.friction_curve
+        if isinstance(curve, (str, bytes)) or not hasattr(curve, "__len__") or len(curve) != 3:
+            raise TypeError(f"friction_curve must be a triple (a, b, beta) of numbers, "
+                            f"got {curve!r}")
+        curve = tuple(_real(f"friction_curve {name}", x, low=0.0)
+                      for name, x in zip(("a", "b", "beta"), curve))
         if self.static_friction is None:
-            self.static_friction = self.friction
-        elif not np.isfinite(self.static_friction) or self.static_friction < self.friction:
-            raise ValueError(f"static_friction ({self.static_friction}) must be >= friction "
-                             f"({self.friction})")
-        if (self.normal is None) == (self.normal_force is None):
+            static = friction
+        else:
+            static = _real("static_friction", self.static_friction)
+            if static < friction:
+                raise ValueError(f"static_friction ({static}) must be >= friction ({friction})")
+        if (normal is None) == (self.normal_force is None):
             raise ValueError("a Contact needs exactly one of `normal` (a unilateral constraint row) "
                              "and `normal_force` (a prescribed F_N(t))")
-        if self.normal_force is not None and self.tangent is None:
+        if self.normal_force is not None and tangent is None:
             raise ValueError("a Contact with a prescribed normal_force needs a `tangent` row "
                              "(its only effect is friction)")
-        if self.friction > 0 and self.tangent is None:
+        if friction > 0 and tangent is None:
             raise ValueError("friction > 0 needs a `tangent` row")
-        if self.normal_force is not None and isinstance(self.normal_force, numbers.Real):
-            if not np.isfinite(self.normal_force) or self.normal_force < 0:
-                raise ValueError(f"normal_force must be finite and >= 0, got {self.normal_force}")
+        if tangent is not None and normal is not None and tangent.size != normal.size:
+            raise ValueError(f"contact rows normal and tangent differ in length "
+                             f"({normal.size} and {tangent.size})")
+        fn = self.normal_force
+        if fn is not None and not callable(fn):
+            if _is_number(fn):
+                fn = _real("normal_force", fn, low=0.0)
+            else:
+                fn = _real_array("normal_force", fn)
+                if fn.ndim != 1:
+                    raise ValueError(f"a normal_force array must be 1-D (one value per grid "
+                                     f"time), got shape {fn.shape}")
+                if not np.all(np.isfinite(fn)) or np.any(fn < 0):
+                    raise ValueError("normal_force must be finite and >= 0 at every grid time")
+                fn = _frozen(fn)
+        for name, value in (("tangent", tangent), ("normal", normal), ("gap", gap),
+                            ("friction", friction), ("static_friction", static),
+                            ("normal_force", fn), ("surface_velocity", surface_velocity),
+                            ("friction_gamma", friction_gamma), ("friction_curve", curve)):
+            object.__setattr__(self, name, value)
 
     def normal_force_on(self, t: np.ndarray) -> np.ndarray:
         """Prescribed ``F_N`` on the time grid ``t`` (zeros for a constraint pair)."""
