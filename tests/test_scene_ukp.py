@@ -9,7 +9,20 @@ from vibrocontact import fe
 from vibrocontact import transducer as tr
 from vibrocontact.scenes.ukp import (
     DEFAULT_ELEMENTS,
+    DEFAULT_STEPS_PER_PERIOD,
+    ELEMENT_TOLERANCE,
+    MAP_STEPS_PER_PERIOD,
     PAPER_KF_FN,
+    coarsest_converged,
+    default_elements,
+    default_steps_per_period,
+    element_convergence,
+    finer_steps_further,
+    map_steps_per_period,
+    observed_orders,
+    rod_matrices,
+    sweep,
+    time_convergence,
     first_elastic_frequency,
     linear_amplitude,
     smallest_within,
@@ -110,13 +123,59 @@ def test_step_converges_with_the_time_step():
     assert ukp().psi_max == pytest.approx(fine, rel=0.01)
 
 
-def test_default_model_is_the_smallest_within_one_percent_of_converged(default_step):
-    # converged: the mean over 40, 60 and 80 elements at 400 steps per period (their spread is
-    # about 0.3 %: the step is a sum of stick/slip events decided on the time grid)
-    reference = np.mean([ukp(elements=e, steps_per_period=400).psi_max for e in (40, 60, 80)])
-    assert default_step.psi_max == pytest.approx(reference, rel=0.01)
-    assert ukp(elements=DEFAULT_ELEMENTS - 4).psi_max != pytest.approx(reference, rel=0.01)
-    assert ukp(elements=1).psi_max > 1.1 * reference  # the step does depend on the model size
+def test_default_model_is_the_smallest_within_one_percent_of_the_fine_mesh_reference():
+    study = element_convergence()
+    assert default_elements(study) == DEFAULT_ELEMENTS
+    assert study["reference_spread"] < 0.005                # the reference models agree
+    assert np.all(np.diff(study["envelope"]) <= 0)          # the envelope is monotone
+    i = list(study["elements"]).index(DEFAULT_ELEMENTS)
+    assert study["envelope"][i] <= ELEMENT_TOLERANCE < study["envelope"][i - 1]
+    # the raw curve is not monotone: 2 elements are further off than 1
+    assert study["relative_error"][1, -1] > study["relative_error"][0, -1]
+
+
+def test_default_time_steps_are_what_the_convergence_study_chooses():
+    study = time_convergence()
+    assert default_steps_per_period(study) == DEFAULT_STEPS_PER_PERIOD
+    assert map_steps_per_period(study) == MAP_STEPS_PER_PERIOD
+    # psi_max converges at about second order once the step resolves the stick/slip events
+    i = list(study["elements"]).index(10)
+    assert 1.5 < np.nanmedian(study["order"]["psi_max"][i]) < 3.5
+
+
+def test_observed_orders_and_coarsest_converged_on_known_sequences():
+    ladder = [100, 200, 400, 800]
+    x = 1.0 + 3.0 * np.asarray(ladder, float) ** -2
+    np.testing.assert_allclose(observed_orders(ladder, x), [2.0, 2.0])
+    assert coarsest_converged([0.5, 0.001, 0.003, 0.001], 0.002) == 3   # must stay within
+    assert coarsest_converged([0.5, 0.3], 0.002) is None
+
+
+def test_finer_steps_further_marks_rows_without_a_step():
+    psi = np.array([[0.001, 0.5, 0.4], [1.0, 0.9, 1.1], [0.2, 0.3, 0.25]])
+    flag = finer_steps_further(psi, [1, 10, 20])
+    assert np.isnan(flag[0]) and flag[1] == 0 and flag[2] == 1
+
+
+def test_rayleigh_damping_gives_the_one_element_mode_mu_and_brakes_rigid_motion_half():
+    for form in ("mass", "stiffness", "rayleigh"):
+        M, K, C = rod_matrices(1, 0.1, form)
+        mode = np.array([1.0, -1.0])
+        assert (mode @ C @ mode) / (mode @ M @ mode) == pytest.approx(0.1), form
+    ones = np.ones(2)
+    braking = {f: ones @ rod_matrices(1, 0.1, f)[2] @ ones for f in ("mass", "rayleigh")}
+    assert braking["rayleigh"] == pytest.approx(braking["mass"] / 2)
+    with pytest.raises(ValueError, match="damping_shape"):
+        rod_matrices(1, 0.1, "modal")
+
+
+def test_sweep_reads_back_what_it_computed(tmp_path, monkeypatch):
+    monkeypatch.setenv("VIBROCONTACT_CACHE", str(tmp_path))
+    first = sweep("omega", [0.9, 1.0], elements=2, steps_per_period=200)
+    again = sweep("omega", [0.9, 1.0], elements=2, steps_per_period=200)
+    for key in ("psi_max", "t_max", "at_rest"):
+        np.testing.assert_array_equal(first[key], again[key])
+    assert first["psi_max"][1] == ukp(elements=2, steps_per_period=200).psi_max
 
 
 def test_stiffness_shaped_damping_does_not_brake_the_slide_and_steps_further():

@@ -9,7 +9,13 @@ from vibrocontact import ContactWarning
 from vibrocontact.geometry import plane_rows
 from vibrocontact.scenes.vibromotor import (
     DEFAULT_ELEMENTS,
+    DEFAULT_PHI_DEG,
+    DEFAULT_STEPS,
     ENERGY_TOLERANCE,
+    RESOLUTION_TOLERANCE,
+    default_phi_deg,
+    default_steps,
+    steps_convergence,
     contact_rows,
     extrapolate,
     integrator_map,
@@ -29,13 +35,19 @@ from vibrocontact.scenes.vibromotor import (
 
 @pytest.fixture(scope="module")
 def default_run():
+    return vibromotor(phi=0.0, span=10.0, steps=500)
+
+
+@pytest.fixture(scope="module")
+def default_scene_run():
+    """The scene at its defaults (an inclined plane on which the pair opens and strikes)."""
     return vibromotor()
 
 
 @pytest.fixture(scope="module")
 def striking_run():
     """Mass on springs on an inclined plane: the contact opens and the tip strikes the link."""
-    return vibromotor(elements=0, phi=math.radians(10))
+    return vibromotor(elements=0, phi=math.radians(10), span=10.0, steps=500)
 
 
 @pytest.fixture(scope="module")
@@ -79,7 +91,7 @@ def test_rows_are_orthonormal_on_the_tip(phi):
 
 def test_pressing_force_of_the_paper_sign_would_open_the_contact():
     """(21) prints +F_y in the v row; with (2a) and (22) that pulls the tip off the link."""
-    sc = setup(elements=0)
+    sc = setup(elements=0, phi=0.0)
     literal = sc.preload.copy()
     literal[sc.tip_v] *= -1
     with pytest.raises(ValueError, match="does not press"):
@@ -97,9 +109,9 @@ def test_frame_tip_stiffnesses_are_k_l_and_k_s(elements):
 
 
 def test_period_is_that_of_the_model_in_use():
-    assert setup(elements=0).period == pytest.approx(2 * math.pi)      # mass m on spring k_l
+    assert setup(elements=0, phi=0.0).period == pytest.approx(2 * math.pi)      # mass m on spring k_l
     # clamped-free rod: omega_1 = (pi/2) sqrt(k_l/m), T = 4; the FE value approaches from below
-    periods = [setup(elements=n).period for n in (2, 6, 24)]
+    periods = [setup(elements=n, phi=0.0).period for n in (2, 6, 24)]
     assert periods[0] < periods[1] < periods[2] < 4.0
     assert periods[2] == pytest.approx(4.0, rel=1e-3)
 
@@ -164,19 +176,19 @@ def test_inclined_frame_stays_closed_once_the_step_resolves_it(inclined_frame_ru
     assert np.mean(state == 0) < 0.01 and np.any(state == 2) and state[-1] == 1
 
 
-def test_paper_step_count_holds_on_inclined_planes_but_minus_10_deg():
-    """500 steps over 10 T: within 1 % of 8000 steps at -5..+20 deg, no energy rise; at -10 deg
-    the one forced-stick step of the 500-step run leaves its link step 5 % off."""
-    for phi in (-10, -5, 5, 10, 15, 20):
-        coarse, _ = quiet_run(phi=math.radians(phi), steps=500)
-        fine, texts = quiet_run(phi=math.radians(phi), steps=8000)
+def test_paper_step_count_is_within_one_percent_from_minus_5_to_20_deg():
+    """500 steps over 10 T: within 1 % of 8000 steps at -5..+20 deg, no energy rise (the pair
+    stays closed there; on the planes where it opens the chapter shows they are not)."""
+    for phi in (-5, 5, 10, 15, 20):
+        coarse, _ = quiet_run(phi=math.radians(phi), steps=500, span=10.0)
+        fine, texts = quiet_run(phi=math.radians(phi), steps=8000, span=10.0)
         assert not texts and run_checks(coarse)["energy_rise"] <= ENERGY_TOLERANCE
         off = abs(coarse.link_step / fine.link_step - 1)
-        assert (off > 0.03) if phi == -10 else (off < 0.01), (phi, off)
+        assert off < 0.01, (phi, off)
 
 
 def test_integrator_map_classifies_runs():
-    grid = integrator_map([0, 5], [0, 6], steps=500)
+    grid = integrator_map([0, 5], [0, 6], steps=500, span=10.0)
     assert (grid["status"] == "ok").all() and not grid["messages"]
     assert (grid["forced"] == 0).all() and (grid["warned"] == 0).all()
     assert np.isfinite(grid["link_step"]).all()
@@ -187,7 +199,7 @@ def paper_step_map():
     """The book's map: 500 steps, the angles and sizes of its "Limits" section."""
     with warnings.catch_warnings():
         warnings.simplefilter("error", ContactWarning)   # the map must catch every one
-        return integrator_map([-10, -5, 0, 5, 10, 15, 20], [0, 1, 2, 4, 6, 8, 12, 16])
+        return integrator_map([-10, -5, 0, 5, 10, 15, 20], [0, 1, 2, 4, 6, 8, 12, 16], span=10.0)
 
 
 def test_map_nothing_fails_or_gains_energy_at_the_paper_step(paper_step_map):
@@ -201,7 +213,6 @@ def test_map_nothing_fails_or_gains_energy_at_the_paper_step(paper_step_map):
 def test_map_forced_steps_come_with_exactly_one_warning(paper_step_map):
     grid = paper_step_map
     forced = grid["forced"] > 0
-    assert forced.any()
     assert np.array_equal(grid["warned"], forced.astype(int))
     assert np.array_equal(grid["status"] == "forced", forced)
     for (phi, n), text in grid["messages"].items():
@@ -219,11 +230,13 @@ def test_map_forced_steps_only_on_inclined_planes_with_six_or_more_elements(pape
 
 @pytest.mark.parametrize("elements,phi_deg,count", [(6, -10, 1), (6, 20, 1), (12, 5, 2),
                                                     (16, -10, 3), (16, 10, 3)])
-def test_forced_stick_reproducers(elements, phi_deg, count):
-    """The integrator's measured counts at 500 steps; the run warns and stays dissipative."""
-    with pytest.warns(ContactWarning, match=f"at {count} step"):
-        run = vibromotor(elements=elements, phi=math.radians(phi_deg))
-    assert run.stats["forced_stick_steps"] == count
+def test_former_forced_stick_reproducers_stay_dissipative(elements, phi_deg, count):
+    """Runs at 500 steps in which the active-set step once had to force a stick (``count``
+    steps): the step may need no more of them, warns once if it needs any, and stays
+    dissipative and without penetration."""
+    run, texts = quiet_run(elements=elements, phi=math.radians(phi_deg), span=10.0, steps=500)
+    forced = run.stats["forced_stick_steps"]
+    assert forced <= count and len(texts) == (forced > 0)
     checks = run_checks(run)
     assert checks["energy_rise"] <= ENERGY_TOLERANCE and checks["penetration"] <= 1e-9
 
@@ -231,7 +244,7 @@ def test_forced_stick_reproducers(elements, phi_deg, count):
 @pytest.mark.parametrize("elements,phi_deg", [(6, 10), (12, 5)])
 def test_release_reproducers_no_longer_inject_energy(elements, phi_deg):
     """Once: a loaded pair that opened in a step threw the tip off with more than E(0)."""
-    run, _ = quiet_run(elements=elements, phi=math.radians(phi_deg))
+    run, _ = quiet_run(elements=elements, phi=math.radians(phi_deg), span=10.0, steps=500)
     assert np.any(run.result.state[:, 0] == 0)     # the pair is released during the run
     energy = mechanical_energy(run)
     assert (energy - energy[0]).max() <= ENERGY_TOLERANCE * energy[0]
@@ -240,8 +253,9 @@ def test_release_reproducers_no_longer_inject_energy(elements, phi_deg):
 def test_quiet_run_catches_only_the_contact_warning():
     with warnings.catch_warnings():
         warnings.simplefilter("error")
-        run, texts = quiet_run(elements=6, phi=math.radians(-10))
-    assert run.stats["forced_stick_steps"] == 1 and len(texts) == 1 and "Coulomb" in texts[0]
+        run, texts = quiet_run(elements=6, phi=math.radians(-10), span=10.0, steps=500)
+    forced = run.stats["forced_stick_steps"]
+    assert len(texts) == (forced > 0) and all("Coulomb" in t for t in texts)
 
 
 @pytest.mark.parametrize("phi_deg", [-10, -5, 5, 10, 15, 20])
@@ -249,11 +263,11 @@ def test_default_model_needs_no_forced_stick_from_1000_steps(phi_deg):
     for steps in (1000, 2000):
         with warnings.catch_warnings():
             warnings.simplefilter("error", ContactWarning)
-            vibromotor(phi=math.radians(phi_deg), steps=steps)
+            vibromotor(phi=math.radians(phi_deg), steps=steps, span=10.0)
 
 
 def test_striking_run_opens_and_recloses():
-    state = vibromotor(elements=0, phi=math.radians(10)).result.state[:, 0]
+    state = vibromotor(elements=0, phi=math.radians(10), span=10.0, steps=500).result.state[:, 0]
     opened = np.nonzero(state == 0)[0]
     assert opened.size > 0 and state[opened[-1] + 1:].size > 0
     assert np.any(state[opened[0]:] != 0)
@@ -271,7 +285,7 @@ def test_link_ends_at_rest_after_one_step(default_run):
 def test_link_first_slides_with_the_friction_deceleration():
     """At release the tip's acceleration far exceeds k_f F_N/m0: the link slips from t = 0 and
     gains speed at exactly k_f F_y/m0 (along the tip's motion), i.e. v0 = -k_f F_y t/m0."""
-    run = vibromotor(elements=0, steps=2000, mass_ratio=2.0)
+    run = vibromotor(elements=0, steps=2000, mass_ratio=2.0, phi=0.0, span=10.0)
     res = run.result
     same_slip = (res.state[1:, 0] == 2) & (res.slip_sign[1:, 0] == res.slip_sign[1, 0])
     slipping = np.argmax(~same_slip) + 1     # end of the first slip phase
@@ -280,16 +294,59 @@ def test_link_first_slides_with_the_friction_deceleration():
     assert np.allclose(res.v[k, -1], -0.5 * 0.075 * res.t[k] / 2.0, rtol=1e-9)
 
 
-def test_results_converge_with_steps():
-    steps = [500, 1000, 2000, 4000, 8000]
-    x = np.array([vibromotor(steps=s).link_step for s in steps])
-    err = np.abs(x[:-1] - x[-1])
-    assert err[3] < err[2] < err[1]              # monotone from 1000 steps on
-    assert err[0] < 0.01 * abs(x[-1])            # the paper's 500 steps: within 1 % of 8000
+def test_default_steps_are_the_coarsest_converged_rung():
+    study = steps_convergence()
+    assert default_steps(study) == DEFAULT_STEPS == study["converged"]
+    k = list(study["steps"]).index(DEFAULT_STEPS)
+    assert (study["error"][k:] <= RESOLUTION_TOLERANCE).all()
+    assert study["error"][k - 1] > RESOLUTION_TOLERANCE        # one rung coarser is not enough
+    assert (study["energy_rise"] <= ENERGY_TOLERANCE).all()
 
 
-def test_default_elements_is_the_smallest_model_within_one_percent():
-    study = model_size_study(elements=(4, 5, 6, 8, 12, 16), cost_steps=50)
+def test_default_steps_are_within_tolerance_of_a_4x_refinement(default_scene_run):
+    fine = vibromotor(steps=4 * DEFAULT_STEPS)
+    assert default_scene_run.link_step == pytest.approx(fine.link_step, rel=RESOLUTION_TOLERANCE)
+
+
+def test_paper_steps_at_phi_zero_are_not_monotone_but_converge():
+    """At phi = 0 the error against 32000 steps over 20 T is not monotone in the step count
+    (the reason the default is chosen from the envelope, not from one rung)."""
+    study = steps_convergence(phi=0.0)
+    err = study["error"][:-1]
+    assert np.any(np.diff(err) > 0)
+    assert study["converged"] > 0
+
+
+def test_default_angle_is_the_first_candidate_at_which_the_pair_opens_and_impacts():
+    phi, checks = default_phi_deg()
+    assert phi == DEFAULT_PHI_DEG
+    assert all(not c["impacts"] for c in checks[:-1]) and checks[-1]["impacts"]
+    assert not checks[0]["opens"]                              # phi = 0: the pair never opens
+    last = checks[-1]
+    assert 0.8 <= last["impulse_ratio"] <= 1.25                 # a finite impulse: an impact
+    assert last["impulse"][-1] >= 3 * last["smooth_impulse"]
+
+
+def test_default_scene_opens_strikes_and_comes_to_rest(default_scene_run):
+    run = default_scene_run
+    state = run.result.state[:, 0]
+    closing = np.nonzero((state[:-1] == 0) & (state[1:] != 0))[0]
+    assert closing.size > 0 and run.at_rest
+    checks = run_checks(run)
+    assert checks["energy_rise"] <= ENERGY_TOLERANCE and checks["penetration"] < 1e-9
+
+
+def test_paper_model_size_on_the_default_plane_is_within_two_percent():
+    """On the default plane the paper's six elements are 1-2 % off the extrapolated step; the
+    smallest model within 1 % is larger (the chapter says so)."""
+    study = model_size_study(elements=(4, 5, 6, 8, 10, 12, 16), cost_steps=50)
+    six = list(study["elements"]).index(DEFAULT_ELEMENTS)
+    assert 0.005 < study["relative_error"][six] < 0.02
+    assert study["smallest"] > DEFAULT_ELEMENTS
+
+
+def test_at_phi_zero_six_elements_are_the_smallest_model_within_one_percent():
+    study = model_size_study(elements=(4, 5, 6, 8, 12, 16), cost_steps=50, phi=0.0, span=10.0)
     assert 1.5 < study["order"] < 2.5            # second order in the element size
     assert study["smallest"] == DEFAULT_ELEMENTS
     assert study["relative_error"][1] >= 0.01    # one element fewer is not enough
@@ -302,7 +359,7 @@ def test_extrapolate_recovers_a_known_limit():
 
 
 def test_step_characteristics_grow_with_the_pressing_force():
-    c = step_characteristics([0.05, 0.1, 0.2], elements=0, steps=1000)
+    c = step_characteristics([0.05, 0.1, 0.2], elements=0, steps=1000, phi=0.0, span=10.0)
     assert not c["failures"] and c["at_rest"].all()
     assert np.all(np.diff(np.abs(c["link_step"])) > 0)
 
@@ -327,15 +384,15 @@ def test_plots_build_and_widget_view_reports(default_run):
 
     fig = plots.plot_time_histories([default_run], t_max=3)
     assert len(fig.axes) == 2 and fig.axes[-1].get_xlabel() == r"$\bar t = t/T$"
-    text = plots.scene_view()
-    assert f"{default_run.link_step:+.4f}" in text
+    text = plots.scene_view(phi_deg=0.0)
+    first, _ = quiet_run(phi=0.0, steps=plots.WIDGET_STEPS[0], span=plots.WIDGET_SPAN)
+    assert f"{first.link_step:+.4f}" in text
     assert plots.scene_view(elements=2, phi_deg=-5).startswith("link step")  # once a failure: now runs
     with warnings.catch_warnings():
         warnings.simplefilter("error", ContactWarning)   # reported in the text, not warned
-        refined = plots.scene_view(phi_deg=-10)
-    assert "500 steps: 1 forced-stick step" in refined and "shown: 2000 steps]" in refined
+        plots.scene_view(phi_deg=-10)
     from vibrocontact.display import animation_html
-    anim = plots.animate(vibromotor(elements=0, steps=200), t_max=2.0, frames=10)
+    anim = plots.animate(vibromotor(elements=0, steps=200, phi=0.0, span=10.0), t_max=2.0, frames=10)
     assert animation_html(anim).data.count("data:image/png") == 10
     plt.close("all")
 

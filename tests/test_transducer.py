@@ -208,3 +208,41 @@ def test_dimensionless_rod_damping_shapes():
     assert np.allclose(C_stiff @ slide, 0.0)
     with pytest.raises(ValueError, match="damping_shape"):
         tr.dimensionless_rod(2, damping_shape="modal")
+
+
+def test_ferrite_support_reading_is_the_printed_15_and_obeys_the_coenergy():
+    """h as the height of ferrite supports on the plate: the printed (15) is exact, and it is
+    the virtual work of the all-ferrite circuit's co-energy (supports of height h shortening)."""
+    args = dict(turns=200, length_m=0.05, core_area_m2=25e-6, support_height_m=1e-3,
+                support_area_m2=30e-6, relative_permeability=150.0)
+    printed = tr.normal_force(0.7, 200, 0.05, 25e-6, 1e-3, 30e-6, 150.0, printed=True)
+    assert tr.normal_force_on_supports(0.7, **args) == pytest.approx(printed, rel=1e-12)
+    # Maxwell pull on the contact face: B^2 S2/(2 mu0) with B the support's flux density
+    mu = 150.0 * tr.MU0
+    flux = 200 * 0.7 / (0.05 / (mu * 25e-6) + 2e-3 / (mu * 30e-6))
+    assert tr.normal_force_on_supports(0.7, **args) == pytest.approx(
+        (flux / 30e-6) ** 2 * 30e-6 / (2 * tr.MU0), rel=1e-12)
+    field = tr.core_field_on_supports(0.7, **{k: v for k, v in args.items()})
+    assert field == pytest.approx(flux / (mu * 25e-6), rel=1e-12)
+    assert field == pytest.approx(tr.core_field(0.7, 200, 0.05, 25e-6, 1e-3, 30e-6, 150.0,
+                                                printed=True), rel=1e-12)
+
+
+def test_h_readings_numbers():
+    readings = tr.h_readings()
+    gap, sup = readings["air gap"], readings["ferrite supports"]
+    case = tr.example_ferrite_ukp()
+    ratio = ((case.length_m + 2 * case.relative_permeability * case.gap_m)
+             / (case.length_m + 2 * case.gap_m)) ** 2          # S2 = S1 in the example
+    assert gap["printed_over_circuit"] == pytest.approx(ratio, rel=1e-12)
+    assert sup["printed_over_circuit"] == pytest.approx(1.0, rel=1e-12)
+    assert gap["bias_current_A"] == pytest.approx(case.bias_current_A, rel=1e-12)
+    # the supports' circuit is less reluctant: a smaller bias current reaches the same case
+    assert sup["bias_current_A"] < gap["bias_current_A"]
+
+
+def test_rayleigh_shape_is_half_mass_half_stiffness():
+    M, K, C = tr.dimensionless_rod(3, 0.2, "rayleigh")
+    np.testing.assert_allclose(C, 0.1 * M + 0.1 * K)
+    with pytest.raises(ValueError, match="rayleigh"):
+        tr.dimensionless_rod(3, 0.2, "modal")

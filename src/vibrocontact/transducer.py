@@ -319,9 +319,10 @@ def dimensionless_rod(n_elements: int, damping: float = 0.1, damping_shape: str 
 
     ``n_elements`` equal bar elements on a rod of unit length, DOFs the axial node
     displacements ``U~`` (positive to the right). ``damping_shape``: ``"mass"`` gives the
-    paper's ``C = (mu/m) M = mu~ M``; ``"stiffness"`` gives ``C = mu~ K``. Both give the
-    one-element elastic mode ``phi = [1, -1]`` the modal damping ``mu~``; only the mass shape
-    brakes a rigid slide (with force ``3 mu~ V~``: the rod's mass is ``3 m``).
+    paper's ``C = (mu/m) M = mu~ M``; ``"stiffness"`` gives ``C = mu~ K``; ``"rayleigh"``
+    gives ``C = (mu~/2)(M + K)``. All three give the one-element elastic mode
+    ``phi = [1, -1]`` the modal damping ``mu~``; the mass part brakes a rigid slide (with
+    force ``3 mu~ V~`` for the mass shape: the rod's mass is ``3 m``).
     """
     EA, rhoA = fe.paper_bar_properties(m=1.0, k=1.0, length=1.0)
     M, K = fe.bar_model(n_elements, 1.0, EA, rhoA)
@@ -329,6 +330,78 @@ def dimensionless_rod(n_elements: int, damping: float = 0.1, damping_shape: str 
         C = fe.mass_damping(M, damping)
     elif damping_shape == "stiffness":
         C = fe.stiffness_damping(K, damping)
+    elif damping_shape == "rayleigh":
+        # half from each shape: the one-element mode [1, -1] (modal m = k = 1) keeps mu~
+        C = fe.mass_damping(M, damping / 2) + fe.stiffness_damping(K, damping / 2)
     else:
-        raise ValueError(f"damping_shape must be 'mass' or 'stiffness', got {damping_shape!r}")
+        raise ValueError(f"damping_shape must be 'mass', 'stiffness' or 'rayleigh', "
+                         f"got {damping_shape!r}")
     return M, K, C
+
+
+# ------------------------------------------------------------------ the two readings of h in (15)
+
+#: Illustrative height [m] of ferrite end supports for the second reading of ``h`` in (15)
+#: (:func:`normal_force_on_supports`); not a value from the paper.
+EXAMPLE_SUPPORT_HEIGHT_M = 1e-3
+
+
+def normal_force_on_supports(current_A, turns, length_m, core_area_m2, support_height_m,
+                             support_area_m2, relative_permeability, mu0=MU0):
+    """``F_N`` [N] per support when ``h`` is the height of ferrite end supports.
+
+    The second reading of the paper's (15): the rod stands on two supports of the core's
+    ferrite (height ``h = support_height_m``, section ``S2 = support_area_m2``) that touch the
+    plate without an air gap. The circuit is then ``l/(mu S1) + 2 h/(mu S2)`` (all ferrite)
+    and the Maxwell pull on each contact face gives exactly the printed (15),
+    ``F_N = (mu n I/(l S2/S1 + 2 h))^2 S2/(2 mu0)`` with ``mu = mu_r mu0`` absolute; the core
+    field is then (19) without its ``1/mu0`` (:func:`core_field_on_supports`).
+    """
+    mu = relative_permeability * mu0
+    reluctance = length_m / (mu * core_area_m2) + 2 * support_height_m / (mu * support_area_m2)
+    flux = turns * current_A / reluctance
+    return (flux / support_area_m2) ** 2 * support_area_m2 / (2 * mu0)
+
+
+def core_field_on_supports(current_A, turns, length_m, core_area_m2, support_height_m,
+                           support_area_m2, relative_permeability):
+    """``H`` [A/m] in the core for the ferrite-support reading: ``n I/(l + 2 h S1/S2)``."""
+    return turns * current_A / (length_m + 2 * support_height_m * core_area_m2 / support_area_m2)
+
+
+def h_readings(case: UKPCase | None = None, support_height_m: float = EXAMPLE_SUPPORT_HEIGHT_M,
+               friction_force: float = 0.019, damping: float = 0.1) -> dict:
+    """Numbers of the two readings of ``h`` in (15), for the illustrative ferrite.
+
+    ``"air gap"``: ``h`` is the air gap ``case.gap_m`` under each support (our derivation,
+    :func:`normal_force`); ``"ferrite supports"``: ``h`` is the height ``support_height_m`` of
+    ferrite supports standing on the plate (:func:`normal_force_on_supports`). For each
+    reading (a dict): ``h_m``; ``F_N_per_A2`` [N/A^2] of the reading's circuit and
+    ``printed_F_N_per_A2`` of the printed (15) with the same ``h``; ``printed_over_circuit``
+    (their ratio: how much (15) overstates ``F_N``); ``H_per_A`` [1/m] of the reading's
+    core field and ``printed_H_per_A`` (19 without its ``1/mu0``); ``bias_current_A``,
+    the ``I_c`` that gives the paper's ``(k_f F_N)~ = friction_force`` with the reading's
+    circuit (the drive ``P`` changes with the circuit too, and ``(k_f F_N)~ = k_f F_N mu~/P``),
+    and ``core_induction_T`` at that ``I_c``.
+    """
+    case = example_ferrite_ukp(friction_force, damping) if case is None else case
+    n, l, S1, S2, mu_r = (case.turns, case.length_m, case.core_area_m2, case.gap_area_m2,
+                          case.relative_permeability)
+    out = {}
+    for name, h in (("air gap", case.gap_m), ("ferrite supports", support_height_m)):
+        if name == "air gap":
+            pull = normal_force(1.0, n, l, S1, h, S2, mu_r)
+            field = core_field(1.0, n, l, S1, h, S2, mu_r)
+        else:
+            pull = normal_force_on_supports(1.0, n, l, S1, h, S2, mu_r)
+            field = core_field_on_supports(1.0, n, l, S1, h, S2, mu_r)
+        printed_pull = normal_force(1.0, n, l, S1, h, S2, mu_r, printed=True)
+        printed_field = core_field(1.0, n, l, S1, h, S2, mu_r, printed=True)
+        drive = field * case.ac_current_A * S1 * case.e_M_T          # P = H_a S1 e_M
+        # (k_f F_N)~ = k_f F_N mu~ / P with F_N = pull I_c^2
+        bias = math.sqrt(friction_force * drive / (damping * case.friction_coefficient * pull))
+        out[name] = dict(h_m=h, F_N_per_A2=pull, printed_F_N_per_A2=printed_pull,
+                         printed_over_circuit=printed_pull / pull, H_per_A=field,
+                         printed_H_per_A=printed_field, bias_current_A=bias,
+                         core_induction_T=mu_r * MU0 * field * bias)
+    return out

@@ -23,6 +23,7 @@ the left end and ``-P`` on the right (eq. 17). Friction on each end opposes that
 """
 from __future__ import annotations
 
+import itertools
 import math
 import time
 import warnings
@@ -46,11 +47,27 @@ from .. import (
 PAPER_KF_FN = 0.019
 #: Project default for the damping ``mu~`` (the paper does not give it; METHOD.md section 5).
 DEFAULT_DAMPING = 0.1
-#: Default number of elements: the smallest model within 1 % of the converged step
-#: (model-size study, :func:`model_size_study`; the book's section "Model no more than ...").
+#: Default number of elements: the smallest model from which the step stays within
+#: :data:`ELEMENT_TOLERANCE` of a fine-mesh reference (:func:`default_elements`, which the
+#: tests compare with this constant).
 DEFAULT_ELEMENTS = 16
-#: Default time steps per drive period: enough for 1 % on the step (same study).
-DEFAULT_STEPS_PER_PERIOD = 100
+#: Default time steps per drive period: the coarsest rung of :data:`TIME_LADDER` from which
+#: psi_max, T_max and the mean-velocity minimum stay within :data:`RESOLUTION_TOLERANCE` of
+#: the finest rung (:func:`default_steps_per_period`, compared with this by the tests).
+DEFAULT_STEPS_PER_PERIOD = 800
+#: Steps per period of the psi_max maps: the coarsest rung at which psi_max alone is
+#: converged (:func:`map_steps_per_period`; the maps show only psi_max).
+MAP_STEPS_PER_PERIOD = 400
+#: The time-step ladder of the convergence tables (ratio 2: the observed order is
+#: ``log2`` of the ratio of successive differences).
+TIME_LADDER = (100, 200, 400, 800, 1600, 3200)
+#: Models whose numbers the verdicts use: the paper's Fig. 2 models (1, 10, 20 elements).
+FIG2_ELEMENTS = (1, 10, 20)
+#: Relative tolerance of a converged time resolution (psi_max, T_max; the mean-velocity
+#: minimum relative to the peak mean velocity, since its converged value can be 0).
+RESOLUTION_TOLERANCE = 0.002
+#: Relative tolerance on psi_max of the default number of elements.
+ELEMENT_TOLERANCE = 0.01
 #: Default velocity scale of the friction law (20): ``beta`` acts on ``velocity_scale * U'~``.
 #: The paper does not say in which unit its ``beta = 10`` is; this reads it as s/m for the
 #: illustrative ferrite of :func:`vibrocontact.transducer.example_ferrite_ukp`, whose velocity
@@ -419,86 +436,21 @@ def try_ukp(**parameters):
 def sweep(name: str, values, progress: bool | None = None, **parameters):
     """Run :func:`ukp` for each value of the parameter ``name``; the rest from ``parameters``.
 
+    Cached through :func:`sweep_grid` (the package's :func:`vibrocontact.sweep.sweep`).
     Returns a dict of arrays: ``values``, ``psi_max``, ``t_max``, ``final_displacement``,
-    ``rest_time``, ``at_rest``, ``wall_time`` (s), ``forced_stick_steps`` (see
-    :class:`UKPRun`), ``failed`` (the integrator gave up: nan entries). A tqdm bar shows
+    ``rest_time``, ``at_rest`` (bool), ``wall_time`` (s), ``forced_stick_steps`` (see
+    :class:`UKPRun`), ``failed`` (bool: the integrator gave up; nan entries). A tqdm bar shows
     progress (``progress=None``: yes, except in the static book build).
     """
-    from tqdm.auto import tqdm
-
     values = list(values)
-    rows = []
-    bar = tqdm(values, desc=f"UKP sweep over {name}", disable=not _show_progress(progress),
-               leave=False)
-    for value in bar:
-        run = try_ukp(**{**parameters, name: value})
-        if run is None:  # the integrator failed: a gap in the curve, counted in "failed"
-            rows.append((math.nan,) * 4 + (False, math.nan, 0))
-        else:
-            rows.append((run.psi_max, run.t_max, run.final_displacement, run.rest_time,
-                         run.at_rest, run.wall_time, run.forced_stick_steps))
-    keys = ("psi_max", "t_max", "final_displacement", "rest_time", "at_rest", "wall_time",
-            "forced_stick_steps")
-    cols = list(zip(*rows)) if rows else [[]] * len(keys)
+    data = sweep_grid({name: values}, progress, desc=f"UKP sweep over {name}", **parameters)
     out = {"values": np.asarray(values)}
-    for key, col in zip(keys, cols):
-        dtype = {"at_rest": bool, "forced_stick_steps": int}.get(key, float)
-        out[key] = np.asarray(col, dtype=dtype)
-    out["failed"] = np.isnan(out["wall_time"])
+    for key in ("psi_max", "t_max", "final_displacement", "rest_time", "wall_time",
+                "forced_stick_steps"):
+        out[key] = data[key]
+    out["at_rest"] = data["at_rest"].astype(bool)
+    out["failed"] = data["failed"].astype(bool)
     return out
-
-
-def model_size_study(elements=(1, 2, 4, 6, 8, 10, 12, 16, 20, 24, 32, 40),
-                     steps_per_period=(50, 100, 200, 400), reference_elements=(40, 60, 80),
-                     reference_steps_per_period: int = 400, progress: bool | None = None,
-                     **parameters):
-    """Step ``psi_max`` and its cost against the number of elements and the time step.
-
-    Every combination of ``elements`` and ``steps_per_period`` is run. The converged step is
-    the mean of the runs with ``reference_elements`` at ``reference_steps_per_period``; their
-    spread shows how far "converged" can be trusted (the step is a sum of many stick/slip
-    events, each decided on the time grid, so it scatters at the 0.5 % level instead of
-    settling smoothly). Wall times are measured after a first run that compiles the kernel.
-
-    Returns a dict: ``elements``, ``steps_per_period``, ``psi_max``, ``t_max``, ``wall_time``
-    (s; 2-D arrays, rows = elements, columns = steps per period; nan where the integrator
-    failed on every retry), ``relative_error``
-    ``|psi - psi_ref|/psi_ref``, ``reference_psi_max``, ``reference_runs`` (psi_max of each
-    reference model), ``reference_spread`` ((max - min)/mean of those).
-    """
-    from tqdm.auto import tqdm
-
-    elements, spp = list(elements), list(steps_per_period)
-    ukp(elements=elements[0], steps_per_period=spp[0], **parameters)  # compile once
-    psi = np.empty((len(elements), len(spp)))
-    tmax = np.empty_like(psi)
-    wall = np.empty_like(psi)
-    forced = np.zeros(psi.shape, int)
-    cases = [(i, j) for i in range(len(elements)) for j in range(len(spp))]
-    refs = list(reference_elements)
-    with tqdm(total=len(cases) + len(refs), desc="UKP model-size study",
-              disable=not _show_progress(progress), leave=False) as bar:
-        for i, j in cases:
-            run = try_ukp(elements=elements[i], steps_per_period=spp[j], **parameters)
-            if run is None:  # integrator failure: nan, reported by the caller
-                psi[i, j] = tmax[i, j] = wall[i, j] = math.nan
-            else:
-                psi[i, j], tmax[i, j], wall[i, j] = run.psi_max, run.t_max, run.wall_time
-                forced[i, j] = run.forced_stick_steps
-            bar.update()
-        ref_runs = []
-        for e in refs:
-            ref_runs.append(ukp(elements=e, steps_per_period=reference_steps_per_period,
-                                **parameters).psi_max)
-            bar.update()
-    ref_runs = np.array(ref_runs)
-    ref = float(ref_runs.mean())
-    return {"elements": np.array(elements), "steps_per_period": np.array(spp), "psi_max": psi,
-                "t_max": tmax, "wall_time": wall, "forced_stick_steps": forced,
-                "reference_psi_max": ref, "reference_runs": ref_runs,
-                "reference_elements": np.array(refs),
-                "reference_spread": float(np.ptp(ref_runs) / ref),
-                "relative_error": np.abs(psi - ref) / abs(ref)}
 
 
 def breakdown_gamma(gammas=tuple(range(0, 201, 10)), tolerance: float = 1.0,
@@ -511,15 +463,19 @@ def breakdown_gamma(gammas=tuple(range(0, 201, 10)), tolerance: float = 1.0,
     ``tolerance``. (Scanning first matters: at large gamma the rising branch of (20) can brake
     the feet so hard that they never reach the falling branch, so "at rest" is not monotonic
     in gamma.) Other parameters go to :func:`ukp`. Returns ``(gamma, tried)`` with ``tried``
-    the ``(gamma, at_rest)`` pairs run; ``gamma`` is nan if every grid value comes to rest.
+    the ``(gamma, at_rest)`` pairs run (``at_rest`` None where the integrator failed on every
+    retry: that value is skipped, and bisection stops at it); ``gamma`` is nan if every grid
+    value that ran comes to rest.
     """
     from tqdm.auto import tqdm
 
+    from ..sweep import sweep as cached_sweep
+
     def rests(g):
-        run = try_ukp(**{**parameters, "gamma": float(g)})
-        if run is None:
-            raise ContactSolverError(f"the integrator failed at gamma = {g}")
-        return run.at_rest
+        """True/False: at rest or not; None: the integrator failed (a gap, skipped)."""
+        point = cached_sweep(step_point, [{**parameters, "gamma": float(g)}],
+                             progress=False).values[0]
+        return None if point["failed"] else bool(point["at_rest"])
 
     gammas = [float(g) for g in gammas]
     tried = []
@@ -530,6 +486,8 @@ def breakdown_gamma(gammas=tuple(range(0, 201, 10)), tolerance: float = 1.0,
             ok = rests(g)
             tried.append((g, ok))
             bar.update()
+            if ok is None:
+                continue
             if not ok:
                 high = g
                 break
@@ -542,6 +500,8 @@ def breakdown_gamma(gammas=tuple(range(0, 201, 10)), tolerance: float = 1.0,
             mid = 0.5 * (low + high)
             ok = rests(mid)
             tried.append((mid, ok))
+            if ok is None:       # a failed run inside the bracket: stop narrowing there
+                break
             if ok:
                 low = mid
             else:
@@ -560,3 +520,261 @@ def smallest_within(sizes, relative_error, tolerance: float = 0.01):
         if ok[i:].all():
             return sizes[i]
     return None
+
+
+# ------------------------------------------------------------------ converged resolutions
+
+
+def step_point(elements: int = DEFAULT_ELEMENTS, steps_per_period: int = DEFAULT_STEPS_PER_PERIOD,
+               **parameters) -> dict:
+    """One :func:`ukp` run reduced to plain numbers (for :func:`vibrocontact.sweep.sweep`).
+
+    Returns floats ``psi_max``, ``t_max``, ``mean_velocity_min``, ``mean_velocity_max``,
+    ``final_displacement``, ``rest_time``, ``wall_time`` [s] and ints ``at_rest``, ``retries``,
+    ``forced_stick_steps``, ``failed`` (1: the integrator gave up on every retry; then the
+    floats are nan).
+    """
+    run = try_ukp(elements=int(elements), steps_per_period=int(steps_per_period), **parameters)
+    if run is None:
+        nan = math.nan
+        return dict(psi_max=nan, t_max=nan, mean_velocity_min=nan, mean_velocity_max=nan,
+                    final_displacement=nan, rest_time=nan, wall_time=nan, at_rest=0, retries=0,
+                    forced_stick_steps=0, failed=1)
+    return dict(psi_max=float(run.psi_max), t_max=float(run.t_max),
+                mean_velocity_min=float(run.mean_velocity.min()),
+                mean_velocity_max=float(run.mean_velocity.max()),
+                final_displacement=float(run.final_displacement),
+                rest_time=float(run.rest_time),
+                wall_time=float(run.wall_time), at_rest=int(run.at_rest),
+                retries=int(run.parameters["retries"]),
+                forced_stick_steps=int(run.forced_stick_steps), failed=0)
+
+
+def sweep_grid(grid: dict, progress: bool | None = None, desc: str = "UKP sweep",
+               **fixed) -> dict:
+    """:func:`step_point` over the Cartesian ``grid`` (``{name: values}``, the last name
+    varying fastest) through the package's cached :func:`vibrocontact.sweep.sweep`.
+
+    ``fixed`` are further :func:`ukp` parameters. Returns ``{name: values array}`` for each
+    grid axis and ``{key: array of shape (len(axis0), len(axis1), ...)}`` for each key of
+    :func:`step_point`.
+    """
+    from ..sweep import sweep as cached_sweep
+
+    names = list(grid)
+    axes = [list(grid[k]) for k in names]
+    points = [dict(zip(names, combo), **fixed) for combo in itertools.product(*axes)]
+    result = cached_sweep(step_point, points, progress=_show_progress(progress), desc=desc)
+    shape = tuple(len(a) for a in axes)
+    out = {name: np.asarray(a) for name, a in zip(names, axes)}
+    for key in result.values[0]:
+        out[key] = np.asarray([v[key] for v in result.values]).reshape(shape)
+    return out
+
+
+def observed_orders(ladder, values):
+    """Observed order between successive rungs of a ratio-2 ladder, along the last axis.
+
+    ``p_k = log2(|x_k - x_{k+1}| / |x_{k+1} - x_{k+2}|)``; ``nan`` where a difference is 0
+    (converged to round-off) or the ladder is too short. Shape: ``values`` with the last
+    axis two shorter.
+    """
+    x = np.asarray(values, float)
+    d = np.abs(np.diff(x, axis=-1))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        p = np.log2(d[..., :-1] / d[..., 1:])
+    p[~np.isfinite(p)] = np.nan
+    return p
+
+
+def coarsest_converged(errors, tolerance: float):
+    """Index of the first rung from which every error (this and all finer rungs) is within
+    ``tolerance``; ``None`` if no rung is."""
+    ok = np.asarray(errors, float) <= tolerance
+    for i in range(len(ok)):
+        if ok[i:].all():
+            return i
+    return None
+
+
+def time_convergence(elements=FIG2_ELEMENTS + (DEFAULT_ELEMENTS,), ladder=TIME_LADDER,
+                     tolerance: float = RESOLUTION_TOLERANCE, progress: bool | None = None,
+                     **parameters) -> dict:
+    """psi_max, T_max and the mean-velocity minimum against the time step, per model.
+
+    Every model of ``elements`` runs at every rung of ``ladder`` (steps per drive period,
+    ratio 2). The finest rung is the converged value; ``error[q]`` is the distance from it,
+    relative to it for ``psi_max`` and ``t_max`` and relative to the peak mean velocity for
+    ``mean_velocity_min`` (its converged value can be 0). ``converged[q]`` is, per model, the
+    coarsest rung from which the error stays within ``tolerance`` (:func:`coarsest_converged`);
+    ``order[q]`` the observed orders (:func:`observed_orders`).
+
+    Returns a dict: ``elements``, ``ladder``, and for each quantity ``q`` in
+    ``("psi_max", "t_max", "mean_velocity_min")``: ``values[q]`` (models x rungs),
+    ``error[q]``, ``order[q]``, ``converged[q]`` (steps per period per model; 0 if none);
+    ``mean_velocity_max``; ``tolerance``.
+    """
+    data = sweep_grid({"elements": [int(e) for e in elements],
+                       "steps_per_period": [int(s) for s in ladder]}, progress,
+                      desc="UKP time-step convergence", **parameters)
+    peak = np.abs(data["mean_velocity_max"][:, -1:])
+    out = dict(elements=np.asarray(elements), ladder=np.asarray(ladder), tolerance=tolerance,
+               mean_velocity_max=data["mean_velocity_max"], values={}, error={}, order={},
+               converged={})
+    for q in ("psi_max", "t_max", "mean_velocity_min"):
+        x = data[q]
+        ref = x[:, -1:]
+        err = np.abs(x - ref) / (peak if q == "mean_velocity_min" else np.abs(ref))
+        out["values"][q] = x
+        out["error"][q] = err
+        out["order"][q] = observed_orders(ladder, x)
+        idx = [coarsest_converged(row[:-1], tolerance) for row in err]
+        out["converged"][q] = np.array([ladder[i] if i is not None else 0 for i in idx])
+    return out
+
+
+def default_steps_per_period(study: dict | None = None,
+                             mean_velocity_elements=FIG2_ELEMENTS) -> int:
+    """The default resolution: the coarsest rung at which psi_max and T_max of every model of
+    ``study`` (:func:`time_convergence`) and the mean-velocity minimum of the models
+    ``mean_velocity_elements`` (those of the paper's Fig. 2, whose mean velocity the paper
+    discusses) are converged. Raises ``ValueError`` if some quantity never converges."""
+    study = time_convergence() if study is None else study
+    picks = list(study["converged"]["psi_max"]) + list(study["converged"]["t_max"])
+    chosen = np.isin(study["elements"], mean_velocity_elements)
+    picks += list(study["converged"]["mean_velocity_min"][chosen])
+    if min(picks) == 0:
+        raise ValueError("a quantity is not converged within the ladder; extend it")
+    return int(max(picks))
+
+
+def map_steps_per_period(study: dict | None = None) -> int:
+    """Resolution of the psi_max maps: the coarsest rung at which psi_max of every model of
+    ``study`` (:func:`time_convergence`) is converged."""
+    study = time_convergence() if study is None else study
+    picks = list(study["converged"]["psi_max"])
+    if min(picks) == 0:
+        raise ValueError("psi_max is not converged within the ladder; extend it")
+    return int(max(picks))
+
+
+def element_convergence(elements=(1, 2, 3, 4, 6, 8, 10, 12, 16, 20, 24, 32, 40),
+                        reference_elements=(48, 64, 80),
+                        steps_per_period=(DEFAULT_STEPS_PER_PERIOD,),
+                        tolerance: float = ELEMENT_TOLERANCE, progress: bool | None = None,
+                        **parameters) -> dict:
+    """psi_max against the number of elements, and the smallest model the scene needs.
+
+    The reference is the mean of the ``reference_elements`` models at the finest of
+    ``steps_per_period`` (their spread is returned). The error curve is not monotone (2
+    elements are further off than 1, 20 further than 16), so the choice uses its monotone
+    envelope ``envelope[i] = max(error[i:])``, the worst error of this and every finer model:
+    ``smallest`` is the first model whose envelope is within ``tolerance``.
+
+    Returns a dict with ``elements``, ``steps_per_period``, ``psi_max``, ``t_max``,
+    ``wall_time`` (models x time steps), ``relative_error`` (same shape), ``envelope`` (at the
+    finest time step), ``reference_psi_max``, ``reference_runs``, ``reference_elements``,
+    ``reference_spread``, ``smallest``, ``tolerance``, ``forced_stick_steps``.
+    """
+    sizes = [int(e) for e in elements]
+    refs = [int(e) for e in reference_elements]
+    spp = [int(s) for s in steps_per_period]
+    data = sweep_grid({"elements": sizes + refs, "steps_per_period": spp}, progress,
+                      desc="UKP model size", **parameters)
+    n = len(sizes)
+    ref_runs = data["psi_max"][n:, -1]
+    ref = float(np.mean(ref_runs))
+    err = np.abs(data["psi_max"][:n] - ref) / abs(ref)
+    envelope = np.maximum.accumulate(err[::-1, -1])[::-1]
+    within = np.nonzero(envelope <= tolerance)[0]
+    return dict(elements=np.array(sizes), steps_per_period=np.array(spp),
+                psi_max=data["psi_max"][:n], t_max=data["t_max"][:n],
+                wall_time=data["wall_time"][:n],
+                forced_stick_steps=data["forced_stick_steps"][:n],
+                relative_error=err, envelope=envelope, reference_psi_max=ref,
+                reference_runs=ref_runs, reference_elements=np.array(refs),
+                reference_spread=float(np.ptp(ref_runs) / ref), tolerance=tolerance,
+                smallest=int(sizes[within[0]]) if within.size else None)
+
+
+def default_elements(study: dict | None = None) -> int:
+    """The default number of elements: ``smallest`` of :func:`element_convergence`."""
+    study = element_convergence() if study is None else study
+    if study["smallest"] is None:
+        raise ValueError("no model is within the tolerance; extend the element list")
+    return study["smallest"]
+
+
+# ------------------------------------------------------------------ parameter maps
+
+#: Damping values of the maps (the paper does not give mu~).
+MAP_DAMPINGS = (0.01, 0.02, 0.03, 0.055, 0.1, 0.2)
+#: Model sizes of the maps.
+MAP_ELEMENTS = (1, 4, 10, 20)
+#: Damping shapes of :func:`vibrocontact.transducer.dimensionless_rod`.
+DAMPING_FORMS = ("mass", "stiffness", "rayleigh")
+
+
+def damping_map(dampings=MAP_DAMPINGS, elements=MAP_ELEMENTS, forms=DAMPING_FORMS,
+                steps_per_period: int = MAP_STEPS_PER_PERIOD, progress: bool | None = None,
+                **parameters) -> dict:
+    """psi_max against (damping value mu~, elements) for each damping shape.
+
+    Returns ``{"dampings", "elements", "forms", "steps_per_period", form: {key: array
+    (dampings x elements)}}`` with the keys of :func:`step_point`.
+    """
+    out = dict(dampings=np.asarray(dampings, float), elements=np.asarray(elements),
+               forms=list(forms), steps_per_period=int(steps_per_period))
+    for form in forms:
+        out[form] = sweep_grid({"damping": [float(d) for d in dampings],
+                                "elements": [int(e) for e in elements]}, progress,
+                               desc=f"UKP map, C {form}", damping_form=form,
+                               steps_per_period=int(steps_per_period), **parameters)
+    return out
+
+
+#: A step shorter than this (in U~) counts as "no step": the rod barely moves.
+STEP_FLOOR = 1e-2
+
+
+def finer_steps_further(psi_by_elements, elements, finer=(10, 20)) -> np.ndarray:
+    """The paper's "finer models give a larger step", wherever it can be decided.
+
+    ``psi_by_elements`` has the models ``elements`` along its last axis (they must include 1
+    and ``finer``). Returns a float array: 1 where every model of ``finer`` steps further than
+    the one-element model, 0 where one does not, nan where the one-element step is below
+    :data:`STEP_FLOOR` (no step to compare).
+    """
+    elements = [int(e) for e in elements]
+    psi = np.asarray(psi_by_elements, float)
+    one = psi[..., elements.index(1)]
+    fine = np.stack([psi[..., elements.index(int(e))] for e in finer], axis=-1)
+    out = np.all(fine > one[..., None], axis=-1).astype(float)
+    out[~(one >= STEP_FLOOR)] = np.nan
+    return out
+
+
+#: Friction capacities and frequencies of the (k_f F_N, omega~) map.
+MAP_KF_FN = (0.005, 0.01, 0.019, 0.03, 0.05, 0.07, 0.1)
+MAP_OMEGAS = (0.8, 0.85, 0.9, 0.95, 1.0, 1.05, 1.1)
+#: The (k_f F_N, omega~) map's friction capacities (the optimum sweep uses MAP_KF_FN).
+MAP_KF_FN_OMEGA = (0.005, 0.01, 0.019, 0.03, 0.05)
+
+
+def friction_frequency_map(kf_fns=MAP_KF_FN_OMEGA, omegas=MAP_OMEGAS,
+                           elements=(1, DEFAULT_ELEMENTS),
+                           steps_per_period: int = MAP_STEPS_PER_PERIOD,
+                           progress: bool | None = None, **parameters) -> dict:
+    """psi_max against (k_f F_N, omega~) for each model of ``elements`` (pull F = k_f F_N/2).
+
+    Returns ``{"kf_fns", "omegas", "elements", "steps_per_period", elements_value: {key:
+    array (kf_fns x omegas)}}``.
+    """
+    out = dict(kf_fns=np.asarray(kf_fns, float), omegas=np.asarray(omegas, float),
+               elements=[int(e) for e in elements], steps_per_period=int(steps_per_period))
+    for e in out["elements"]:
+        out[e] = sweep_grid({"kf_fn": [float(k) for k in kf_fns],
+                             "omega": [float(w) for w in omegas]}, progress,
+                            desc=f"UKP map, {e} elements", elements=e,
+                            steps_per_period=int(steps_per_period), **parameters)
+    return out

@@ -39,9 +39,12 @@ motor is therefore negative here.
 The friction force on the structure is ``+P_T F_T`` (package convention): ``-F_T`` along ``t`` on
 the tip and ``-F_T`` on the link, equal and opposite along the surface, as they must be.
 
-Defaults that the paper does not give (stated in the book, all adjustable): ``phi = 0``,
-``k_s/k_l = 0.01``, Rayleigh damping with ratio 0.2 on the first longitudinal and the first
-bending mode, the 500 steps spread over ``span = 10 T``, contact gap ``d0 = 0``.
+Defaults that the paper does not give (stated in the book, all adjustable): the contact angle
+:data:`DEFAULT_PHI_DEG` (the smallest angle of :data:`IMPACT_ANGLES_DEG` at which the pair
+opens and the tip strikes the link again, :func:`default_phi_deg`; at ``phi = 0`` the pair
+never opens), ``k_s/k_l = 0.01``, Rayleigh damping with ratio 0.2 on the first longitudinal
+and the first bending mode, :data:`DEFAULT_STEPS` steps over ``span =`` :data:`DEFAULT_SPAN`
+periods (the coarsest converged resolution, :func:`default_steps`), contact gap ``d0 = 0``.
 """
 from __future__ import annotations
 
@@ -61,9 +64,22 @@ from ..result import ContactWarning
 #: Rod length, mass, longitudinal stiffness and released force: the scaling units.
 LENGTH, MASS, K_LONGITUDINAL, FORCE_X = 1.0, 1.0, 1.0, 1.0
 
-#: Default model size, the smallest within 1 % of the converged link step (see the book's
-#: "Model no more than the scene needs"; checked by tests/test_scene_vibromotor.py).
+#: Default model size: the paper's six frame elements. The book's "Model no more than the
+#: scene needs" measures its error (:func:`model_size_study`, :func:`default_elements`).
 DEFAULT_ELEMENTS = 6
+#: Default contact angle [deg]: :func:`default_phi_deg` (a test checks that it gives this).
+DEFAULT_PHI_DEG = -15.0
+#: Default span of the run in periods ``T``: long enough for the link and the tip to be at
+#: rest at the end on the default plane.
+DEFAULT_SPAN = 20.0
+#: Default number of steps over the span: :func:`default_steps` (checked by a test).
+DEFAULT_STEPS = 4000
+#: Relative tolerance of a converged time resolution on the link step.
+RESOLUTION_TOLERANCE = 0.002
+#: Relative tolerance on the link step of the smallest model the scene needs.
+ELEMENT_TOLERANCE = 0.01
+#: Candidate contact angles [deg] for the default, in the order they are tried.
+IMPACT_ANGLES_DEG = (0.0, 5.0, -5.0, 10.0, -10.0, 15.0, -15.0, 20.0, -20.0, 25.0, -25.0)
 
 
 def contact_rows(phi: float, n_dofs: int, tip_u: int, tip_v: int, link: int):
@@ -171,8 +187,8 @@ def static_preload(K, normal, tangent, load, gap, link):
 
 
 def setup(elements: int = DEFAULT_ELEMENTS, fy_ratio: float = 0.075, kf: float = 0.5,
-          phi: float = 0.0, ks_over_kl: float = 0.01, mass_ratio: float = 1.0,
-          damping: float = 0.2, gap: float = 0.0) -> VibromotorSetup:
+          phi: float = math.radians(DEFAULT_PHI_DEG), ks_over_kl: float = 0.01,
+          mass_ratio: float = 1.0, damping: float = 0.2, gap: float = 0.0) -> VibromotorSetup:
     """Assemble eq. (21) with the pair (22) and the static preload; see :func:`vibromotor`."""
     for name, value in (("fy_ratio", fy_ratio), ("mass_ratio", mass_ratio)):
         if not value > 0:
@@ -273,8 +289,9 @@ def link_first_stop(t, u_link, v_link, moving=1e-6):
 
 
 def vibromotor(elements: int = DEFAULT_ELEMENTS, fy_ratio: float = 0.075, kf: float = 0.5,
-               phi: float = 0.0, ks_over_kl: float = 0.01, mass_ratio: float = 1.0,
-               damping: float = 0.2, steps: int = 500, span: float = 10.0, gap: float = 0.0,
+               phi: float = math.radians(DEFAULT_PHI_DEG), ks_over_kl: float = 0.01,
+               mass_ratio: float = 1.0, damping: float = 0.2, steps: int = DEFAULT_STEPS,
+               span: float = DEFAULT_SPAN, gap: float = 0.0,
                beta0: float = 0.5, rest_tolerance: float = 1e-2) -> VibromotorRun:
     """Free motion of the vibromotor (paper section 2, eqs. 21-22, Figs. 6-7).
 
@@ -283,15 +300,15 @@ def vibromotor(elements: int = DEFAULT_ELEMENTS, fy_ratio: float = 0.075, kf: fl
     elements : 0 for the mass on springs, else the number of frame elements of the rod.
     fy_ratio : ``F_y~ = F_y/F_x``, the pressing force (paper: 0.075).
     kf : Coulomb friction coefficient of the tip/link pair (paper: 0.5).
-    phi : contact-plane angle [rad] (paper: not given; default 0).
+    phi : contact-plane angle [rad] (paper: not given; default :data:`DEFAULT_PHI_DEG`).
     ks_over_kl : ``k_s/k_l``, transverse over longitudinal tip stiffness (paper: "<< 1").
     mass_ratio : ``m0/m`` (paper: 1).
     damping : Rayleigh damping ratio of the first longitudinal and first bending mode of the
         transducer (paper: not given; default 0.2, so that the tip and the link are at rest,
-        all speeds below 1 % of ``u_p/T``, within the 10 T of the run). The link is undamped,
-        eq. (21).
+        all speeds below 1 % of ``u_p/T``, within the run). The link is undamped, eq. (21).
     steps, span : the run is ``steps`` equal steps over ``span`` periods ``T`` (paper: "500
-        integration points"; span not given, default 10 T).
+        integration points"; span not given; defaults :data:`DEFAULT_STEPS` over
+        :data:`DEFAULT_SPAN` T, see :func:`default_steps`).
     gap : ``d0`` of (22) [length].
     beta0 : GN22 ``beta0 = 2 beta`` (``beta1 = 1/2``); default 0.5, the trapezoidal rule
         (Newmark's average acceleration, also ``integrate``'s default), which keeps
@@ -391,7 +408,8 @@ def quiet_run(**kwargs):
     return run, contact
 
 
-def integrator_map(phis_deg, elements, steps=500, **scene) -> dict:
+def integrator_map(phis_deg, elements, steps=500, progress: bool | None = None,
+                   **scene) -> dict:
     """Try the scene for every contact angle [deg] and model size; what does the integrator do?
 
     Returns ``(len(phis_deg), len(elements))`` arrays
@@ -417,29 +435,31 @@ def integrator_map(phis_deg, elements, steps=500, **scene) -> dict:
     values = {key: np.full(shape, np.nan) for key in
               ("link_step", "energy_rise", "penetration", "momentum_error")}
     messages = {}
-    for i, phi in enumerate(phis):
-        for j, n in enumerate(sizes):
-            key = (float(phi), int(n))
-            try:
-                run, contact = quiet_run(elements=int(n), phi=math.radians(phi), steps=steps,
-                                         **scene)
-            except ContactSolverError as err:
-                messages[key] = str(err)
-                continue
-            checks = run_checks(run)
-            values["link_step"][i, j] = run.link_step
-            for name in ("energy_rise", "penetration", "momentum_error"):
-                values[name][i, j] = checks[name]
-            forced[i, j] = run.stats.get("forced_stick_steps", 0)
-            warned[i, j] = len(contact)
-            if contact:
-                messages[key] = contact[0]
-            if checks["energy_rise"] > ENERGY_TOLERANCE:
-                status[i, j] = "energy"
-            elif checks["penetration"] > PENETRATION_TOLERANCE:
-                status[i, j] = "penetrates"
-            else:
-                status[i, j] = "forced" if forced[i, j] > 0 else "ok"
+    from ..sweep import sweep
+
+    points = [dict(scene, elements=int(n), phi=math.radians(float(phi)), steps=int(steps))
+              for phi in phis for n in sizes]
+    results = sweep(link_point, points, progress=_show_progress(progress),
+                    desc=f"vibromotor map, {int(steps)} steps").values
+    for k, point in enumerate(results):
+        i, j = divmod(k, sizes.size)
+        key = (float(phis[i]), int(sizes[j]))
+        if point["failed"]:
+            messages[key] = point["message"]
+            continue
+        values["link_step"][i, j] = point["link_step"]
+        for name in ("energy_rise", "penetration", "momentum_error"):
+            values[name][i, j] = point[name]
+        forced[i, j] = point["forced_stick_steps"]
+        warned[i, j] = point["contact_warnings"]
+        if point["message"]:
+            messages[key] = point["message"]
+        if point["energy_rise"] > ENERGY_TOLERANCE:
+            status[i, j] = "energy"
+        elif point["penetration"] > PENETRATION_TOLERANCE:
+            status[i, j] = "penetrates"
+        else:
+            status[i, j] = "forced" if forced[i, j] > 0 else "ok"
     return dict(status=status, forced=forced, warned=warned, messages=messages,
                 phis_deg=phis, elements=sizes, steps=int(steps), **values)
 
@@ -499,25 +519,42 @@ def extrapolate(sizes, values):
     return float(x3 - (x2 - x3) * n3**-p / (n2**-p - n3**-p)), float(p)
 
 
-def model_size_study(elements=(0, 1, 2, 3, 4, 5, 6, 7, 8, 10, 12, 16), steps=4000,
-                     tolerance=0.01, cost_steps=500, **scene) -> dict:
+def model_size_study(elements=(0, 1, 2, 3, 4, 5, 6, 7, 8, 10, 12, 16), steps=2 * DEFAULT_STEPS,
+                     tolerance=ELEMENT_TOLERANCE, cost_steps=DEFAULT_STEPS,
+                     reference_elements=(24, 32), **scene) -> dict:
     """Link step against the number of elements ("model no more than the scene needs").
 
     Each model runs with ``steps`` steps (fine enough that the time error is far below
-    ``tolerance``); the converged link step is extrapolated from the three largest models
-    (:func:`extrapolate`). ``cost`` is the wall time [s] of one run with ``cost_steps`` steps
-    (the widget's run), the median of three; ``nan`` where that run fails, with the
+    ``tolerance``). The converged link step is that of the finest model of
+    ``reference_elements`` (a fine-mesh reference; ``reference_spread`` is the relative
+    distance of the other reference models from it); ``order`` is the order of
+    ``x(n) = x_inf + c n^-p`` through the three largest models (:func:`extrapolate`; nan
+    where they do not converge like that). ``cost`` is the wall time [s] of one run with
+    ``cost_steps`` steps, the median of three; ``nan`` where that run fails, with the
     integrator's message in ``failures[elements]``. Returns a dict with arrays ``elements``,
     ``link_step``, ``relative_error``, ``cost``, ``forced_stick_steps`` (of the ``steps`` run)
     and ``cost_forced_stick_steps`` (of the ``cost_steps`` run; ContactWarnings caught, see
-    :func:`quiet_run`), and ``converged``, ``order`` and ``smallest`` (the fewest elements,
-    >= 1, within ``tolerance`` of ``converged``).
+    :func:`quiet_run`), and ``converged``, ``order``, ``reference_spread``, ``tolerance`` and
+    ``smallest`` (the fewest elements, >= 1, from which every larger model is within
+    ``tolerance`` of ``converged``: the monotone envelope of the error curve).
     """
     sizes = np.array(elements, int)
+    refs = np.array(reference_elements, int)
     fine = [quiet_run(elements=int(n), steps=steps, **scene)[0] for n in sizes]
     steps_ = np.array([run.link_step for run in fine])
+    ref_steps = np.array([quiet_run(elements=int(n), steps=steps, **scene)[0].link_step
+                          for n in refs])
     frames = sizes >= 1
-    converged, order = extrapolate(sizes[frames], steps_[frames])
+    converged = float(ref_steps[-1])
+    spread = float(np.max(np.abs(ref_steps / converged - 1)))
+    all_sizes = np.concatenate([sizes[frames], refs])
+    all_steps = np.concatenate([steps_[frames], ref_steps])
+    try:
+        order = extrapolate(all_sizes, all_steps)[1]
+        if not 0.26 < order < 7.9:     # at a bound of the search: no power law fits
+            order = math.nan
+    except ValueError:
+        order = math.nan
     cost, cost_forced, failures = [], [], {}
     for n in sizes:
         times, forced = [], -1
@@ -534,9 +571,142 @@ def model_size_study(elements=(0, 1, 2, 3, 4, 5, 6, 7, 8, 10, 12, 16), steps=400
         cost.append(float(np.median(times)))
         cost_forced.append(forced)
     rel = np.abs(steps_ - converged) / abs(converged)
-    within = np.nonzero(frames & (rel < tolerance))[0]
+    envelope = np.maximum.accumulate(np.where(frames, rel, 0.0)[::-1])[::-1]
+    within = np.nonzero(frames & (envelope < tolerance))[0]
     return dict(elements=sizes, link_step=steps_, relative_error=rel, cost=np.array(cost),
                 forced_stick_steps=np.array([r.stats.get("forced_stick_steps", 0) for r in fine]),
                 cost_forced_stick_steps=np.array(cost_forced),
-                converged=converged, order=order, failures=failures,
+                converged=converged, order=order, failures=failures, tolerance=tolerance,
+                reference_elements=refs, reference_link_step=ref_steps,
+                reference_spread=spread,
                 smallest=int(sizes[within[0]]) if within.size else None)
+
+
+# ------------------------------------------------------------------ the default angle and step
+
+
+def _first_impact(run: VibromotorRun):
+    """``(opened, t_close, impulse)``: whether the pair is open at some saved time, the time
+    ``t/T`` of its first re-closing and the normal impulse ``S_N/(k_l u_p)`` of that step."""
+    state = run.result.state[:, 0]
+    closing = np.nonzero((state[:-1] == 0) & (state[1:] != 0))[0] + 1
+    if closing.size == 0:
+        return bool(np.any(state == 0)), math.nan, math.nan
+    k = int(closing[0])
+    return True, float(run.t[k]), float(run.s_normal[k])
+
+
+def impact_check(phi_deg: float, elements: int = DEFAULT_ELEMENTS, steps: int = 4000,
+                 span: float = DEFAULT_SPAN, **scene) -> dict:
+    """Does the pair open, and does the tip strike the link when it closes again?
+
+    Runs the scene at ``steps``, ``2 steps`` and ``4 steps`` over ``span`` periods. An impact
+    is a finite normal impulse in the step of the first re-closing: it does not shrink with
+    the step (``impulse_ratio``, finest over middle, within ``[0.8, 1.25]``) and it is at least
+    three times the impulse a smooth normal force gives in one step (``smooth_impulse``, the
+    median ``S_N`` of the closed steps of the finest run); a pair that only grazes open and
+    closes again passes neither. Returns floats ``phi_deg``, ``t_close`` (``t/T`` of the first
+    re-closing, finest run), ``impulse`` (list, per resolution), ``impulse_ratio``,
+    ``smooth_impulse``, ``open_time`` (``t/T`` spent open, finest run) and ints ``opens``
+    (1 if the pair opened in every run) and ``impacts``.
+    """
+    found = []
+    for n in (int(steps), 2 * int(steps), 4 * int(steps)):
+        run, _ = quiet_run(elements=elements, phi=math.radians(phi_deg), steps=n, span=span,
+                           **scene)
+        found.append((_first_impact(run), run))
+    opens = all(f[0][0] for f in found)
+    impulses = [f[0][2] for f in found]
+    finest = found[-1][1]
+    state = finest.result.state[:, 0]
+    smooth = float(np.median(finest.s_normal[state != 0]))
+    ratio = impulses[2] / impulses[1] if opens and impulses[1] > 0 else math.nan
+    impacts = bool(opens and 0.8 <= ratio <= 1.25 and impulses[2] >= 3 * smooth)
+    return dict(phi_deg=float(phi_deg), t_close=found[-1][0][1], impulse=impulses,
+                impulse_ratio=float(ratio), smooth_impulse=smooth,
+                open_time=float(np.mean(state == 0) * finest.t[-1]), opens=int(opens),
+                impacts=int(impacts))
+
+
+def default_phi_deg(angles=IMPACT_ANGLES_DEG, **check) -> tuple[float, list]:
+    """The default contact angle: the first of ``angles`` (smallest ``|phi|`` first) at which
+    :func:`impact_check` finds an opening and an impact. Returns ``(phi_deg, checks)`` with
+    the checks of every angle tried. Raises ``ValueError`` if none of them impacts."""
+    checks = []
+    for phi in angles:
+        checks.append(impact_check(float(phi), **check))
+        if checks[-1]["impacts"]:
+            return float(phi), checks
+    raise ValueError(f"the pair does not open and impact at any of {list(angles)} deg")
+
+
+#: Step counts (over :data:`DEFAULT_SPAN`) of the time-step convergence table.
+STEPS_LADDER = (500, 1000, 2000, 4000, 8000, 16000, 32000)
+
+
+def _show_progress(progress):
+    if progress is not None:
+        return bool(progress)
+    from ..display import building_book
+    return not building_book()
+
+
+def link_point(**scene) -> dict:
+    """One :func:`quiet_run` reduced to plain numbers (for :func:`vibrocontact.sweep.sweep`):
+    floats ``link_step``, ``psi_p``, ``final_position``, ``first_stop_time``, the
+    :func:`run_checks` numbers, ``wall_time`` [s]; ints ``at_rest``, ``forced_stick_steps``,
+    ``contact_warnings``, ``failed`` (1: :class:`~vibrocontact.ContactSolverError`, the floats
+    nan); ``message``: the integrator's error or first warning text ("" if none)."""
+    try:
+        run, texts = quiet_run(**scene)
+    except ContactSolverError as err:    # a gap in a map, with the integrator's message
+        nan = math.nan
+        return dict(link_step=nan, psi_p=nan, final_position=nan, first_stop_time=nan,
+                    wall_time=nan, at_rest=0, forced_stick_steps=-1, contact_warnings=0,
+                    momentum_error=nan, penetration=nan, energy_rise=nan, open_fraction=nan,
+                    failed=1, message=str(err))
+    checks = run_checks(run)
+    return dict(link_step=float(run.link_step), psi_p=float(run.psi_p),
+                final_position=float(run.final_position),
+                first_stop_time=float(run.first_stop_time), wall_time=float(run.wall_time),
+                at_rest=int(run.at_rest),
+                forced_stick_steps=int(run.stats.get("forced_stick_steps", 0)),
+                contact_warnings=len(texts), failed=0, message=texts[0] if texts else "",
+                **{k: float(v) for k, v in checks.items()})
+
+
+def steps_convergence(ladder=STEPS_LADDER, span: float = DEFAULT_SPAN,
+                      tolerance: float = RESOLUTION_TOLERANCE, progress: bool | None = None,
+                      **scene) -> dict:
+    """Link step (and ``psi_p``) against the number of steps over ``span`` periods.
+
+    Cached through :func:`vibrocontact.sweep.sweep` (:func:`link_point`). The finest rung is
+    the converged value; ``error`` the relative distance from it,
+    ``order`` the observed orders of the ratio-2 ladder, ``converged`` the coarsest rung
+    from which the error stays within ``tolerance``. Returns a dict with ``steps``,
+    ``link_step``, ``psi_p``, ``error``, ``order``, ``converged`` (0 if none), ``forced``
+    (forced-stick steps per run), ``energy_rise`` (per run), ``tolerance``, ``span``.
+    """
+    from ..sweep import sweep
+    from .ukp import coarsest_converged, observed_orders
+
+    points = [dict(scene, steps=int(n), span=float(span)) for n in ladder]
+    runs = sweep(link_point, points, progress=_show_progress(progress),
+                 desc="vibromotor time-step convergence").values
+    x = np.array([r["link_step"] for r in runs])
+    err = np.abs(x - x[-1]) / abs(x[-1])
+    i = coarsest_converged(err[:-1], tolerance)
+    return dict(steps=np.asarray(ladder), link_step=x, psi_p=np.array([r["psi_p"] for r in runs]),
+                error=err, order=observed_orders(ladder, x),
+                converged=int(ladder[i]) if i is not None else 0,
+                forced=np.array([r["forced_stick_steps"] for r in runs]),
+                energy_rise=np.array([r["energy_rise"] for r in runs]),
+                tolerance=tolerance, span=span)
+
+
+def default_steps(study: dict | None = None) -> int:
+    """The default step count: ``converged`` of :func:`steps_convergence` at the defaults."""
+    study = steps_convergence() if study is None else study
+    if not study["converged"]:
+        raise ValueError("the link step is not converged within the ladder; extend it")
+    return study["converged"]
