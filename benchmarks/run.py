@@ -5,11 +5,16 @@
 Prints one table: for 1, 10, 20, 100 and 1000 DOF (a free bar, one unilateral contact at its
 left end, hitting a rigid wall at unit speed), our microseconds per step (median of repeats, all
 in this run), the cost per DOF relative to the 20-DOF case (linear cost keeps it near or below
-1), and Siconos' Moreau–Jean on the same bar (``benchmarks/siconos_peer.py`` in a
-``/usr/bin/python3`` subprocess; skipped with a message if Siconos is absent). Then the first-call
-costs of the compiled kernel: loading it from numba's on-disk cache and compiling it from scratch
-(each in a fresh interpreter), and the time of one widget update of each scene. ``--targets`` also prints the speed-target table of
-``benchmarks/targets.py`` when that file exists.
+1), and Siconos' Moreau–Jean on the same bar (``vibrocontact/siconos_peer.py`` in a
+``/usr/bin/python3`` subprocess, ``$VIBROCONTACT_SICONOS_PYTHON`` overrides; skipped with a
+message if Siconos is absent). Then the first-call costs of the compiled kernel: loading it from numba's on-disk cache and compiling it from scratch
+(each in a fresh interpreter), and the time of one widget update of each scene. Last, the
+work-precision ratios of the paper's method on the UKP step and the bar (contact duration and
+rebound) against the best LSODA setting (analytic Jacobian, lean right-hand side), the best
+``solve_ivp`` setting of LSODA/Radau/BDF and Siconos, at matched errors 1e-2, 1e-3 and 1e-4,
+from measured points (the book's build subset of :mod:`vibrocontact.work_precision`; ``--full``:
+the peers over their full sweeps). ``--targets`` also prints the speed-target table of
+``benchmarks/targets.py``.
 """
 from __future__ import annotations
 
@@ -58,10 +63,11 @@ def our_cost(dofs: int, dt: float, t_end: float, repeat: int) -> float:
 
 def siconos_cost(dofs: int, dt: float, t_end: float, repeat: int):
     """Siconos Moreau–Jean microseconds per step on the same bar, or (None, reason)."""
-    python = "/usr/bin/python3"
+    from vibrocontact._paths import SICONOS_PEER, siconos_python  # $VIBROCONTACT_SICONOS_PYTHON
+    python = siconos_python()
     if not os.path.exists(python):
-        return None, "no /usr/bin/python3"
-    cmd = [python, str(HERE / "siconos_peer.py"), "--case", "bar", "--dofs", str(dofs),
+        return None, f"no {python}"
+    cmd = [python, str(SICONOS_PEER), "--case", "bar", "--dofs", str(dofs),
            "--dt", repr(dt), "--t-end", repr(t_end), "--repeat", str(repeat)]
     try:
         out = subprocess.run(cmd, capture_output=True, text=True, timeout=900, check=False)
@@ -117,6 +123,42 @@ def widget_update_ms(repeat: int) -> dict:
     return out
 
 
+def work_precision_ratios(full: bool, repeat: int) -> list[str]:
+    """Lines of the ratio table: paper's method against LSODA, the best solve_ivp and Siconos."""
+    from vibrocontact import work_precision as wp
+
+    sic_ok, sic_reason = wp.siconos_available()
+    lines = [f"work-precision at matched error (measured points; "
+             f"{'peers over their full sweeps' if full else 'build subset'}; Siconos: "
+             f"{sic_reason})",
+             f"  solve_ivp: {wp.SOLVE_IVP_CONFIGURATION}",
+             f"  Siconos: {wp.SICONOS_CONFIGURATION}"]
+    head = (f"  {'quantity':14s} {'error':>7s} {'paper ms':>9s} {'LSODA+J / paper':>16s} "
+            f"{'best solve_ivp / paper':>23s} {'Siconos / paper':>16s}")
+    lines += [head, "  " + "-" * (len(head) - 2)]
+    for q in ("ukp_psi_max", "bar_duration", "bar_rebound"):
+        labels, knobs = wp.build_variants(q)
+        if full:
+            labels = [label for label, family, _ in wp.family_variants(q)
+                      if label in labels or family in ("solve_ivp", "siconos")]
+            knobs = {"constraint": knobs["constraint"]}
+        labels = [x for x in labels if x == "constraint" or x.startswith("solve_ivp")
+                  or (sic_ok and x.startswith("siconos"))]
+        m = wp.measure(q, variants=labels, knobs=knobs, repeat=repeat, progress=False)
+        for r in wp.peer_ratios(m):
+            lsoda = [wp.cost_at_error(c.error, c.cpu, r["target"]) for c in m["curves"]
+                     if c.label.startswith("solve_ivp LSODA")]
+            lsoda = min((x for x in lsoda if np.isfinite(x)), default=np.nan)
+            mine = r["default_cpu"]
+
+            def ratio(x):
+                return f"{x / mine:.1f}x" if np.isfinite(x) and np.isfinite(mine) else "—"
+            sic = ratio(r["siconos_cpu"]) if sic_ok and q != "ukp_psi_max" else "—"
+            lines.append(f"  {q:14s} {r['target']:7.0e} {mine * 1e3:9.3g} {ratio(lsoda):>16s} "
+                         f"{ratio(r['solve_ivp_cpu']):>23s} {sic:>16s}")
+    return lines
+
+
 def cpu_name() -> str:
     try:
         for line in Path("/proc/cpuinfo").read_text().splitlines():
@@ -132,6 +174,9 @@ def main(argv=None) -> int:
     ap.add_argument("--quick", action="store_true", help="fewer steps and repeats")
     ap.add_argument("--no-siconos", action="store_true")
     ap.add_argument("--targets", action="store_true", help="also print benchmarks/targets.py")
+    ap.add_argument("--full", action="store_true",
+                    help="work-precision peers over their full sweeps (minutes)")
+    ap.add_argument("--no-work-precision", action="store_true")
     args = ap.parse_args(argv)
     repeat = 3 if args.quick else 7
     dt = 1e-3
@@ -172,6 +217,10 @@ def main(argv=None) -> int:
     updates = widget_update_ms(3 if args.quick else 7)
     print("widget update at the defaults (simulate + draw + render): "
           + ", ".join(f"{k} {v:.0f} ms" for k, v in updates.items()))
+    if not args.no_work_precision:
+        print()
+        for line in work_precision_ratios(args.full, 3):
+            print(line)
     if args.targets and (HERE / "targets.py").exists():
         print()
         subprocess.run([sys.executable, str(HERE / "targets.py")] + (["--quick"] if args.quick else []),

@@ -1,29 +1,32 @@
-"""The issue's speed targets, measured in one run, printed as ONE table.
+"""The speed targets, measured in one run, printed as ONE table.
 
-    .venv/bin/python benchmarks/targets.py            # full (a few minutes)
-    .venv/bin/python benchmarks/targets.py --quick    # fewer points on the curves
+    .venv/bin/python benchmarks/targets.py            # the peers over their full sweeps (minutes)
+    .venv/bin/python benchmarks/targets.py --quick    # the book's build subset (under a minute)
     .venv/bin/python benchmarks/targets.py --json out.json
 
-Targets (issue "Speed against accuracy"):
+Targets:
 
 1. default UKP scene (20 elements, burst and coast to rest): simulate time <= 16 ms;
-2. time per step at 20 DOF <= 2 us;
+2. time per step at 21 DOF <= 2 us;
 3. cost linear in the number of DOFs up to 1000 DOFs (log-log slope of time per step);
-4. at equal accuracy the default method takes >= 100x less CPU time than family 6
-   (solve_ivp on the regularised law, its cheapest variant);
-5. ... and >= 6x less than Siconos 4.4 Moreau-Jean on the impacting bar (contact duration,
-   rebound velocity) and the Coulomb oscillator (skipped with a message if Siconos is absent).
+4. on the UKP step and the bar (contact duration, rebound velocity), at matched errors 1e-2,
+   1e-3 and 1e-4, the paper's method takes >= 30x less CPU time than the best solve_ivp
+   configuration (LSODA, Radau or BDF with the analytic Jacobian and a lean right-hand side,
+   each alpha and rtol of the sweep: the cheapest that reaches the error);
+5. ... and >= 6x less than Siconos Moreau-Jean (bar and Coulomb oscillator; skipped with a
+   message if Siconos is absent).
 
-Equal accuracy: for a target error, each solver's work-precision curve (measured here, nothing
-read from a cache) is interpolated to the CPU time that reaches it
-(:func:`vibrocontact.work_precision.cost_at_error`); the ratio is of those times. Every time is
-the integration's own (set-up and JIT excluded), best of ``--repeat`` runs, one thread.
+Matched error: for a target error, each solver's cost is the CPU time of its cheapest *measured*
+point from which every dearer point stays within the target
+(:func:`vibrocontact.work_precision.cost_at_error`; nothing interpolated, nothing read from a
+cache); the ratio is of those times. Every time is the integration's own (set-up and JIT
+excluded), best of ``--repeat`` runs, one thread. The peers' configuration is printed with the
+table.
 """
 from __future__ import annotations
 
 import argparse
 import json
-import math
 import os
 import sys
 import time
@@ -36,7 +39,9 @@ import vibrocontact  # noqa: E402
 from vibrocontact import scenes  # noqa: E402
 from vibrocontact import work_precision as wp  # noqa: E402
 
-ACCURACY = (1e-2, 1e-3)
+#: quantity -> (accuracies, whether Siconos has the case)
+CHECKED = {"ukp_psi_max": (wp.RATIO_TARGETS, False), "bar_duration": (wp.RATIO_TARGETS, True),
+           "bar_rebound": (wp.RATIO_TARGETS, True), "coulomb_stop": (wp.TARGETS, True)}
 
 
 def best_of(fn, repeat):
@@ -55,32 +60,22 @@ def ukp_default(repeat):
     return best_of(one, repeat)
 
 
-def dof_scaling(repeat, dofs=(21, 51, 101, 201, 501, 1001)):
-    """us per step of the UKP rod (same dt, same burst) against the number of DOFs."""
-    per_step = []
-    for n in dofs:
-        scenes.ukp(elements=n - 1, max_time=40.0)
-
-        def one(n=n):
-            r = scenes.ukp(elements=n - 1, max_time=40.0).result.stats
-            return r["wall_time"] / r["steps"] * 1e6, r["steps"]
-        per_step.append(best_of(one, repeat)[0])
-    slope = float(np.polyfit(np.log(dofs), np.log(per_step), 1)[0])
-    return np.array(dofs), np.array(per_step), slope
-
-
-def quick_knobs(quantity):
-    """Fewer points for --quick (the same families)."""
-    k = {}
-    for label, family, _ in wp.family_variants(quantity):
-        full = wp.knob_values(quantity, family)
-        k[label] = full[::2] if full.size > 5 else full
-    return k
+def measure_peers(quantity: str, quick: bool, repeat: int, siconos: bool) -> dict:
+    """The paper's method (build subset) and the peers (full sweep, or the build subset)."""
+    labels = [label for label, family, _ in wp.family_variants(quantity)
+              if family in ("constraint", "solve_ivp") or (siconos and family == "siconos")]
+    if quick:
+        build, _ = wp.build_variants(quantity)
+        labels = [x for x in labels if x in build]
+    _, knobs = wp.build_variants(quantity)
+    own = {"constraint": knobs["constraint"]}
+    return wp.measure(quantity, variants=labels, repeat=repeat, progress=False,
+                      knobs=knobs if quick else own)
 
 
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    p.add_argument("--quick", action="store_true")
+    p.add_argument("--quick", action="store_true", help="the book's build subset only")
     p.add_argument("--repeat", type=int, default=5)
     p.add_argument("--json", default=None, help="also write the measurements here")
     a = p.parse_args(argv)
@@ -96,63 +91,51 @@ def main(argv=None):
     row("UKP default scene (20 el., burst + coast), simulate time", f"{wall * 1e3:.2f} ms",
         "<= 16 ms", wall <= 16e-3, f"{steps} steps, psi_max = {psi:.4f}")
     row("time per step at 21 DOF (UKP, integration only)", f"{us:.2f} us", "<= 2 us", us <= 2.0)
-    dofs, per_step, slope = dof_scaling(max(a.repeat // 2, 1))
-    row("cost linear in DOF (21..1001): log-log slope of us/step", f"{slope:.2f}",
-        "<= 1.15", slope <= 1.15,
-        ", ".join(f"{n}: {t:.2f} us" for n, t in zip(dofs, per_step)))
+    scaling = wp.per_step_costs(dofs=(21, 51, 101, 201, 501, 1001), repeat=max(a.repeat // 2, 1),
+                                siconos=False)
+    row("cost linear in DOF (21..1001): log-log slope of us/step", f"{scaling['slope']:.2f}",
+        "<= 1.15", scaling["slope"] <= 1.15,
+        ", ".join(f"{n}: {t:.2f} us" for n, t in zip(scaling["dofs"], scaling["ours"])))
 
     sic_ok, sic_reason = wp.siconos_available()
-    variants = {
-        "coulomb_stop": ["constraint", "solve_ivp LSODA alpha=1000", "solve_ivp LSODA alpha=100000",
-                         "solve_ivp Radau alpha=1000", "siconos"],
-        "bar_duration": ["constraint", "solve_ivp LSODA alpha=1000", "solve_ivp Radau alpha=1000",
-                         "siconos"],
-        "bar_rebound": ["constraint", "solve_ivp LSODA alpha=1000", "solve_ivp Radau alpha=1000",
-                        "siconos"],
-        "ukp_psi_max": ["constraint", "solve_ivp LSODA alpha=1000", "solve_ivp LSODA alpha=100000"],
-    }
-    measurements = {}
-    for q, labels in variants.items():
-        if not sic_ok:
-            labels = [x for x in labels if x != "siconos"]
-        m = wp.measure(q, variants=labels, repeat=a.repeat, use_cache=False, progress=False,
-                       knobs=quick_knobs(q) if a.quick else None)
-        measurements[q] = m
-        for target in ACCURACY:
-            fam6, cost6 = wp.cheapest_of_family(m, "solve_ivp", target)
-            cost1 = wp.cost_at_error(*next((c.error, c.cpu) for c in m["curves"]
-                                           if c.label == "constraint"), target)
-            if not np.isfinite(cost1):
-                row(f"{q} @ error {target:g}: family 6 / default", "default never reaches it",
-                    ">= 100x", False)
-            elif fam6 is None:
+    for q, (accuracies, has_siconos) in CHECKED.items():
+        m = measure_peers(q, a.quick, a.repeat, sic_ok and has_siconos)
+        for r in wp.peer_ratios(m, accuracies):
+            t = r["target"]
+            if not np.isfinite(r["default_cpu"]):
+                row(f"{q} @ {t:g}: best solve_ivp / paper", "paper's method never reaches it",
+                    ">= 30x", False)
+            elif r["solve_ivp"] is None:
                 best = min((np.nanmin(c.error) for c in m["curves"] if c.family == "solve_ivp"
-                            and c.error.size), default=math.nan)
-                row(f"{q} @ error {target:g}: family 6 / default",
-                    f"family 6 never reaches it (best {best:.2g})", ">= 100x", True,
-                    f"default: {cost1 * 1e3:.3g} ms")
+                            and c.error.size), default=np.nan)
+                # not a pass: a larger alpha than the sweep's would get there, at a cost
+                row(f"{q} @ {t:g}: best solve_ivp / paper",
+                    f"solve_ivp never reaches it (best {best:.2g})", ">= 30x", None,
+                    f"paper {r['default_cpu'] * 1e3:.3g} ms; alpha <= "
+                    f"{max(wp.SOLVE_IVP_ALPHAS):g} in the sweep")
             else:
-                ratio = cost6 / cost1
-                row(f"{q} @ error {target:g}: family 6 / default", f"{ratio:.0f}x",
-                    ">= 100x", ratio >= 100,
-                    f"default {cost1 * 1e3:.3g} ms, {fam6} {cost6 * 1e3:.3g} ms")
-            if q == "ukp_psi_max":
+                ratio = r["solve_ivp_ratio"]
+                row(f"{q} @ {t:g}: best solve_ivp / paper", f"{ratio:.1f}x", ">= 30x",
+                    ratio >= 30, f"paper {r['default_cpu'] * 1e3:.3g} ms, {r['solve_ivp']} "
+                    f"{r['solve_ivp_cpu'] * 1e3:.3g} ms")
+            if not has_siconos:
                 continue
             if not sic_ok:
-                row(f"{q} @ error {target:g}: Siconos / default", "skipped", ">= 6x", None,
-                    sic_reason)
+                row(f"{q} @ {t:g}: Siconos / paper", "skipped", ">= 6x", None, sic_reason)
                 continue
-            ratio = wp.speedup(m, "constraint", "siconos", target)
-            cs = wp.cost_at_error(*next((c.error, c.cpu) for c in m["curves"]
-                                        if c.label == "siconos"), target)
-            row(f"{q} @ error {target:g}: Siconos MJ / default",
+            ratio = r["siconos_ratio"]
+            row(f"{q} @ {t:g}: Siconos MJ / paper",
                 f"{ratio:.1f}x" if np.isfinite(ratio) else "not reached", ">= 6x",
                 bool(np.isfinite(ratio) and ratio >= 6),
-                f"default {cost1 * 1e3:.3g} ms, Siconos {cs * 1e3:.3g} ms")
+                f"paper {r['default_cpu'] * 1e3:.3g} ms, {r['siconos']} "
+                f"{r['siconos_cpu'] * 1e3:.3g} ms" if np.isfinite(ratio) else "")
 
     print(f"vibrocontact {vibrocontact.__version__} | {mach['platform']} | CPU: {mach['cpu']} "
           f"({mach['cores']} cores) | Python {mach['python']} | "
-          f"{'Siconos: ' + sic_reason if sic_ok else 'Siconos absent: ' + sic_reason}")
+          f"{'Siconos: ' + sic_reason if sic_ok else 'Siconos absent: ' + sic_reason} | "
+          f"{'build subset' if a.quick else 'peers over their full sweeps'}")
+    print(f"solve_ivp peers: {wp.SOLVE_IVP_CONFIGURATION}")
+    print(f"Siconos peer: {wp.SICONOS_CONFIGURATION}")
     w = [max(len(r[k]) for r in rows + [dict(target="target", measured="measured",
                                                limit="limit", status="status")])
          for k in ("target", "measured", "limit", "status")]

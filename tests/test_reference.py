@@ -151,3 +151,63 @@ def test_richardson_recovers_the_limit_and_the_order():
     assert abs(first["value"] - 1.0) < 1e-12
     with pytest.raises(ValueError):
         richardson(lambda h: h, [0.1])
+
+
+def _fd_jacobian(f, t, y, h=1e-7):
+    J = np.empty((y.size, y.size))
+    for k in range(y.size):
+        e = np.zeros_like(y)
+        e[k] = h * max(1.0, abs(y[k]))
+        J[:, k] = (f(t, y + e) - f(t, y - e)) / (2 * e[k])
+    return J
+
+
+@pytest.mark.parametrize("gamma", [0.0, 0.3])
+def test_regularised_ode_jacobian_is_the_derivative_of_its_right_hand_side(gamma):
+    """The analytic Jacobian of family 6 against central differences, with a penetrating
+    penalty row, a slipping friction row (continuous part or not), damping and a load."""
+    from vibrocontact.reference import _Pairs, _regularised_ode, default_penalty
+
+    M, K = bar_model(3)
+    n = M.shape[0]
+    C = 0.01 * K + 0.02 * M
+    load = SeparableLoad(np.linspace(0.1, 0.4, n), lambda t: np.sin(t))
+    model = Model(M, K, C, load)
+    normal, tangent = np.zeros(n), np.zeros(n)
+    normal[0], tangent[1] = -1.0, 1.0
+    pairs = [Contact(normal=normal, tangent=tangent, gap=0.0, friction=0.3,
+                     friction_gamma=gamma, friction_curve=(3 / 7, 4 / 7, 1.0)),
+             Contact(tangent=np.eye(n)[-1], friction=0.2, normal_force=lambda t: 1.0 + t)]
+    P = _Pairs(model, pairs)
+    kp, meff = default_penalty(model, pairs)
+    cp = 2.0 * np.sqrt(kp * meff)
+    rhs, jac, *_ = _regularised_ode(P, 50.0, kp, cp)
+    rng = np.random.default_rng(3)
+    y = rng.normal(size=2 * n) * 0.01
+    y[0] = -2e-3          # -u_0 > 0: the penalty row penetrates
+    y[n] = -0.05          # and keeps moving in: F_N > 0
+    J = jac(0.7, y)
+    J_fd = _fd_jacobian(rhs, 0.7, y)
+    assert np.allclose(J, J_fd, rtol=1e-5, atol=1e-6 * np.abs(J_fd).max())
+    # the right-hand side is M^-1 of the force balance written out directly
+    u, v = y[:n], y[n:]
+    g = -u[0]
+    fn = max(kp[0] * g + cp[0] * (-v[0]), 0.0)
+    vs = np.array([v[1], v[-1]])
+    fnj = np.array([fn, 1.7])
+    x = np.minimum(np.abs(vs) * 1.0, 700)
+    kfe = np.array([0.3, 0.2]) * (1 + np.array([gamma, 0.0]) * (1 - 3 / 7 * np.exp(x)
+                                                                 - 4 / 7 * np.exp(-x)))
+    ft = -kfe * fnj * 2 / np.pi * np.arctan(50.0 * vs)
+    force = load(0.7) - C @ v - K @ u - normal * fn + tangent * ft[0] + np.eye(n)[-1] * ft[1]
+    assert np.allclose(rhs(0.7, y)[n:], np.linalg.solve(M, force), rtol=1e-10, atol=1e-12)
+
+
+def test_regularised_with_and_without_the_jacobian_agree():
+    model, pair = oscillator()
+    a = solve_ivp_regularised(model, [pair], [1.05], [0.0], 20.0, alpha=1e3, method="BDF",
+                              rtol=1e-8, atol=1e-11)
+    b = solve_ivp_regularised(model, [pair], [1.05], [0.0], 20.0, alpha=1e3, method="BDF",
+                              rtol=1e-8, atol=1e-11, jacobian=False)
+    assert a.stats["jacobian"] and not b.stats["jacobian"]
+    assert abs(a.u[-1, 0] - b.u[-1, 0]) < 1e-5

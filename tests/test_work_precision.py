@@ -12,27 +12,26 @@ from vibrocontact import work_precision as wp  # noqa: E402
 
 
 def test_cost_at_error_ignores_a_lucky_cheap_point():
-    """A coarse run that hits the target by luck, with a finer one above it, does not count."""
+    """A coarse run that hits the target by luck, with a dearer one above it, does not count."""
     err = np.array([5e-3, 5e-2, 1e-3])
     cpu = np.array([1e-4, 1e-3, 1e-2])
-    cost = wp.cost_at_error(err, cpu, 1e-2)
-    assert 1e-3 < cost < 1e-2
-    w = math.log(1e-2 / 5e-2) / math.log(1e-3 / 5e-2)
-    assert math.isclose(cost, 10 ** (-3 + w), rel_tol=1e-12)
+    assert wp.cost_at_error(err, cpu, 1e-2) == 1e-2
+    assert wp.point_at_error(err, cpu, 1e-2) == 2
 
 
-def test_cost_at_error_interpolates_in_log_log():
+def test_cost_at_error_takes_measured_points_only():
     cpu = np.array([1e-4, 1e-3, 1e-2])
     err = np.array([1e-1, 1e-2, 1e-3])  # error ~ 1e-5 / cpu
-    assert math.isclose(wp.cost_at_error(err, cpu, 1e-2), 1e-3, rel_tol=1e-12)
-    assert math.isclose(wp.cost_at_error(err, cpu, math.sqrt(1e-2 * 1e-3)), math.sqrt(1e-5),
-                        rel_tol=1e-9)
+    assert wp.cost_at_error(err, cpu, 1e-2) == 1e-3
+    # between two points: the dearer measured one, not an interpolated time
+    assert wp.cost_at_error(err, cpu, math.sqrt(1e-2 * 1e-3)) == 1e-2
     assert math.isnan(wp.cost_at_error(err, cpu, 1e-4))  # never reached
+    assert wp.point_at_error(err, cpu, 1e-4) is None
     assert wp.cost_at_error(err, cpu, 1.0) == 1e-4  # the cheapest run already reaches it
     # order of the points does not matter; inf / nan points are ignored
-    assert math.isclose(wp.cost_at_error(err[::-1], cpu[::-1], 1e-2), 1e-3, rel_tol=1e-12)
-    assert math.isclose(wp.cost_at_error(np.r_[err, np.inf], np.r_[cpu, 1e-5], 1e-2), 1e-3,
-                        rel_tol=1e-12)
+    assert wp.cost_at_error(err[::-1], cpu[::-1], 1e-2) == 1e-3
+    assert wp.cost_at_error(np.r_[err, np.inf], np.r_[cpu, 1e-5], 1e-2) == 1e-3
+    assert math.isnan(wp.cost_at_error([], [], 1e-2))
 
 
 def test_knob_at_error_needs_every_finer_step_to_reach_the_target():
@@ -51,16 +50,21 @@ def _curve(label, family, cpu, err):
 
 def test_recommend_and_speedup_pick_the_cheapest():
     m = dict(quantity="q", reference=dict(value=1.0, scale=1.0), curves=[
-        _curve("fast", "constraint", [1e-4, 1e-3], [1e-2, 1e-4]),
+        _curve("constraint", "constraint", [1e-4, 1e-3], [1e-2, 1e-4]),
         _curve("slow", "solve_ivp", [1e-2, 1e-1], [1e-2, 1e-4]),
         _curve("coarse", "siconos", [1e-5, 1e-4], [1e-1, 5e-2]),
     ])
     rec = wp.recommend(m, targets=(1e-2, 1e-3))
-    assert rec[0]["label"] == "fast" and rec[1]["label"] == "fast"
+    assert rec[0]["label"] == "constraint" and rec[1]["label"] == "constraint"
+    assert rec[1]["error"] == 1e-4 and rec[1]["cpu"] == 1e-3  # the measured point that wins
     assert math.isnan(rec[0]["costs"]["coarse"])
-    assert math.isclose(wp.speedup(m, "fast", "slow", 1e-3), 100.0, rel_tol=1e-9)
-    assert math.isnan(wp.speedup(m, "fast", "coarse", 1e-3))
+    assert math.isclose(wp.speedup(m, "constraint", "slow", 1e-3), 100.0, rel_tol=1e-9)
+    assert math.isnan(wp.speedup(m, "constraint", "coarse", 1e-3))
     assert wp.cheapest_of_family(m, "solve_ivp", 1e-2) == ("slow", 1e-2)
+    rows = wp.peer_ratios(m, targets=(1e-2, 1e-4))
+    assert rows[0]["solve_ivp"] == "slow" and math.isclose(rows[0]["solve_ivp_ratio"], 100.0)
+    assert rows[0]["siconos"] is None and math.isnan(rows[0]["siconos_ratio"])
+    assert math.isclose(rows[1]["solve_ivp_ratio"], 100.0)
 
 
 def test_run_point_on_the_coulomb_oscillator():
@@ -73,9 +77,12 @@ def test_run_point_on_the_coulomb_oscillator():
     assert ed["error"] < 1e-8
     bad = wp.run_point("coulomb_stop", "no-such-method", 0.1, reference=ref)
     assert "failed" in bad
+    lsoda = wp.run_point("coulomb_stop", "solve_ivp", 1e-5, dict(alpha=1e5, method="LSODA"),
+                         reference=ref)
+    assert lsoda["error"] < 1e-3 and lsoda["cpu"] > 0
 
 
-def test_measure_small_subset_is_cached(tmp_path):
+def test_measure_times_every_point_and_caches_only_the_reference(tmp_path):
     knobs = {"constraint": [0.1, 0.01], "event-driven": [1e-6, 1e-10]}
     m = wp.measure("coulomb_stop", variants=list(knobs), knobs=knobs, repeat=1,
                    cache_dir=tmp_path, progress=False)
@@ -86,9 +93,48 @@ def test_measure_small_subset_is_cached(tmp_path):
     again = wp.measure("coulomb_stop", variants=list(knobs), knobs=knobs, repeat=1,
                        cache_dir=tmp_path, progress=False)
     for a, b in zip(m["curves"], again["curves"]):
-        assert np.array_equal(a.cpu, b.cpu)  # read back, not re-timed
+        assert np.array_equal(a.value, b.value)  # deterministic methods
+    # only the reference went to disk: no timing is ever stored
+    stored = [p.name for p in tmp_path.rglob("*.json")]
+    assert stored and all("run" not in p for p in stored)
+    folders = {p.parent.name for p in tmp_path.rglob("*.json")}
+    assert folders == {"reference_value"}
     rows = wp.summary_table(m)
     assert rows[0]["variant"] == "constraint" and rows[0]["points"] == 2
+
+
+def test_the_two_bar_quantities_share_their_runs():
+    wp._RUNS.clear()
+    ref_d, ref_r = wp.reference_value("bar_duration"), wp.reference_value("bar_rebound")
+    d = wp.run_point("bar_duration", "constraint", 1e-3, repeat=1, reference=ref_d, memo=True)
+    r = wp.run_point("bar_rebound", "constraint", 1e-3, repeat=1, reference=ref_r, memo=True)
+    assert d["cpu"] == r["cpu"] and len(wp._RUNS) == 1
+    assert d["error"] < 1e-2 and r["error"] < 1e-1
+
+
+def test_build_subset_names_known_variants_and_measures_few_points():
+    for q in wp.QUANTITIES:
+        labels, knobs = wp.build_variants(q)
+        known = {label for label, _, _ in wp.family_variants(q)}
+        assert labels and set(labels) <= known
+        assert set(wp.BUILD_KNOBS[q]) <= known  # no stale label in the table
+        family = {label: f for label, f, _ in wp.family_variants(q)}
+        for label, k in knobs.items():  # the dear peers: a few points; the steppers: <= 10
+            assert 1 <= np.size(k) <= (4 if family[label] in ("solve_ivp", "event-driven",
+                                                              "siconos") else 10)
+        families = {family[label] for label in labels}
+        assert {"solve_ivp", "moreau-jean"} <= families
+    with pytest.raises(ValueError, match="subset"):
+        wp.measure("coulomb_stop", subset="everything")
+
+
+def test_markdown_table_and_failures():
+    text = wp.markdown_table(["a", "b"], [["1", "2"], ["3", "4"]])
+    assert text.splitlines()[1] == "|---|---|" and text.count("\n") == 3
+    c = _curve("x", "arctan", [1e-3], [1e-2])
+    c.failed = [(0.1, "EnergyGrowthWarning: energy grew")]
+    rows = wp.failures({"q": dict(curves=[c])})
+    assert rows[0]["failed"] == 1 and rows[0]["runs"] == 2 and rows[0]["first_knob"] == 0.1
 
 
 def test_plots_return_axes():
@@ -123,3 +169,49 @@ def test_bar_outputs_locates_impact_and_release_inside_their_steps():
     assert abs(duration - (t_release - t_impact)) < 1e-12
     on_grid, _ = wp.bar_outputs(t, closed, np.zeros_like(t))
     assert abs(on_grid - (t_release - t_impact)) > 0.03
+
+
+def _measurement(q, curves):
+    return dict(quantity=q, reference=dict(value=1.0, scale=1.0), curves=curves)
+
+
+def test_cheapest_summary_counts_ties_and_clear_wins():
+    ms = {
+        "bar_duration": _measurement("bar_duration", [
+            _curve("constraint", "constraint", [1e-4, 1e-3], [5e-3, 5e-4]),
+            _curve("moreau-jean", "moreau-jean", [1.1e-4, 1e-3], [5e-3, 5e-4]),
+            _curve("solve_ivp LSODA alpha=1000", "solve_ivp", [1e-1], [1e-5])]),
+        "ukp_psi_max": _measurement("ukp_psi_max", [
+            _curve("constraint", "constraint", [1e-2, 1e-1], [5e-3, 5e-4]),
+            _curve("moreau-jean", "moreau-jean", [1e-3, 2e-3], [5e-3, 5e-2])]),
+    }
+    out = wp.cheapest_summary(ms, targets=(1e-2, 1e-3))
+    assert out["cases"] == 4 and out["ties"] == 2  # the bar: 1.1x apart at both targets
+    # ukp: Moreau-Jean's cheap point is followed by a dearer miss, so it never counts
+    assert out["winners"] == {"constraint": 4} and out["clear"] == {"constraint": 2}
+    assert len(out["rows"]) == 4 and out["rows"][0][2] == "constraint"
+    phrases = wp.family_comparison(ms, "moreau-jean", targets=(1e-2, 1e-3))
+    assert phrases[0].endswith("about as cheap (within 25%)")
+    assert "does not reach it" in phrases[3]
+
+
+def test_peer_ratio_rows_say_why_a_cell_is_empty():
+    ms = {"ukp_psi_max": _measurement("ukp_psi_max", [
+        _curve("constraint", "constraint", [1e-3, 1e-2], [5e-3, 5e-5]),
+        _curve("solve_ivp LSODA alpha=1000", "solve_ivp", [1e-1], [5e-3])])}
+    rows = wp.peer_ratio_rows(ms, quantities=("ukp_psi_max",), targets=(1e-2, 1e-4))
+    assert rows[0][3].startswith("100.0x") and rows[0][4] == "no case for this scene"
+    assert rows[1][3] == "not reached"
+    rows = wp.peer_ratio_rows({"bar_duration": ms["ukp_psi_max"]},
+                              quantities=("bar_duration",), siconos_ok=False)
+    assert rows[0][4] == "Siconos not available"
+
+
+def test_same_scheme_agreement_compares_common_steps():
+    a = _curve("moreau-jean", "moreau-jean", [1e-3, 1e-2, 1e-1], [1e-2, 1e-3, 1e-4])
+    b = _curve("siconos", "siconos", [1e-2], [1e-2])
+    b.knob = a.knob[:1].copy()
+    a.value, b.value = np.array([0.5, 0.6, 0.7]), np.array([0.5 + 1e-12])
+    diff, n = wp.same_scheme_agreement(_measurement("coulomb_stop", [a, b]))
+    assert n == 1 and math.isclose(diff, 1e-12, rel_tol=1e-3)
+    assert wp.same_scheme_agreement(_measurement("q", [a]))[1] == 0

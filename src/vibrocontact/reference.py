@@ -1,4 +1,4 @@
-"""Reference solutions for the work-precision study: families 6 and 7 of the issue.
+"""Reference solutions for the work-precision study: families 6 and 7 of the speed chapter.
 
 * :func:`solve_ivp_regularised` (family 6): the arctan-regularised friction law (3') written as a
   smooth first-order ODE and handed to :func:`scipy.integrate.solve_ivp` (Radau, BDF, LSODA or any
@@ -172,11 +172,138 @@ def default_penalty(model: Model, contacts: Sequence[Contact], factor: float = 1
     return kp, meff
 
 
+def _regularised_ode(P: _Pairs, alpha: float, kp: np.ndarray, cp: np.ndarray):
+    """``(rhs, jac, forces)`` of the regularised first-order ODE, vectorised over the pairs.
+
+    Everything constant is premultiplied once: ``J0 = [[0, I], [-M^-1 K, -M^-1 C]]`` (the
+    constant part of the Jacobian), ``M^-1 n_j``, ``M^-1 tau_j`` and ``M^-1`` times each shape
+    of a :class:`~vibrocontact.SeparableLoad`; a right-hand side is then one matrix-vector
+    product plus the contact terms, with no Python loop over pairs or DOFs.
+    ``forces(t, U, V)`` takes columns of states (``U``, ``V`` of shape ``(n, k)``) and returns
+    ``(F_N, F_T, slip velocity, penalty active, dF_T/d(slip velocity), F_T/F_N, sliding
+    coefficient)``, each ``(c, k)``.
+    """
+    from .model import SeparableLoad
+
+    n, c = P.n, P.c
+    Minv = np.linalg.inv(P.M)
+    J0 = np.zeros((2 * n, 2 * n))
+    J0[:n, n:] = np.eye(n)
+    J0[n:, :n] = -Minv @ P.K
+    J0[n:, n:] = -Minv @ P.C
+    Nr, Tr = P.normal, P.tangent
+    MinvN, MinvT = Minv @ Nr.T, Minv @ Tr.T            # (n, c)
+    is_normal, has_t = P.is_normal[:, None], P.has_t[:, None]
+    gap, wsurf = P.gap[:, None], P.wsurf[:, None]
+    kf, gamma = P.kf[:, None], P.gamma[:, None]
+    ca, cb, cbeta = P.ca[:, None], P.cb[:, None], P.cbeta[:, None]
+    any_gamma = bool(np.any(P.gamma != 0.0))
+    kp_, cp_ = kp[:, None], cp[:, None]
+    fn_const = np.array([f if isinstance(f, float) else 0.0 for f in P._fn])[:, None] \
+        if c else np.zeros((0, 1))
+    fn_calls = [(j, f) for j, f in enumerate(P._fn) if callable(f)]
+    two_pi = 2.0 / math.pi
+    load = P._load
+    if isinstance(load, SeparableLoad):
+        shapes, functions = Minv @ load.vectors, load.functions
+
+        def acc_load(t):
+            tt = np.array([t])
+            return shapes @ np.array([np.broadcast_to(np.asarray(f(tt), dtype=float), (1,))[0]
+                                      for f in functions])
+    elif load is None:
+        def acc_load(t):
+            return 0.0
+    else:
+        def acc_load(t):
+            return Minv @ np.asarray(load(t), dtype=float).reshape(n)
+
+    def forces(t, U, V):
+        k = U.shape[1]
+        fn = np.repeat(fn_const, k, axis=1)
+        for j, f in fn_calls:
+            fn[j] = np.asarray(f(t), dtype=float)
+        g = Nr @ U - gap
+        push = kp_ * g + cp_ * (Nr @ V)
+        active = is_normal & (g > 0) & (push > 0)
+        fn = np.where(is_normal, np.where(active, push, 0.0), fn)
+        vs = Tr @ V - wsurf
+        at = np.arctan(alpha * vs)
+        if any_gamma:
+            x = np.minimum(cbeta * np.abs(vs), 700.0)
+            ex, emx = np.exp(x), np.exp(-x)
+            kfe = kf * (1.0 + gamma * (1.0 - ca * ex - cb * emx))
+            dkfe = kf * gamma * cbeta * np.sign(vs) * (cb * emx - ca * ex) * (x < 700.0)
+        else:
+            kfe, dkfe = np.broadcast_to(kf, vs.shape), 0.0
+        shape = np.where(has_t, -kfe * two_pi * at, 0.0)       # F_T / F_N
+        ft = shape * fn
+        dft_dvs = np.where(has_t, -fn * two_pi * (dkfe * at + kfe * alpha
+                                                 / (1.0 + (alpha * vs) ** 2)), 0.0)
+        return fn, ft, vs, active, dft_dvs, shape, kfe
+
+    # the right-hand side proper: the fewest numpy calls for the common cases (each costs
+    # about a microsecond, as much as the arithmetic at this size)
+    rows = np.zeros((3 * c, 2 * n))                 # [g + gap; n @ v; tau @ v] = rows @ y
+    rows[:c, :n], rows[c:2 * c, n:], rows[2 * c:, n:] = Nr, Nr, Tr
+    back = np.hstack([MinvT, -MinvN])               # M^-1 (tau F_T - n F_N)
+    gap1, wsurf1, kp1, cp1 = P.gap, P.wsurf, kp, cp
+    normal1 = P.is_normal
+    any_normal, any_friction = bool(normal1.any()), bool(P.has_t.any())
+    fric1 = np.where(P.has_t, -P.kf * two_pi, 0.0)  # F_T = fric1 F_N arctan(alpha vs), gamma 0
+    fn_const1 = fn_const[:, 0].copy() if c else np.zeros(0)
+    load_kind = "separable" if isinstance(load, SeparableLoad) else ("none" if load is None
+                                                                     else "callable")
+
+    def rhs(t, y):
+        dy = J0 @ y
+        if load_kind == "separable":
+            dy[n:] += shapes @ np.array([float(f(t)) for f in functions])
+        elif load_kind == "callable":
+            dy[n:] += acc_load(t)
+        if c:
+            r = rows @ y
+            fn = fn_const1
+            if fn_calls:
+                fn = fn.copy()
+                for j, f in fn_calls:
+                    fn[j] = float(f(t))
+            if any_normal:
+                g = r[:c] - gap1
+                fn = np.where(normal1, np.where(g > 0, np.maximum(kp1 * g + cp1 * r[c:2 * c],
+                                                                  0.0), 0.0), fn)
+            if any_friction:
+                if any_gamma:
+                    ft = forces(t, y[:n, None], y[n:, None])[1][:, 0]
+                else:
+                    ft = fric1 * fn * np.arctan(alpha * (r[2 * c:] - wsurf1))
+                dy[n:] += back @ np.concatenate((ft, fn))
+            else:
+                dy[n:] -= MinvN @ fn
+        return dy
+
+    def jac(t, y):
+        if not c:
+            return J0
+        fn, ft, vs, active, dft_dvs, shape, _ = forces(t, y[:n, None], y[n:, None])
+        a_u = np.where(active[:, 0], kp, 0.0)      # dF_N/d(n @ u) of each pair
+        a_v = np.where(active[:, 0], cp, 0.0)      # dF_N/d(n @ v)
+        s = shape[:, 0]
+        J = J0.copy()
+        # M^-1 (-n^T dF_N + tau^T dF_T), dF_T = shape dF_N + dF_T/dvs tau dv
+        J[n:, :n] += (MinvT * (s * a_u) - MinvN * a_u) @ Nr
+        J[n:, n:] += (MinvT * (s * a_v) - MinvN * a_v) @ Nr + (MinvT * dft_dvs[:, 0]) @ Tr
+        return J
+
+    return rhs, jac, forces, acc_load
+
+
 def solve_ivp_regularised(model: Model, contacts: Sequence[Contact], u0, v0, t_end: float, *,
                           alpha: float, method: str = "Radau", rtol: float = 1e-6,
-                          atol: float = 1e-9, t_eval=None, penalty_stiffness=None,
+                          atol=1e-9, t_eval=None, penalty_stiffness=None,
                           penalty_damping_ratio: float = 1.0, stick_fraction: float = 0.9,
-                          max_step: float = math.inf, first_step=None) -> ReferenceResult:
+                          max_step: float = math.inf, first_step=None,
+                          jacobian: bool = True) -> ReferenceResult:
     """Family 6: the regularised friction law (3') as an ODE for :func:`scipy.integrate.solve_ivp`.
 
     The state ``y = [u, v]`` obeys ``u' = v``, ``M v' = R(t) - C v - K u + sum_j (-n_j F_Nj +
@@ -191,11 +318,20 @@ def solve_ivp_regularised(model: Model, contacts: Sequence[Contact], u0, v0, t_e
     and ``c_p = 2 zeta sqrt(k_p m_eff)``, ``zeta = penalty_damping_ratio`` (1: critically damped,
     the closest a penalty gets to the plastic impact; its restitution is not exactly zero).
 
+    The right-hand side is lean and vectorised (see :func:`_regularised_ode`: one product with
+    the constant matrix ``[[0, I], [-M^-1 K, -M^-1 C]]`` plus the contact terms) and the
+    implicit methods (Radau, BDF, LSODA) get the analytic Jacobian: that matrix plus a rank-one
+    term per contact row. It is dense: ``M^-1`` of a consistent mass matrix is full, so the
+    first-order system has no band to exploit (at a few tens of DOFs a dense LU costs
+    microseconds).
+
     Parameters
     ----------
     alpha : regularisation slope [1/velocity] of (3'); larger is closer to Coulomb and stiffer.
-    method, rtol, atol, max_step, first_step : passed to ``solve_ivp``. The analytic Jacobian is
-        given to the implicit methods (Radau, BDF, LSODA).
+    method, rtol, atol, max_step, first_step : passed to ``solve_ivp`` (``atol`` a scalar or one
+        value per state ``[u, v]``).
+    jacobian : give the implicit methods the analytic Jacobian (default); False lets them
+        difference the right-hand side, as a user who passes no ``jac`` gets.
     t_eval : output times (default: the solver's own steps).
     stick_fraction : the regularised law has no true stick; ``state`` reports 1 (stick) where
         ``|F_T| <= stick_fraction * k_f F_N``, i.e. ``|alpha v| <= tan(pi stick_fraction/2)``.
@@ -203,9 +339,9 @@ def solve_ivp_regularised(model: Model, contacts: Sequence[Contact], u0, v0, t_e
     Returns
     -------
     ReferenceResult with ``stats``: ``method`` ("solve_ivp:<method>"), ``nfev``, ``njev``,
-    ``nlu``, ``steps``, ``wall_time`` (s, the ``solve_ivp`` call), ``alpha``, ``rtol``, ``atol``,
-    ``penalty_stiffness``; ``status`` 0 on success (``solve_ivp``'s failures raise
-    ``RuntimeError`` with its message).
+    ``nlu``, ``steps``, ``wall_time`` (s, the ``solve_ivp`` call only), ``alpha``, ``rtol``,
+    ``atol``, ``jacobian``, ``penalty_stiffness``; ``status`` 0 on success (``solve_ivp``'s
+    failures raise ``RuntimeError`` with its message).
     """
     alpha = _check_positive("alpha", alpha)
     t_end = float(t_end)
@@ -222,57 +358,12 @@ def solve_ivp_regularised(model: Model, contacts: Sequence[Contact], u0, v0, t_e
     else:
         kp = np.where(P.is_normal, np.broadcast_to(np.asarray(penalty_stiffness, float), (c,)), 0.0)
     cp = 2.0 * penalty_damping_ratio * np.sqrt(kp * meff)
-    Minv = np.linalg.inv(P.M)
-    Nr, Tr = P.normal, P.tangent
-    has_t = P.has_t
-    two_pi = 2.0 / math.pi
-
-    def contact_forces(t, u, v):
-        fn = P.prescribed_fn(t)
-        g = Nr @ u - P.gap
-        gd = Nr @ v
-        pen = P.is_normal & (g > 0)
-        fn = np.where(pen, np.maximum(kp * g + cp * gd, 0.0), fn)
-        fn = np.where(P.is_normal & ~pen, 0.0, fn)
-        vs = Tr @ v - P.wsurf
-        kfe = np.array([P.kinetic_coefficient(j, vs[j]) for j in range(c)]) if c else np.zeros(0)
-        ft = np.where(has_t, -kfe * fn * two_pi * np.arctan(alpha * vs), 0.0)
-        return fn, ft, vs, g, gd, pen, kfe
-
-    def rhs(t, y):
-        u, v = y[:n], y[n:]
-        force = P.load(t) - P.C @ v - P.K @ u
-        if c:
-            fn, ft, *_ = contact_forces(t, u, v)
-            force = force - Nr.T @ fn + Tr.T @ ft
-        return np.concatenate([v, Minv @ force])
-
-    def jac(t, y):
-        u, v = y[:n], y[n:]
-        J = np.zeros((2 * n, 2 * n))
-        J[:n, n:] = np.eye(n)
-        dFu, dFv = -P.K.copy(), -P.C.copy()
-        if c:
-            fn, ft, vs, g, gd, pen, kfe = contact_forces(t, u, v)
-            for j in range(c):
-                dfn_du, dfn_dv = np.zeros(n), np.zeros(n)
-                if pen[j] and kp[j] * g[j] + cp[j] * gd[j] > 0:
-                    dfn_du, dfn_dv = kp[j] * Nr[j], cp[j] * Nr[j]
-                dFu -= np.outer(Nr[j], dfn_du)
-                dFv -= np.outer(Nr[j], dfn_dv)
-                if has_t[j]:
-                    shape = -kfe[j] * two_pi * math.atan(alpha * vs[j])
-                    slope = -kfe[j] * fn[j] * two_pi * alpha / (1.0 + (alpha * vs[j]) ** 2)
-                    dFu += np.outer(Tr[j], shape * dfn_du)
-                    dFv += np.outer(Tr[j], shape * dfn_dv + slope * Tr[j])
-        J[n:, :n] = Minv @ dFu
-        J[n:, n:] = Minv @ dFv
-        return J
+    rhs, jac, forces, acc_load = _regularised_ode(P, alpha, kp, cp)
 
     kwargs = dict(method=method, rtol=rtol, atol=atol, max_step=max_step)
     if first_step is not None:
         kwargs["first_step"] = first_step
-    if method in ("Radau", "BDF", "LSODA"):
+    if jacobian and method in ("Radau", "BDF", "LSODA"):
         kwargs["jac"] = jac
     if t_eval is not None:
         kwargs["t_eval"] = np.asarray(t_eval, dtype=float)
@@ -282,26 +373,32 @@ def solve_ivp_regularised(model: Model, contacts: Sequence[Contact], u0, v0, t_e
     if sol.status < 0:
         raise RuntimeError(f"solve_ivp ({method}) failed: {sol.message}")
     t = sol.t
-    U, V = sol.y[:n].T.copy(), sol.y[n:].T.copy()
-    A = np.empty_like(U)
-    FN, FT, ST, SG = (np.zeros((t.size, c)) for _ in range(4))
+    U, V = sol.y[:n], sol.y[n:]
+    FN, FT = np.zeros((t.size, c)), np.zeros((t.size, c))
+    ST, SG = np.zeros((t.size, c), np.int64), np.ones((t.size, c))
+    A = np.empty((t.size, n))
     for k in range(t.size):
         A[k] = rhs(t[k], sol.y[:, k])[n:]
-        if c:
-            fn, ft, vs, *_ = contact_forces(t[k], U[k], V[k])
-            FN[k], FT[k] = fn, ft
-            SG[k] = np.where(vs >= 0, 1.0, -1.0)
-            cap = np.array([P.kinetic_coefficient(j, vs[j]) for j in range(c)]) * fn
-            ST[k] = np.where(fn <= 0, OPEN, np.where(np.abs(ft) <= stick_fraction * cap + 1e-300,
-                                                     STICK, SLIP))
+    if c:
+        cap = np.zeros((t.size, c))
+        # a prescribed F_N(t) is a scalar callable: one time at a time; else all at once
+        chunks = [slice(k, k + 1) for k in range(t.size)] if any(callable(f) for f in P._fn) \
+            else [slice(0, t.size)]
+        for sl in chunks:
+            fn, ft, vs, *_, kfe = forces(float(t[sl][0]), U[:, sl], V[:, sl])
+            FN[sl], FT[sl], cap[sl] = fn.T, ft.T, (kfe * fn).T
+            SG[sl] = np.where(vs.T >= 0, 1.0, -1.0)
+        ST = np.where(FN <= 0, OPEN, np.where(np.abs(FT) <= stick_fraction * cap + 1e-300,
+                                              STICK, SLIP)).astype(np.int64)
     nan = np.full((t.size, c, 2), np.nan)
-    res = ReferenceResult(t=t, u=U, v=V, a=A, state=ST.astype(np.int64), slip_sign=SG,
+    res = ReferenceResult(t=t, u=U.T.copy(), v=V.T.copy(), a=A, state=ST, slip_sign=SG,
                           normal_force=FN, tangent_force=FT, normal_impulse=_impulses(t, FN),
                           tangent_impulse=_impulses(t, FT), lambda0=nan, lambda1=nan.copy(),
                           iterations=np.zeros(t.size, np.int64), status=0, message=sol.message)
     res.stats = dict(method=f"solve_ivp:{method}", nfev=int(sol.nfev), njev=int(sol.njev),
                      nlu=int(sol.nlu), steps=int(t.size - 1) if t_eval is None else None,
-                     wall_time=wall, alpha=alpha, rtol=rtol, atol=atol,
+                     wall_time=wall, alpha=alpha, rtol=rtol,
+                     atol=np.asarray(atol, float).tolist(), jacobian=bool(jacobian),
                      penalty_stiffness=kp.tolist())
     return res
 
