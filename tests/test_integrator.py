@@ -297,11 +297,12 @@ def test_bad_integrate_arguments():
               t_end=2.0), "normal_force must be >= 0"),
         (dict(model=Model([[1.0]], [[1.0]], load=lambda t: [np.inf])), "non-finite"),
         (dict(method="penalty?"), "unknown method"),
-        (dict(model="M"), "vibrocontact.Model"),
     ]
     for change, message in cases:
         with pytest.raises(ValueError, match=message):
             integrate(**{**ok, **change})
+    with pytest.raises(TypeError, match="vibrocontact.Model"):  # a wrong type (test_api_fuzz.py)
+        integrate(**{**ok, "model": "M"})
 
 
 def test_conditional_stability_warns_with_the_limit():

@@ -10,19 +10,27 @@ and the active-set iterations cost O(c^3) with no pass over the DOFs.
 
 A step (:func:`run`): the free increment from one banded solve; the paper's active-set loop
 (warm-started from the state at t_n) on the position level (``lambda0``, pairs placed at t+dt) and
-the velocity jump (``lambda1``), judged on the impulses of the whole step; when it cycles, an
-exhaustive search over the pair states, and where no state is consistent (a Painleve-type case)
-the closed pairs held stuck (counted, reported as a warning); then the forces at t+dt from an
-acceleration-level complementarity solve. Events inside the step (turning point, breakaway,
-impact, an impact that ends in a release) get first-order corrections of their impulses, and a
-loaded pair that opens is redone with its release at t_n, so no old force pushes after it.
+the velocity jump (``lambda1``), judged on the impulses of the whole step, with first-order
+corrections of the events inside the step (turning point, breakaway, impact, an impact that ends
+in a release; a loaded pair that opens is redone with its release at t_n, so no old force pushes
+after it; a slip that stops sticks while static friction can hold it). Its answer is checked
+(:func:`step_is_physical`: selection of the closed pairs by the free motion, the cone, the
+displacement of each DOF, the energy balance); when the loop cycles, stalls or fails a check, the
+step's contact problem is solved as LCPs by Lemke's method (:func:`lcp_step`, and
+:func:`impulse_step` where the position level has no solution or would raise the energy). Then
+the forces at t+dt from an acceleration-level complementarity solve (the loop, else an LCP; where
+none exists, a Painleve-type case, the position-level forces are kept and the step is counted).
 
 Pair state codes: 0 open, 1 stick, 2 slip (``sign`` gives the slip direction).
-Status codes returned: 0 ok, 1 stopped at rest, 2 no consistent state, 3 iteration cap,
-4 singular constraint system, 5 non-finite state, 6 no consistent initial contact forces.
+Status codes returned: 0 ok, 1 stopped at rest, 2 the step's LCP unsolved (or, with the paper's
+step alone, no consistent acceleration-level state), 3 the paper's loop failed (paper's step
+alone), 4 singular constraint system, 5 non-finite state, 6 no consistent initial contact forces.
 """
 import numpy as np
 from numba import njit
+
+from . import contact_lcp
+from .contact_lcp import solve_contact
 
 OPEN, STICK, SLIP = 0, 1, 2
 NORMAL, PRESCRIBED = 0, 1
@@ -196,77 +204,6 @@ def known_friction(st, sg, kind, kf, fn, g_known):
 
 
 @njit(cache=True, error_model="numpy", _nrt=False, inline="always")
-def state_options(j, kind, frictional, closable, active, opt_st, opt_sg):
-    """The states pair j may take in an exhaustive search: writes them to opt_st/opt_sg[j].
-
-    ``closable``: a constraint pair may be open; ``active``: it may carry force at all
-    (a prescribed-force pair with F_N = 0 may not). Returns the number of options.
-    """
-    m = 0
-    if kind[j] == NORMAL and closable:
-        opt_st[j, m] = OPEN
-        opt_sg[j, m] = 1.0
-        m += 1
-    if active:
-        if frictional[j]:
-            for code, sgn in ((STICK, 1.0), (SLIP, 1.0), (SLIP, -1.0)):
-                opt_st[j, m] = code
-                opt_sg[j, m] = sgn
-                m += 1
-        else:
-            opt_st[j, m] = SLIP
-            opt_sg[j, m] = 1.0
-            m += 1
-    if m == 0:
-        opt_st[j, 0] = OPEN
-        opt_sg[j, 0] = 1.0
-        m = 1
-    return m
-
-
-@njit(cache=True, error_model="numpy", _nrt=False, inline="always")
-def search_space(kind, frictional, fn1, fn_prev, nopt, opt_st, opt_sg):
-    """Options of every pair for the position/velocity-level search; returns their product."""
-    combos = 1
-    for j in range(kind.shape[0]):
-        active = not (kind[j] == PRESCRIBED and fn1[j] <= 0.0 and fn_prev[j] <= 0.0)
-        nopt[j] = state_options(j, kind, frictional, True, active, opt_st, opt_sg)
-        combos *= nopt[j]
-    return combos
-
-
-@njit(cache=True, error_model="numpy", _nrt=False, inline="always")
-def hold_stuck(st, sg, hist_st, hist_sg, frictional):
-    """The fallback state: the warm start with every sliding friction pair held stuck."""
-    for j in range(st.shape[0]):
-        st[j] = hist_st[0, j]
-        sg[j] = hist_sg[0, j]
-        if st[j] == SLIP and frictional[j]:
-            st[j] = STICK
-
-
-@njit(cache=True, error_model="numpy", _nrt=False, inline="always")
-def next_combination(combo, combos, st, sg, hist_st, hist_sg, frictional):
-    """Advance the exhaustive search; past its last combination no pair state is consistent and
-    the pairs are held stuck (:func:`hold_stuck`). Returns ``(combo, still_searching)``."""
-    combo += 1
-    if combo < combos:
-        return combo, True
-    hold_stuck(st, sg, hist_st, hist_sg, frictional)
-    return combo, False
-
-
-@njit(cache=True, error_model="numpy", _nrt=False, inline="always")
-def set_combination(index, nopt, opt_st, opt_sg, st, sg):
-    """Decode a mixed-radix combination index into the pair states."""
-    for j in range(st.shape[0]):
-        i = index % nopt[j]
-        index //= nopt[j]
-        st[j] = opt_st[j, i]
-        sg[j] = opt_sg[j, i]
-
-
-@njit(cache=True, error_model="numpy", _nrt=False, inline="always")
 def same_state(a_st, a_sg, b_st, b_sg):
     for j in range(a_st.shape[0]):
         if a_st[j] != b_st[j]:
@@ -279,15 +216,20 @@ def same_state(a_st, a_sg, b_st, b_sg):
 @njit(cache=True, error_model="numpy", _nrt=False, inline="always")
 def acceleration_level(DM, st_v, vslip, kind, kf, ks, frictional, fn, acc_free_rows, tol_v,
                        max_iter, st, sg, g2, wsf, wsi, moving, g_known, target, hist_st, hist_sg,
-                       opt_st, opt_sg, nopt):
+                       li, lf, Mm, T, fv, iv, counts):
     """Contact forces at t_{n+1} consistent with the accelerations (the paper's lambda0 + lambda2).
 
     Closed pairs keep ``P_N a = 0`` while ``F_N >= 0``, else they release (``F_N = 0``, separating
     acceleration): releasing here keeps a vanished contact force out of ``a_n`` of the next step.
     Pairs at zero slip velocity stick while ``|mu| <= k_s F_N``, else they slip in the direction the
     force would push; pairs moving tangentially slip against their velocity.
-    Returns the number of iterations, or -1 on cycling / cap, -2 on a singular system.
-    ``wsf``, ``wsi``, ``moving`` .. ``hist_sg`` are scratch (allocated once, before the loop).
+    The paper's active-set iteration runs first; when it cycles, stalls or meets contradictory
+    constraints, the same conditions are solved as an LCP by Lemke's method
+    (:func:`vibrocontact.contact_lcp.solve_contact`: sliding pairs with their fixed direction,
+    pairs at zero slip speed in the cone ``k_s``). Returns the number of iterations (plus pivots),
+    or -1 when no consistent state exists (Lemke ends on a ray: a Painleve-type case), -2 on a
+    singular system. ``wsf`` .. ``hist_sg``, ``li``, ``lf``, ``Mm`` .. ``iv`` are scratch;
+    ``counts[5]`` counts these LCPs, ``counts[1]`` their pivots.
     """
     c = st_v.shape[0]
     for j in range(c):
@@ -307,16 +249,10 @@ def acceleration_level(DM, st_v, vslip, kind, kf, ks, frictional, fn, acc_free_r
             st[j] = SLIP  # frictionless: closed, never stuck
         if kind[j] == PRESCRIBED and fn[j] <= 0.0:
             st[j] = OPEN
-    searching = False
-    combo = 0
-    combos = 1
     for it in range(max_iter):
-        if searching:
-            set_combination(combo, nopt, opt_st, opt_sg, st, sg)
-        elif it < max_iter:
-            for j in range(c):  # element-wise: a slice assignment needs numba's runtime
-                hist_st[it, j] = st[j]
-                hist_sg[it, j] = sg[j]
+        for j in range(c):  # element-wise: a slice assignment needs numba's runtime
+            hist_st[it, j] = st[j]
+            hist_sg[it, j] = sg[j]
         known_friction(st, sg, kind, kf, fn, g_known)
         consistent = solve_level(DM, st, sg, kind, kf, acc_free_rows, target, g_known, g2, wsf, wsi)
         changed = not consistent  # contradictory constraints: reject this combination
@@ -353,35 +289,315 @@ def acceleration_level(DM, st_v, vslip, kind, kf, ks, frictional, fn, acc_free_r
                         changed = True
         if not changed:
             return it + 1
-        if searching:
-            combo += 1
-            if combo >= combos:
-                return -1  # no consistent state
-            continue
         cycled = not consistent
         for k in range(it + 1):
             if same_state(hist_st[k], hist_sg[k], st, sg):
                 cycled = True
         if cycled:
-            # the iteration cycles: search every combination of pair states for a consistent one
-            searching = True
-            combos = 1
+            break
+    # the iteration cycles or stalls: the acceleration-level LCP
+    lnm, ltm, lst = li[0], li[1], li[2]
+    lco, lgk, lsg, lsgo = lf[0], lf[1], lf[2], lf[3]
+    for j in range(c):
+        lnm[j] = 0
+        ltm[j] = 0
+        lco[j] = 0.0
+        lgk[j] = 0.0
+        lsg[j] = 1.0
+        if st_v[j] != OPEN:
+            if kind[j] == NORMAL:
+                lnm[j] = 1
+            elif fn[j] > 0.0:
+                lnm[j] = 2
+                lgk[j] = fn[j]
+        if lnm[j] != 0 and frictional[j]:
+            if moving[j]:
+                ltm[j] = 2
+                lco[j] = kf[j]
+                lsg[j] = 1.0 if vslip[j] > 0 else -1.0
+            else:
+                ltm[j] = 1
+                lco[j] = ks[j]
+    status, piv = solve_contact(DM, acc_free_rows, lnm, ltm, lco, lgk, lsg, st, sg, g2, lst, lsgo,
+                                Mm, T, fv, iv, 50 * (4 * c + 1))
+    counts[5] += 1
+    counts[1] += piv
+    if status != 0:
+        return -1
+    for j in range(c):
+        st[j] = lst[j]
+        sg[j] = lsgo[j]
+    return max_iter + piv
+
+
+
+@njit(cache=True, error_model="numpy", _nrt=False, inline="always")
+def band_energy(Ms, Ks, u, v):
+    """Mechanical energy ``v M v / 2 + u K u / 2`` from the lower band storage of M and K."""
+    n = u.shape[0]
+    e = 0.0
+    for j in range(n):
+        e += Ms[0, j] * v[j] * v[j] + Ks[0, j] * u[j] * u[j]
+    for d in range(1, Ms.shape[0]):
+        for j in range(n - d):
+            e += 2.0 * (Ms[d, j] * v[j + d] * v[j] + Ks[d, j] * u[j + d] * u[j])
+    return 0.5 * e
+
+
+@njit(cache=True, error_model="numpy", _nrt=False)
+def step_is_physical(c, n, kind, frictional, st, st_prev, graze, gap, rq0, rfree, b0, umax, rnorm,
+                     S, ks, kfe, kfe_n, fn_prev, fn1, dt, gam, u, v, a, q0, q1, dfree, Y, Z, g0,
+                     g1, Ms, Ks, R, R_prev, unew, vnew, ufree, vfree, passive, vrow, rv):
+    """The checks of a step's answer from the active-set loop: 0 passed, else the failed check
+    (1 selection, 2 cone, 3 displacement, 4 energy; the step's LCP then decides).
+
+    * a pair the step closes is one the free motion (no contact force at t+dt) makes penetrate;
+    * the friction impulse of the step is inside the cone ``max(k_s, k_f(v)) |S_N|``;
+    * no DOF moves further than 1.5 x its velocities (before, after, free) and accelerations
+      over the step allow;
+    * a passive system (no belt, no continuous part (20)) gains no energy: the energy at t+dt
+      minus the load's work over the step is at most the energy at t_n (or that of the step
+      without contact forces, minus its load work), to 1e-10 relative, plus for frictional pairs
+      a second-order allowance (friction impulse x change of the slip speed over the step / 2).
+    """
+    for j in range(c):
+        if st[j] == OPEN or graze[j]:
+            continue
+        if kind[j] == NORMAL:
+            if st_prev[j] == OPEN:
+                tol_x = 1e-10 * (abs(gap[j]) + umax * rnorm[2 * j]) + 1e-300
+                if rq0[2 * j] + b0 * rfree[2 * j] - gap[j] < -tol_x:
+                    return 1
+            sn = S[2 * j]
+        else:
+            sn = dt * ((1.0 - gam) * fn_prev[j] + gam * fn1[j])
+        if frictional[j]:
+            kmax = max(ks[j], max(kfe[j], kfe_n[j]))
+            if abs(S[2 * j + 1]) > kmax * abs(sn) * (1.0 + 1e-9) + 1e-300:
+                return 2
+    m2 = 2 * c
+    for i in range(n):
+        du = dfree[i]
+        for r in range(m2):
+            du -= Y[i, r] * g0[r]
+        unew[i] = q0[i] + b0 * du
+        vv = q1[i] + (gam * dt) * du
+        for r in range(m2):
+            vv -= Z[i, r] * g1[r]
+        vnew[i] = vv
+        ufree[i] = q0[i] + b0 * dfree[i]
+        vfree[i] = q1[i] + (gam * dt) * dfree[i]
+        bound = (dt * (abs(v[i]) + abs(vnew[i]) + abs(vfree[i]))
+                 + dt * dt * (abs(a[i]) + abs(a[i] + dfree[i])))
+        if abs(unew[i] - u[i]) > 1.5 * bound + 1e-12 * (abs(u[i]) + umax) + 1e-300:
+            return 3
+    if passive:
+        e0 = band_energy(Ms, Ks, u, v)
+        e1 = band_energy(Ms, Ks, unew, vnew)
+        ef = band_energy(Ms, Ks, ufree, vfree)
+        w = 0.0
+        wf = 0.0
+        for i in range(n):
+            w += 0.5 * (R_prev[i] + R[i]) * (unew[i] - u[i])
+            wf += 0.5 * (R_prev[i] + R[i]) * (ufree[i] - u[i])
+        # the balance E - W: at most that of t_n, or that of the free step (GN22 with
+        # beta0 != beta1 does not conserve the free energy exactly)
+        scale = max(max(abs(e0), abs(ef)), max(abs(w), abs(e1)))
+        # friction at a state change of a pair in contact (a stop, a breakaway, a reversal
+        # inside the step) may move the balance by a second-order amount: the friction impulse
+        # times the change of the slip speed over the step; impacts and frictionless pairs get
+        # no allowance
+        allow = 0.0
+        for j in range(c):
+            if frictional[j] and st[j] != OPEN and st_prev[j] != OPEN:
+                allow += 0.5 * abs(S[2 * j + 1]) * abs(vrow[2 * j + 1] - rv[2 * j + 1])
+        if e1 - w > max(e0, ef - wf) + 1e-10 * scale + allow:
+            return 4
+    return 0
+
+
+@njit(cache=True, error_model="numpy", _nrt=False)
+def lcp_step(c, kind, frictional, st_prev, sg_prev, st, sg, gap, wsurf, ru, rq0, rq1, rfree, b0, b1,
+             dt, gam, umax, rnorm, ks, kf, kfe_n, fn1, g2_prev, DA, DM, g0, g1, vrow, S, graze,
+             li, lf, Mm, T, fv, iv, counts):
+    """The step's contact problem as two LCPs (Lemke, :func:`contact_lcp.solve_contact`), the
+    paper's two levels with guarantees:
+
+    1. position level, forces ``g0`` at t+dt (matrix ``DA``): the candidate pairs (closed at t_n,
+       or made to penetrate by the free motion) are placed on their surfaces or left open,
+       ``0 <= g0_N ⊥ gap - position >= 0``; Coulomb's law between ``g0_T`` and the slip velocity
+       at t+dt (cone ``k_s`` for a pair stuck at t_n, ``k_f(v_n)`` for a sliding one; a slip that
+       would reverse is solved again with ``k_s``: static friction takes over at a stop);
+    2. velocity jump ``g1`` of the placed pairs (matrix ``DM``): a plastic impact,
+       ``0 <= g1_N ⊥ -v_N >= 0``, with a tangential impulse inside its own cone.
+
+    Each level's multipliers are inside their cones, so the step's impulse ``S`` is. Returns
+    False if Lemke fails (not expected: both matrices are positive semi-definite).
+    """
+    lnm, ltm, lst, lst2 = li[0], li[1], li[2], li[3]
+    lco, lgk, lsg, lsgo, lsg2, ly0, gap_eff, mag = (lf[0], lf[1], lf[2], lf[3], lf[4], lf[5],
+                                                    lf[7], lf[8])
+    maxpiv = 50 * (4 * c + 1)
+    for j in range(c):
+        graze[j] = False
+        lnm[j] = 0
+        ltm[j] = 0
+        lco[j] = 0.0
+        lgk[j] = 0.0
+        lsg[j] = 1.0
+        # the surface a pair is placed on: its gap, or where it is if it penetrates already (a
+        # projection onto the gap would add energy; the penetration stays, O(dt v) at most)
+        gap_eff[j] = max(gap[j], ru[2 * j])
+        ly0[2 * j] = rfree[2 * j] - ((gap_eff[j] - rq0[2 * j]) / b0 if b0 > 0.0 else 0.0)
+        ly0[2 * j + 1] = rfree[2 * j + 1] - (wsurf[j] - rq1[2 * j + 1]) / b1
+        # the size of the terms that cancel in each row: what is below round-off of it is zero
+        mag[2 * j] = abs(rfree[2 * j]) + ((abs(gap_eff[j]) + abs(rq0[2 * j])) / b0 if b0 > 0.0
+                                          else 0.0)
+        mag[2 * j + 1] = abs(rfree[2 * j + 1]) + (abs(wsurf[j]) + abs(rq1[2 * j + 1])) / b1
+        if kind[j] == NORMAL:
+            tol_x = 1e-10 * (abs(gap[j]) + umax * rnorm[2 * j]) + 1e-300
+            if st_prev[j] != OPEN or rq0[2 * j] + b0 * rfree[2 * j] - gap[j] > -tol_x:
+                lnm[j] = 1
+        elif fn1[j] > 0.0:
+            lnm[j] = 2
+            lgk[j] = fn1[j]
+        if lnm[j] != 0 and frictional[j]:
+            ltm[j] = 1
+            lco[j] = ks[j] if st_prev[j] == STICK else kfe_n[j]
+    relaxed = False
+    for attempt in range(3):
+        for r in range(2 * c):
+            if abs(ly0[r]) <= 1e-12 * mag[r]:
+                ly0[r] = 0.0
+        status, piv = solve_contact(DA, ly0, lnm, ltm, lco, lgk, lsg, st, sg, g0, lst, lsgo,
+                                    Mm, T, fv, iv, maxpiv)
+        counts[0] += 1
+        counts[1] += piv
+        if status != 0:
+            if relaxed:
+                return False
+            # no placement is consistent with Coulomb's law at t+dt (a self-locking frictional
+            # wedge hit at speed): the pairs are placed where they are at mid-step if that is
+            # beyond the gap, so that the LCP's data are J x + (non-negative clearances), the
+            # condition of Anitescu and Potra under which it has a solution; the penetration
+            # is O(dt v), as in Moreau-Jean
+            relaxed = True
+            counts[10] += 1
             for j in range(c):
-                fixed_slip = moving[j]
-                nopt[j] = state_options(j, kind, frictional, st_v[j] != OPEN,
-                                        st_v[j] != OPEN and not (kind[j] == PRESCRIBED and fn[j] <= 0.0),
-                                        opt_st, opt_sg)
-                if fixed_slip:  # a pair sliding at t_{n+1} keeps its direction (or releases)
-                    m = 0
-                    if kind[j] == NORMAL:
-                        opt_st[j, m] = OPEN
-                        m += 1
-                    opt_st[j, m] = SLIP
-                    opt_sg[j, m] = 1.0 if vslip[j] > 0 else -1.0
-                    nopt[j] = m + 1
-                combos *= nopt[j]
-            combo = 0
-    return -1
+                gap_eff[j] = max(gap_eff[j], rq0[2 * j] - (b0 / b1) * rq1[2 * j])
+                ly0[2 * j] = rfree[2 * j] - ((gap_eff[j] - rq0[2 * j]) / b0 if b0 > 0.0 else 0.0)
+            continue
+        again = False
+        for j in range(c):
+            if (ltm[j] == 1 and lco[j] < ks[j] and st_prev[j] == SLIP and lst[j] == SLIP
+                    and lsgo[j] != sg_prev[j]):
+                lco[j] = ks[j]
+                again = True
+        if not again:
+            break
+    for r in range(2 * c):
+        s = 0.0
+        for rr in range(2 * c):
+            s += DA[r, rr] * g0[rr]
+        vrow[r] = rq1[r] + b1 * (rfree[r] - s)
+    for j in range(c):
+        placed = 0
+        if lnm[j] == 1:
+            s = 0.0
+            for rr in range(2 * c):
+                s += DA[2 * j, rr] * g0[rr]
+            tol_x = 1e-10 * (abs(gap[j]) + umax * rnorm[2 * j]) + 1e-300
+            if g0[2 * j] > 0.0 or rq0[2 * j] + b0 * (rfree[2 * j] - s) - gap_eff[j] > -tol_x:
+                placed = 1
+        lnm[j] = placed
+        ltm[j] = 1 if (placed == 1 and frictional[j]) else 0
+        lgk[j] = 0.0
+        ly0[2 * j] = vrow[2 * j]
+        ly0[2 * j + 1] = vrow[2 * j + 1] - wsurf[j]
+        for r in (2 * j, 2 * j + 1):
+            if abs(ly0[r]) <= 1e-12 * (abs(rq1[r]) + b1 * abs(rfree[r]) + abs(wsurf[j])):
+                ly0[r] = 0.0
+    status, piv = solve_contact(DM, ly0, lnm, ltm, lco, lgk, lsg, lst, lsgo, g1, lst2, lsg2,
+                                Mm, T, fv, iv, maxpiv)
+    counts[0] += 1
+    counts[1] += piv
+    if status != 0:
+        return False
+    for j in range(c):
+        if kind[j] == NORMAL and g0[2 * j] <= 0.0 and g1[2 * j] <= 0.0:
+            st[j] = OPEN
+            sg[j] = 1.0
+        elif kind[j] == NORMAL and g1[2 * j] > 0.0:
+            st[j] = lst2[j]
+            sg[j] = lsg2[j]
+        else:
+            st[j] = lst[j]
+            sg[j] = lsgo[j]
+        for r in (2 * j, 2 * j + 1):
+            S[r] = dt * ((1.0 - gam) * g2_prev[r] + gam * g0[r]) + g1[r]
+    return True
+
+
+
+@njit(cache=True, error_model="numpy", _nrt=False)
+def impulse_step(c, kind, frictional, st_prev, st, sg, gap, wsurf, rq0, rq1, rfree, b0, b1, dt,
+                 gam, umax, rnorm, ks, kfe_n, fn1, g2_prev, DA, DM, g0, g1, vrow, S, graze, li,
+                 lf, Mm, T, fv, iv, counts):
+    """The step on the impulse level alone, the last resort of a step whose position-level LCP
+    has no solution or raises the energy: no forces at t+dt that place pairs (``g0 = 0``), one
+    LCP for the velocity jump of every candidate pair (closed at t_n, or made to penetrate by
+    the free motion) with Coulomb's cone on its impulse, as in Moreau-Jean. Its data vanish
+    with the free velocities, so it always has a solution, and the jump can only remove energy
+    from the free step (``dE = -g W g / 2 - g_T v_T <= 0``); a penetration of O(dt v) remains.
+    """
+    lnm, ltm, lst = li[0], li[1], li[2]
+    lco, lgk, lsg, lsgo, ly0 = lf[0], lf[1], lf[2], lf[3], lf[5]
+    for r in range(2 * c):
+        g0[r] = 0.0
+        vrow[r] = rq1[r] + b1 * rfree[r]
+    for j in range(c):
+        graze[j] = False
+        lnm[j] = 0
+        ltm[j] = 0
+        lco[j] = 0.0
+        lgk[j] = 0.0
+        lsg[j] = 1.0
+        if kind[j] == NORMAL:
+            tol_x = 1e-10 * (abs(gap[j]) + umax * rnorm[2 * j]) + 1e-300
+            if st_prev[j] != OPEN or rq0[2 * j] + b0 * rfree[2 * j] - gap[j] > -tol_x:
+                lnm[j] = 1
+        elif fn1[j] > 0.0:
+            # a prescribed force: the impulse of its part at t+dt (the part at t_n, with its
+            # friction, is in the free step already)
+            lnm[j] = 2
+            lgk[j] = dt * gam * fn1[j]
+        if lnm[j] != 0 and frictional[j]:
+            ltm[j] = 1
+            lco[j] = ks[j] if st_prev[j] == STICK else kfe_n[j]
+        ly0[2 * j] = vrow[2 * j]
+        ly0[2 * j + 1] = vrow[2 * j + 1] - wsurf[j]
+        for r in (2 * j, 2 * j + 1):
+            if abs(ly0[r]) <= 1e-12 * (abs(rq1[r]) + b1 * abs(rfree[r]) + abs(wsurf[j])):
+                ly0[r] = 0.0
+    status, piv = solve_contact(DM, ly0, lnm, ltm, lco, lgk, lsg, st, sg, g1, lst, lsgo,
+                                Mm, T, fv, iv, 50 * (4 * c + 1))
+    counts[0] += 1
+    counts[1] += piv
+    if status != 0:
+        return False
+    for j in range(c):
+        if kind[j] == NORMAL:
+            st[j] = lst[j] if g1[2 * j] > 0.0 else OPEN
+            sg[j] = lsgo[j]
+        else:
+            st[j] = lst[j]
+            sg[j] = lsgo[j]
+            g1[2 * j] = 0.0  # the prescribed normal impulse is not a jump: it is in S below
+        S[2 * j] = dt * (1.0 - gam) * g2_prev[2 * j] + g1[2 * j]
+        if kind[j] != NORMAL:
+            S[2 * j] = dt * ((1.0 - gam) * g2_prev[2 * j] + gam * fn1[j])
+        S[2 * j + 1] = dt * (1.0 - gam) * g2_prev[2 * j + 1] + g1[2 * j + 1]
+    return True
 
 
 def workspace(n, c, max_iter):
@@ -391,21 +607,26 @@ def workspace(n, c, max_iter):
             np.zeros((7, c), np.int64), np.zeros((3, c), np.bool_),
             np.zeros((2 * c + 3, 2 * c)), np.zeros((2, 2 * c), np.int64),
             np.zeros((2, h, c), np.int64), np.zeros((2, h, c)),
-            np.zeros((2, c, 4), np.int64), np.zeros((2, c, 4)))
+            np.zeros((8, c), np.int64), np.zeros((10, max(2 * c, 1))), np.zeros((5, n)),
+            np.zeros(12, np.int64)) + contact_lcp.workspace(c)
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)
 def run(Lfac, Lm, Ms, Cs, Ks, has_damping, rows, Y, Z, CZ, DA, DM, DCZ,
         kind, has_t, kf, ks, gap, wsurf, cgamma, ca, cb, cbeta, fn_grid, load_grid, load_vecs,
         load_sig, load_mode, dt, beta0, beta1, u0, v0, a_free0, st_v0, vslip0, kfe0, tol_v0,
-        rest_from, rest_tol, max_iter,
+        rest_from, rest_tol, max_iter, paper_step,
         U, V, A, ST, SG, FN, FT, SN, STI, L0, L1, ITERS,
-        wn, wr, wc, wci, wcb, wsf, wsi, whi, whf, woi, wof):
+        wn, wr, wc, wci, wcb, wsf, wsi, whi, whf, li, lf, wn2, counts, Mm, T, fv, iv):
     """Integrate from step 0 to the last row of U.
 
     The initial contact forces come from the acceleration level with the free accelerations
     ``a_free0`` and the closed pairs ``st_v0``. Returns (status, last_step, info_pair,
-    steps_with_forced_stick).
+    impulse_level_resolutions). ``paper_step``: 0 the loop checked, with the LCP fall-back;
+    1 the paper's loop alone (its failures end the run, no checks, no static stick at stops);
+    2 the LCP alone. ``counts`` (int, 8): [0] LCPs of the step, [1] Lemke pivots, [2] impulse-level
+    (Painleve) resolutions, [3] loop answers rejected by the checks, [4] loop failures (cycle,
+    cap, contradictory constraints), [5] acceleration-level LCPs.
 
     Compiled without numba's reference counting (``_nrt=False``), like its helpers: each array
     argument of a call, each view, costs an atomic increment and decrement that numba's pruning
@@ -427,26 +648,29 @@ def run(Lfac, Lm, Ms, Cs, Ks, has_damping, rows, Y, Z, CZ, DA, DM, DCZ,
         wr[12], wr[13], wr[14], wr[15], wr[16], wr[17], wr[18], wr[19], wr[20], wr[21])
     sg0, fn0, sg_prev, fn_prev, sg, sg_acc, fn1, kfe, kfe_n, vslip, tol_v = (
         wc[0], wc[1], wc[2], wc[3], wc[4], wc[5], wc[6], wc[7], wc[8], wc[9], wc[10])
-    st0, st_prev, st, st_acc, acc_nopt, nopt, st_vel = (
-        wci[0], wci[1], wci[2], wci[3], wci[4], wci[5], wci[6])
+    st0, st_prev, st, st_acc, st_vel = wci[0], wci[1], wci[2], wci[3], wci[6]
     frictional, moving, graze = wcb[0], wcb[1], wcb[2]
     hist_st, acc_hist_st, hist_sg, acc_hist_sg = whi[0], whi[1], whf[0], whf[1]
-    opt_st, acc_opt_st, opt_sg, acc_opt_sg = woi[0], woi[1], wof[0], wof[1]
+    turned, theta_turn = li[4], lf[6]
+    u_end, v_end, u_fr, v_fr, R_prev = wn2[0], wn2[1], wn2[2], wn2[3], wn2[4]
+    passive = True
     for j in range(c):
         frictional[j] = has_t[j] and kf[j] > 0.0  # by the Coulomb coefficient, not the sliding one
         sg0[j] = sg[j] = sg_acc[j] = 1.0
         kfe[j] = kfe_n[j] = kf[j]  # sliding coefficients with the continuous part (now, at t_n)
-        nopt[j] = acc_nopt[j] = 1
         fn0[j] = fn_grid[0, j]
-        for q in range(4):
-            opt_sg[j, q] = acc_opt_sg[j, q] = 1.0
+        if wsurf[j] != 0.0 or cgamma[j] > 0.0:
+            passive = False  # a belt or the falling branch of (20) can feed energy in
+    if paper_step == 1:
+        for j in range(c):
+            turned[j] = 3  # the paper's turning point: the slip reverses, no static stick
     # initial state: the contact forces the initial state needs, and consistent accelerations
     for r in range(2 * c):
         for i in range(n):
             acc_rows0[r] += rows[r, i] * a_free0[i]
     if acceleration_level(DM, st_v0, vslip0, kind, kfe0, ks, frictional, fn0, acc_rows0, tol_v0,
                           max_iter, st0, sg0, g2_0, wsf, wsi, moving, acc_known, acc_target,
-                          acc_hist_st, acc_hist_sg, acc_opt_st, acc_opt_sg, acc_nopt) < 0:
+                          acc_hist_st, acc_hist_sg, li, lf, Mm, T, fv, iv, counts) < 0:
         return 6, 0, -1, 0
     for i in range(n):
         u[i] = u0[i]
@@ -467,7 +691,6 @@ def run(Lfac, Lm, Ms, Cs, Ks, has_damping, rows, Y, Z, CZ, DA, DM, DCZ,
         fn_prev[j] = g2_0[2 * j] if kind[j] == NORMAL else fn_grid[0, j]
         FN[0, j] = fn_prev[j]
         FT[0, j] = -g2_0[2 * j + 1]
-    forced = 0
     rest_count = 0
     vpeak = 0.0
     for r in range(2 * c):
@@ -475,16 +698,20 @@ def run(Lfac, Lm, Ms, Cs, Ks, has_damping, rows, Y, Z, CZ, DA, DM, DCZ,
             rnorm[r] += abs(rows[r, i])
     for k in range(nsteps):
         t1 = (k + 1) * dt
-        # load at t_{n+1}
+        # load at t_{n+1} (and at t_n, for the work of the step in the energy check)
         if load_mode == 1:
             for i in range(n):
+                R_prev[i] = load_grid[k, i]
                 R[i] = load_grid[k + 1, i]
         elif load_mode == 2:
             for i in range(n):
                 s = 0.0
+                s_prev = 0.0
                 for q in range(load_vecs.shape[1]):
                     s += load_vecs[i, q] * load_sig[k + 1, q]
+                    s_prev += load_vecs[i, q] * load_sig[k, q]
                 R[i] = s
+                R_prev[i] = s_prev
         else:
             for i in range(n):
                 R[i] = 0.0
@@ -561,22 +788,16 @@ def run(Lfac, Lm, Ms, Cs, Ks, has_damping, rows, Y, Z, CZ, DA, DM, DCZ,
                 kfe[j] = sliding_coefficient(kf[j], cgamma[j], ca[j], cb[j], cbeta[j],
                                              rv[2 * j + 1] - wsurf[j])
                 kfe_n[j] = kfe[j]
-            status = 0
             it = 0
             converged = False
-            searching = False
-            forcing = False  # no state satisfies Coulomb: hold the closed pairs stuck
-            combo = 0
-            combos = 1
-            while it < max_iter:
-                if searching:
-                    set_combination(combo, nopt, opt_st, opt_sg, st, sg)
-                    for r in range(2 * c):
-                        g1_known[r] = 0.0
-                elif it < max_iter:
-                    for jj in range(c):
-                        hist_st[it, jj] = st[jj]
-                        hist_sg[it, jj] = sg[jj]
+            use_lcp = paper_step == 2  # 2: the LCP alone (a check of the fall-back)
+            if paper_step != 1:
+                for jj in range(c):
+                    turned[jj] = 0
+            while it < max_iter and not use_lcp:
+                for jj in range(c):
+                    hist_st[it, jj] = st[jj]
+                    hist_sg[it, jj] = sg[jj]
                 known_friction(st, sg, kind, kfe, fn1, g_known)
                 ok = solve_level(DA, st, sg, kind, kfe, rfree, target, g_known, g0, wsf, wsi)
                 if ok:
@@ -596,21 +817,10 @@ def run(Lfac, Lm, Ms, Cs, Ks, has_damping, rows, Y, Z, CZ, DA, DM, DCZ,
                                 g1_known[r] = -dt * ((1.0 - gam) * g2_prev[r] + gam * g0[r])
                     ok = solve_level(DM, st_vel, sg, kind, kfe, vrow, vtarget, g1_known, g1, wsf, wsi)
                 if not ok:
-                    # this combination of pair states has contradictory constraints (e.g. a stick row and
-                    # a closed normal row on one DOF): reject it like any inconsistent state
-                    it += 1
-                    if forcing:
-                        status = 4
-                        break
-                    if searching:
-                        combo, searching = next_combination(combo, combos, st, sg, hist_st,
-                                                            hist_sg, frictional)
-                        forcing = not searching
-                        continue
-                    searching = True
-                    combos = search_space(kind, frictional, fn1, fn_prev, nopt, opt_st, opt_sg)
-                    combo = 0
-                    continue
+                    # contradictory constraints for this state (e.g. a stick row and a closed
+                    # normal row on one DOF): the step's LCP decides
+                    use_lcp = True
+                    break
                 for r in range(2 * c):
                     S[r] = dt * ((1.0 - gam) * g2_prev[r] + gam * g0[r]) + g1[r]
                 it += 1
@@ -661,12 +871,6 @@ def run(Lfac, Lm, Ms, Cs, Ks, has_damping, rows, Y, Z, CZ, DA, DM, DCZ,
                             st[j] = STICK if (has_t[j] and kf[j] > 0.0) else SLIP
                             sg[j] = 1.0
                             changed = True
-                if forcing:
-                    if not changed:
-                        converged = True
-                        forced += 1
-                        break
-                    continue
                 if not changed:
                     # friction: stick while the impulse over the step stays in the cone k |S_N|
                     for j in range(c):
@@ -681,13 +885,26 @@ def run(Lfac, Lm, Ms, Cs, Ks, has_damping, rows, Y, Z, CZ, DA, DM, DCZ,
                             # friction impulse of the step: k_f at the stop, k_f(v_n) (eq. 20) before
                             if st_prev[j] == STICK:
                                 kt = ks[j]
+                            elif turned[j] == 1:
+                                # the slip stopped at theta dt: kinetic friction before, static after
+                                kt = theta_turn[j] * kf[j] + (1.0 - theta_turn[j]) * ks[j]
                             else:
                                 kt = max(kf[j], (1.0 - gam) * kfe_n[j] + gam * kf[j])
                             st_imp = S[2 * j + 1]
                             if abs(st_imp) > kt * abs(sn) + 1e-12 * (abs(st_imp) + 1e-300):
+                                changed = True
+                                if turned[j] == 1:
+                                    # static friction cannot hold it after the stop: the slip
+                                    # reverses at theta dt (the turning-point impulse below)
+                                    turned[j] = 2
+                                    st[j] = SLIP
+                                    sg[j] = -sg_prev[j]
+                                    g1_known[2 * j + 1] = (kf[j] * fn_prev[j] * dt * 2.0
+                                                           * sg_prev[j]
+                                                           * (theta_turn[j] - (1.0 - gam)))
+                                    continue
                                 st[j] = SLIP
                                 sg[j] = 1.0 if st_imp > 0 else -1.0
-                                changed = True
                                 g1_known[2 * j + 1] = 0.0
                                 fn_end = g0[2 * j] if kind[j] == NORMAL else fn1[j]
                                 h0 = abs(g2_prev[2 * j + 1]) - ks[j] * fn_prev[j]
@@ -717,9 +934,17 @@ def run(Lfac, Lm, Ms, Cs, Ks, has_damping, rows, Y, Z, CZ, DA, DM, DCZ,
                                     vs0 = rv[2 * j + 1] - wsurf[j]
                                     theta = vs0 / (vs0 - vs) if vs0 != vs else 0.5
                                     theta = min(max(theta, 0.0), 1.0)
-                                    g1_known[2 * j + 1] = (kf[j] * fn_prev[j] * dt * 2.0 * sg[j]
-                                                           * (theta - (1.0 - gam)))
-                                    sg[j] = -sg[j]
+                                    if ks[j] > kf[j] and turned[j] == 0:
+                                        # static friction may hold it after the stop: try
+                                        # sticking first (bound kinetic-then-static above)
+                                        turned[j] = 1
+                                        theta_turn[j] = theta
+                                        st[j] = STICK
+                                        g1_known[2 * j + 1] = 0.0
+                                    else:
+                                        g1_known[2 * j + 1] = (kf[j] * fn_prev[j] * dt * 2.0
+                                                               * sg[j] * (theta - (1.0 - gam)))
+                                        sg[j] = -sg[j]
                                 else:
                                     st[j] = STICK
                                     g1_known[2 * j + 1] = 0.0
@@ -727,32 +952,67 @@ def run(Lfac, Lm, Ms, Cs, Ks, has_damping, rows, Y, Z, CZ, DA, DM, DCZ,
                 if not changed:
                     converged = True
                     break
-                if searching:
-                    # past the last combination no pair state satisfies Coulomb's law with this
-                    # step (a Painleve-type inconsistency): the closed friction pairs are held
-                    # stuck, which dissipates, only the normal set is decided, and it is reported
-                    combo, searching = next_combination(combo, combos, st, sg, hist_st, hist_sg,
-                                                        frictional)
-                    forcing = not searching
-                    continue
                 cycled = False
                 for kk in range(it):
                     if same_state(hist_st[kk], hist_sg[kk], st, sg):
                         cycled = True
                 if cycled:
-                    # the active-set iteration cycles: search all combinations of pair states
-                    searching = True
-                    combos = search_space(kind, frictional, fn1, fn_prev, nopt, opt_st, opt_sg)
-                    combo = 0
-            if status == 0 and not converged:
-                status = 3
-            if status != 0:
-                culprit = -1
+                    use_lcp = True  # the active-set iteration cycles: the step's LCP decides
+            if not converged:
+                use_lcp = True
+            if use_lcp and paper_step == 1:
+                return 3, k + 1, -1, counts[2]  # the paper's loop alone: its failure ends the run
+            # a loaded pair that opens: the step is redone below with its release at t_n, and
+            # the redone step is the one checked
+            releasing = False
+            if attempt == 0 and not use_lcp:
                 for j in range(c):
-                    if hist_st[max(it - 1, 0), j] != st[j]:
-                        culprit = j
-                        break
-                return status, k + 1, culprit, forced
+                    if (kind[j] == NORMAL and st[j] == OPEN and st_prev[j] != OPEN
+                            and g2_prev[2 * j] > 0.0):
+                        releasing = True
+            if use_lcp:
+                counts[4] += int(paper_step == 0)
+            elif paper_step == 0 and c > 0 and not releasing:
+                # the loop's answer must be physical: a pair it closes is one the free motion
+                # makes penetrate, friction inside the cone, no energy created, no DOF moved
+                # further than its motion over the step allows; else the step's LCP decides
+                failed = step_is_physical(c, n, kind, frictional, st, st_prev, graze, gap, rq0,
+                                          rfree, b0, umax, rnorm, S, ks, kfe, kfe_n, fn_prev, fn1,
+                                          dt, gam, u, v, a, q0, q1, dfree, Y, Z, g0, g1, Ms, Ks,
+                                          R, R_prev, u_end, v_end, u_fr, v_fr, passive, vrow, rv)
+                if failed != 0:
+                    use_lcp = True
+                    counts[3] += 1
+                    counts[5 + failed] += 1
+            lcp_used = use_lcp
+            if use_lcp:
+                ok = lcp_step(c, kind, frictional, st_prev, sg_prev, st, sg, gap, wsurf, ru, rq0,
+                              rq1, rfree, b0, b1, dt, gam, umax, rnorm, ks, kf, kfe_n, fn1,
+                              g2_prev, DA, DM, g0, g1, vrow, S, graze, li, lf, Mm, T, fv, iv,
+                              counts)
+                releasing = False
+                for j in range(c):
+                    if (ok and attempt == 0 and kind[j] == NORMAL and st[j] == OPEN
+                            and st_prev[j] != OPEN and g2_prev[2 * j] > 0.0):
+                        releasing = True
+                if paper_step == 0 and ok and not releasing and step_is_physical(
+                        c, n, kind, frictional, st, st_prev, graze, gap, rq0, rfree, b0, umax,
+                        rnorm, S, ks, kfe, kfe_n, fn_prev, fn1, dt, gam, u, v, a, q0, q1, dfree, Y,
+                        Z, g0, g1, Ms, Ks, R, R_prev, u_end, v_end, u_fr, v_fr, passive, vrow, rv) == 4:
+                    ok = False
+                if not ok:
+                    # the position-level LCP has no solution (even placed at mid-step) or its
+                    # answer raises the energy: the step on the impulse level alone
+                    counts[11] += 1
+                    if not impulse_step(c, kind, frictional, st_prev, st, sg, gap, wsurf, rq0,
+                                        rq1, rfree, b0, b1, dt, gam, umax, rnorm, ks, kfe_n, fn1,
+                                        g2_prev, DA, DM, g0, g1, vrow, S, graze, li, lf, Mm, T,
+                                        fv, iv, counts):
+                        for j in range(c):
+                            if frictional[j] and not (kfe_n[j] >= 0.0 and kfe[j] >= 0.0):
+                                # the falling branch of (20) below zero: the paper's breakdown
+                                return 5, k + 1, -1, counts[2]
+                        return 2, k + 1, -1, counts[2]
             # a pair that carried force at t_n and opens in this step: its force, still in a_n,
             # would push for half a step after the release and feed energy in (METHOD.md sec. 4).
             # Redo the step with the release at t_n: that force removed from a_n.
@@ -796,13 +1056,23 @@ def run(Lfac, Lm, Ms, Cs, Ks, has_damping, rows, Y, Z, CZ, DA, DM, DCZ,
                 kfe[j] = sliding_coefficient(kf[j], cgamma[j], ca[j], cb[j], cbeta[j], vslip[j])
             na = acceleration_level(DM, st, vslip, kind, kfe, ks, frictional, fn1, accrow, tol_v,
                                     max_iter, st_acc, sg_acc, g2, wsf, wsi, moving, acc_known,
-                                    acc_target, acc_hist_st, acc_hist_sg, acc_opt_st, acc_opt_sg,
-                                    acc_nopt)
+                                    acc_target, acc_hist_st, acc_hist_sg, li, lf, Mm, T, fv, iv,
+                                    counts)
             if na == -2:
-                return 4, k + 1, -1, forced
+                return 4, k + 1, -1, counts[2]
             if na < 0:
-                return 2, k + 1, -1, forced
-            if sweep == 1:
+                if paper_step == 1:
+                    return 2, k + 1, -1, counts[2]
+                # no acceleration-level state satisfies Coulomb's law (a Painleve-type case): the
+                # forces at t+dt are those of the impulse level, the position-level solve of the
+                # step (inside the cone), and the case is counted
+                counts[2] += 1
+                for r in range(2 * c):
+                    g2[r] = g0[r]
+                for j in range(c):
+                    st_acc[j] = st[j]
+                    sg_acc[j] = sg[j]
+            if sweep == 1 or lcp_used:
                 break
             # breakaway inside the step: the holding force left the static cone at theta*dt
             # (linear in time); from there the pair slid under kinetic friction. The missing
@@ -827,7 +1097,7 @@ def run(Lfac, Lm, Ms, Cs, Ks, has_damping, rows, Y, Z, CZ, DA, DM, DCZ,
                 break
             ok = solve_level(DM, st, sg, kind, kfe, vrow, vtarget, g1_known, g1, wsf, wsi)
             if not ok:
-                return 4, k + 1, -1, forced
+                return 4, k + 1, -1, counts[2]
             for r in range(2 * c):
                 S[r] = dt * ((1.0 - gam) * g2_prev[r] + gam * g0[r]) + g1[r]
         finite = True
@@ -847,7 +1117,7 @@ def run(Lfac, Lm, Ms, Cs, Ks, has_damping, rows, Y, Z, CZ, DA, DM, DCZ,
             if not (np.isfinite(unew) and np.isfinite(vnew) and np.isfinite(anew)):
                 finite = False
         if not finite:
-            return 5, k + 1, -1, forced
+            return 5, k + 1, -1, counts[2]
         for i in range(n):
             U[k + 1, i] = u[i]
             V[k + 1, i] = v[i]
@@ -882,5 +1152,13 @@ def run(Lfac, Lm, Ms, Cs, Ks, has_damping, rows, Y, Z, CZ, DA, DM, DCZ,
                     resting = False
             rest_count = rest_count + 1 if resting else 0
             if rest_count >= 3:
-                return 1, k + 1, -1, forced
-    return 0, nsteps, -1, forced
+                return 1, k + 1, -1, counts[2]
+    return 0, nsteps, -1, counts[2]
+
+
+def ready(dispatcher, *args):
+    """Compile (or load from numba's cache) ``dispatcher`` for these arguments' types now, so
+    that a timer started after this call measures the run, not the loading of the cache."""
+    import numba
+    dispatcher.compile(tuple(numba.typeof(a) for a in args))
+    return dispatcher

@@ -11,7 +11,9 @@ class ContactSolverError(RuntimeError):
 
 
 class ContactWarning(UserWarning):
-    """The contact problem was solved only approximately at some steps (see the message)."""
+    """At some steps no Coulomb-consistent state existed at the acceleration level (a
+    Painleve-type case) and the forces of the impulse level were used (see the message and
+    ``stats["impulse_level_resolutions"]``)."""
 
 
 class EnergyGrowthWarning(UserWarning):
@@ -40,9 +42,13 @@ class Result:
         ``[..., 1]`` tangential (paper convention: force on the structure ``-P^T lambda``):
         ``lambda0`` the forces at ``t + dt`` that place closed pairs exactly (position level),
         ``lambda1`` the impulses of the velocity jump (plastic impact).
-    iterations : (N+1,) active-set iterations of each step.
-    stats : dict with ``steps``, ``active_set_iterations``, ``wall_time`` (s), ``setup_time`` (s),
-        ``us_per_step``, ``bandwidth``.
+    iterations : (N+1,) active-set iterations of each step (Moreau-Jean: Lemke pivots).
+    stats : dict with ``steps``, ``active_set_iterations``, ``wall_time`` (s), ``setup_time`` (s,
+        compiling or loading the compiled kernel included), ``us_per_step`` (the time loop only),
+        ``bandwidth``, ``energy_growth``, and the contact solver's counts:
+        ``contact_solver_iterations``, ``lemke_pivots``, ``impulse_level_resolutions`` (both
+        families), ``lcp_steps``, ``loop_failures``, ``loop_rejections``, ``rejected_by``, ...
+        (constraint family, see :func:`vibrocontact.methods.constraint.run`).
     status : 0 reached ``t_end``, 1 stopped at rest (see ``stop_at_rest``).
     message : str
     """

@@ -37,12 +37,46 @@ def check_newmark(problem: Problem, beta0, beta1, stacklevel: int = 4) -> tuple[
 
 def run(problem: Problem, *, beta0: float = 0.5, beta1: float = 0.5,
         stop_at_rest: float | None = None, rest_velocity: float | None = None,
-        max_iterations: int = 100, energy_tolerance: float = 1e-2) -> Result:
-    """Run the constraint method on a prepared problem (see :func:`vibrocontact.integrate`)."""
+        max_iterations: int = 100, energy_tolerance: float = 1e-2,
+        contact_solve: str = "checked") -> Result:
+    """Run the constraint method on a prepared problem (see :func:`vibrocontact.integrate`).
+
+    The contact problem of each step
+    --------------------------------
+    ``contact_solve="checked"`` (default): the paper's active-set loop (position level
+    ``lambda0``, velocity jump ``lambda1``, stick/slip judged on the step's impulses, with the
+    event corrections of turning points, breakaways and impacts inside a step) runs first, as a
+    warm start: on single pairs and the scenes it is exact where it applies and second order.
+    Its answer is then checked against the step's conditions: a pair it closes is one the free
+    motion would make penetrate; the friction impulse lies inside the cone; no DOF moves further
+    than its velocities and accelerations over the step allow; a passive system gains no energy
+    (1e-10 relative). When the loop cycles, stalls (``max_iterations``), meets contradictory
+    constraints, or fails a check, the step is solved as two linear complementarity problems
+    (position level with Coulomb at t+dt, then the plastic velocity jump; planar friction as two
+    facets per pair, the Stewart-Trinkle / Anitescu-Potra form) by Lemke's method
+    (:mod:`vibrocontact.contact_lcp`), which has a solution for every step and finds it. The
+    forces at t+dt come from the acceleration level (the loop, then an LCP if it cycles); where no
+    Coulomb-consistent state exists there (a Painleve-type case) the forces of the position level
+    are used and the step is counted (``stats["impulse_level_resolutions"]``). Static friction:
+    a pair stuck at t_n holds with ``k_s``; a slip that stops inside a step sticks while the
+    friction impulse stays within ``k_f`` before the stop and ``k_s`` after it.
+
+    ``contact_solve="paper"``: the paper's step literally, the loop alone (with its event
+    corrections): no checks, no LCP, no static stick at a stop; where the loop fails the run
+    stops with ContactSolverError. ``contact_solve="lcp"``: the LCPs alone at every step (no event
+    corrections: first order at state changes).
+
+    ``stats``: ``contact_solver_iterations`` (loop iterations + Lemke pivots), ``lemke_pivots``,
+    ``lcp_steps`` (steps solved by the LCP), ``loop_failures``, ``loop_rejections`` (loop answers
+    that failed a check), ``impulse_level_resolutions``, ``acceleration_lcps``.
+    """
     t_setup = time.perf_counter()
     beta0, beta1 = check_newmark(problem, beta0, beta1)
     if int(max_iterations) < 1:
         raise ValueError("max_iterations must be >= 1")
+    modes = {"checked": 0, "paper": 1, "lcp": 2}
+    if contact_solve not in modes:
+        raise ValueError(f"contact_solve must be one of {sorted(modes)}, got {contact_solve!r}")
     if beta0 == 0 and np.any(problem.kind == _kernel.NORMAL):
         raise ValueError("beta0 = 0 (explicit) cannot place closed normal pairs at t + dt; "
                          "use beta0 > 0")
@@ -87,16 +121,20 @@ def run(problem: Problem, *, beta0: float = 0.5, beta1: float = 0.5,
     rest_from = math.inf if stop_at_rest is None else check_scalar("stop_at_rest", stop_at_rest)
     rest_tol = -1.0 if rest_velocity is None else check_scalar("rest_velocity", rest_velocity)
     scratch = _kernel.workspace(n, c, int(max_iterations))
-    setup_time = time.perf_counter() - t_setup
 
-    t_run = time.perf_counter()
-    status, last, culprit, forced = _kernel.run(
+    args = tuple(np.ascontiguousarray(x) if isinstance(x, np.ndarray) else x for x in (
         Lfac, P.Lm, P.Ms, P.Cs, P.Ks, P.has_damping, rows, Y, Z, CZ, DA, DM, DCZ,
         P.kind, P.has_t, P.kf, P.ks, P.gap, P.wsurf, P.cgamma, P.ca, P.cb, P.cbeta, P.fn_grid,
-        P.load_grid, P.load_vecs, P.load_sig, P.load_mode, dt, beta0, beta1, u0, v0, a_free, st_v,
-        vslip, kfe0, tol_v, rest_from, rest_tol, int(max_iterations),
-        U, V, A, ST, SG, FN, FT, SN, STI, L0, L1, ITERS, *scratch)
+        P.load_grid, P.load_vecs, P.load_sig, P.load_mode, dt, beta0, beta1, u0, v0, a_free,
+        st_v, vslip, kfe0, tol_v, rest_from, rest_tol, int(max_iterations),
+        modes[contact_solve]))
+    args = args + (U, V, A, ST, SG, FN, FT, SN, STI, L0, L1, ITERS, *scratch)
+    kernel = _kernel.ready(_kernel.run, *args)  # numba's cache loaded before the timer starts
+    setup_time = time.perf_counter() - t_setup
+    t_run = time.perf_counter()
+    status, last, culprit, painleve = kernel(*args)
     wall = time.perf_counter() - t_run
+    counts = scratch[12]
     if status == 6:
         raise ContactSolverError("the initial contact forces could not be found "
                                  "(redundant or inconsistent constraints at t = 0)")
@@ -104,25 +142,27 @@ def run(problem: Problem, *, beta0: float = 0.5, beta1: float = 0.5,
         where = f"step {last} (t = {last * dt:.6g})"
         who = f", pair {culprit}" if culprit >= 0 else ""
         if status == 2:
-            raise ContactSolverError(f"active-set loop cycled at {where}{who}: no combination of "
-                                     "stick/slip/open states is consistent (searched all of them); "
-                                     "try a smaller dt")
+            raise ContactSolverError(f"the step's contact problem was not solved at {where}: "
+                                     "Lemke's method ended on a ray (contradictory constraints?)"
+                                     if contact_solve != "paper" else
+                                     f"no consistent acceleration-level state at {where}{who} "
+                                     "(contact_solve='paper')")
         if status == 3:
-            raise ContactSolverError(f"active-set loop hit max_iterations = {max_iterations} at "
-                                     f"{where}{who} (counting the search over pair states after a "
-                                     "cycle and the fixed point of a continuous friction part "
-                                     "(20)): raise max_iterations or try a smaller dt")
+            raise ContactSolverError(f"the paper's active-set loop failed at {where}{who} "
+                                     f"(it cycled, met contradictory constraints or hit "
+                                     f"max_iterations = {max_iterations}; "
+                                     "contact_solve='paper' has no fall-back)")
         if status == 4:
             raise ContactSolverError(f"singular, inconsistent constraint system at {where}: "
                                      "contradictory constraints")
         raise FloatingPointError(f"the solution became non-finite at {where}: an unstable step, or "
                                  "the falling branch of a continuous friction part (20) driving the "
                                  "slip without bound (the paper's breakdown)")
-    if forced:
-        warnings.warn(f"at {forced} step(s) no stick/slip state of the pairs satisfied Coulomb's law "
-                      "for this time step (a Painleve-type inconsistency of frictional contact): "
-                      "the closed pairs were held stuck there; a smaller dt usually removes it",
-                      ContactWarning, stacklevel=3)
+    if painleve:
+        warnings.warn(f"at {painleve} step(s) no stick/slip state of the pairs satisfied Coulomb's "
+                      "law at the acceleration level (a Painleve-type inconsistency of frictional "
+                      "contact): the forces of the impulse level were used there; a smaller dt "
+                      "usually removes it", ContactWarning, stacklevel=3)
     sl = slice(0, last + 1)
     res = Result(
         t=P.t[sl], u=U[sl], v=V[sl], a=A[sl], state=ST[sl], slip_sign=SG[sl],
@@ -132,7 +172,18 @@ def run(problem: Problem, *, beta0: float = 0.5, beta1: float = 0.5,
     res.stats = dict(method="constraint", steps=int(last), iterations=int(ITERS[sl].sum()),
                      active_set_iterations=int(ITERS[sl].sum()), wall_time=wall,
                      setup_time=setup_time, us_per_step=1e6 * wall / max(last, 1),
-                     bandwidth=P.p, forced_stick_steps=int(forced))
+                     bandwidth=P.p, contact_solve=contact_solve,
+                     contact_solver_iterations=int(ITERS[sl].sum() + counts[1]),
+                     lemke_pivots=int(counts[1]), lcp_solves=int(counts[0] + counts[5]),
+                     lcp_steps=int(counts[3] + counts[4]) if contact_solve != "lcp" else int(last),
+                     loop_failures=int(counts[4]), loop_rejections=int(counts[3]),
+                     acceleration_lcps=int(counts[5]),
+                     rejected_by=dict(selection=int(counts[6]), cone=int(counts[7]),
+                                      displacement=int(counts[8]), energy=int(counts[9])),
+                     lcp_mid_step_placements=int(counts[10]), impulse_only_steps=int(counts[11]),
+                     impulse_level_resolutions=int(painleve),
+                     # the name of earlier versions (closed pairs were held stuck there)
+                     forced_stick_steps=int(painleve))
     # a passive system must not gain energy: a check of the scheme and of the contact treatment
     res.stats["energy_growth"] = check_energy(P, res, energy_tolerance, method="constraint")
     return res

@@ -21,9 +21,14 @@ Per pair:
 * Coulomb's cone (2-D: an interval): ``|P_T| <= k_f P_N``; inside, the slip velocity
   ``tau @ v+ - w_belt`` is zero; on the boundary ``P_T = -k_f P_N sign(slip)``.
 
-The coupled problem is solved by projected Gauss-Seidel over the pairs; each pair's local 2x2
-problem (open / stick / slip +- ) is solved exactly by enumeration. Iterations stop when no
-impulse changes by more than ``tolerance`` relative to the largest impulse.
+The coupled problem of a step is a linear complementarity problem (planar friction as two facets
+and a sliding-speed slack per pair, Stewart-Trinkle / Anitescu-Potra); it always has a solution
+and :func:`vibrocontact.contact_lcp.solve_contact` finds one by Lemke's complementary pivoting,
+warm-started from the pair states of the previous step (the same solver the constraint method
+falls back on). Static friction: a pair that was sticking holds with ``k_s``; a sliding pair uses
+``k_f``, and where its slip would reverse within the step (a turning point) the step is solved
+again with ``k_s`` for it, so a slip that stops sticks while the holding force stays within
+``k_s P_N`` (the end of a slide on a slope, the last turning point of a Coulomb oscillator).
 """
 from __future__ import annotations
 
@@ -33,7 +38,8 @@ import numpy as np
 import scipy.linalg as sla
 from numba import njit
 
-from .._kernel import band_cho_solve, band_matvec_add
+from .._kernel import band_cho_solve, band_matvec_add, ready
+from ..contact_lcp import solve_contact, workspace as lcp_workspace
 from ..problem import NORMAL, Problem, band, check_scalar, reject_continuous_part
 from ..result import ContactSolverError, Result, STATUS_MESSAGES
 from .stability import check_energy
@@ -42,58 +48,13 @@ OPEN, STICK, SLIP = 0, 1, 2
 
 
 @njit(cache=True)
-def local_pair(dnn, dnt, dtn, dtt, qn, qt, yn_target, wsurf, kf, normal, pn_known, out):
-    """Exact solution of one pair's cone problem given the other pairs' impulses.
-
-    Row velocities ``yn = qn + dnn pn_row + dnt pt_row``, ``yt = qt + dtn pn_row + dtt pt_row``
-    with ``pn_row = -P_N``, ``pt_row = P_T``. Writes ``out = (pn_row, pt_row, state, sign)``.
-    """
-    if normal:
-        # open: no impulse, the pair does not approach
-        if qn <= yn_target:
-            out[0], out[1], out[2], out[3] = 0.0, 0.0, OPEN, 1.0
-            return
-        if kf > 0.0:
-            det = dnn * dtt - dnt * dtn
-            if det > 0.0:
-                rn = ((yn_target - qn) * dtt - dnt * (wsurf - qt)) / det
-                rt = (dnn * (wsurf - qt) - dtn * (yn_target - qn)) / det
-                if -rn >= 0.0 and abs(rt) <= kf * (-rn):
-                    out[0], out[1], out[2], out[3] = rn, rt, STICK, 1.0
-                    return
-        best_rn, best_rt, best_s, best_viol = 0.0, 0.0, 1.0, np.inf
-        for s in (1.0, -1.0):  # slip direction s: P_T = -s k_f P_N, i.e. pt_row = s k_f pn_row
-            den = dnn + s * kf * dnt
-            if den <= 0.0:
-                continue
-            rn = (yn_target - qn) / den
-            rt = s * kf * rn
-            slip = qt + dtn * rn + dtt * rt - wsurf
-            viol = max(0.0, -s * slip) if kf > 0.0 else 0.0
-            if viol < best_viol:
-                best_rn, best_rt, best_s, best_viol = rn, rt, s, viol
-        out[0], out[1], out[2], out[3] = best_rn, best_rt, SLIP, best_s
-        return
-    # prescribed normal impulse: the 1-D cone is a clip of the sticking impulse
-    if pn_known <= 0.0 or kf <= 0.0:
-        out[0], out[1], out[2], out[3] = 0.0, 0.0, OPEN, 1.0
-        return
-    rt = (wsurf - qt) / dtt
-    bound = kf * pn_known
-    if abs(rt) <= bound:
-        out[0], out[1], out[2], out[3] = 0.0, rt, STICK, 1.0
-    else:
-        s = -1.0 if rt > 0.0 else 1.0  # the friction impulse opposes the slip
-        out[0], out[1], out[2], out[3] = 0.0, -s * bound, SLIP, s
-
-
-@njit(cache=True)
-def run_moreau_jean(Lw, Ms, Cs, Ks, has_damping, rows, Yw, D, kind, has_t, kf, gap, wsurf,
+def run_moreau_jean(Lw, Ms, Cs, Ks, has_damping, rows, Yw, D, kind, has_t, kf, ks, gap, wsurf,
                     fn_grid, load_grid, load_vecs, load_sig, load_mode, h, theta, restitution,
-                    u0, v0, tolerance, max_sweeps, rest_from, rest_tol,
-                    U, V, A, ST, SG, FN, FT, SN, STI, ITERS):
+                    u0, v0, st_start, max_pivots, rest_from, rest_tol,
+                    U, V, A, ST, SG, FN, FT, SN, STI, ITERS, counts, Mm, T, fv, iv):
     """Moreau-Jean loop. Returns ``(status, last_step)``: 0 ok, 1 stopped at rest (as in the
-    force loop of ``penalty.py``), 3 sweep cap, 5 non-finite."""
+    force loop of ``penalty.py``), 3 contact problem unsolved (Lemke's ray or pivot cap),
+    5 non-finite. ``counts``: [contact solves, Lemke pivots, re-solves with k_s at a stop]."""
     rest_count = 0
     vpeak = 0.0
     nsteps = U.shape[0] - 1
@@ -113,11 +74,18 @@ def run_moreau_jean(Lw, Ms, Cs, Ks, has_damping, rows, Yw, D, kind, has_t, kf, g
     yold = np.zeros(m2)
     ru = np.zeros(m2)
     p = np.zeros(m2)
-    y = np.zeros(m2)
+    g = np.zeros(m2)
+    y0 = np.zeros(m2)
     active = np.zeros(c, np.bool_)
-    out = np.zeros(4)
+    nmode = np.zeros(c, np.int64)
+    tmode = np.zeros(c, np.int64)
+    coef = np.zeros(c)
+    gn_known = np.zeros(c)
+    sgn = np.ones(c)
     st = np.zeros(c, np.int64)
     sg = np.ones(c)
+    st_prev = st_start.copy()
+    sg_prev = np.ones(c)
     for k in range(nsteps):
         # rhs = M v - h (1-theta) C v - h K (u + h theta (1-theta) v) + h R_theta
         for i in range(n):
@@ -160,52 +128,45 @@ def run_moreau_jean(Lw, Ms, Cs, Ks, has_damping, rows, Yw, D, kind, has_t, kf, g
                 active[j] = gap[j] - (ru[2 * j] + 0.5 * h * yold[2 * j]) <= 0.0
             else:
                 active[j] = True
-        # projected Gauss-Seidel, warm-started from the previous step's impulses
-        for r in range(m2):
-            y[r] = yfree[r]
-            for r2 in range(m2):
-                y[r] += D[r, r2] * p[r2]
+        # the step's contact problem (Stewart-Trinkle LCP, Lemke), warm-started from the states
+        # of the previous step. Static friction k_s for pairs that were sticking, k_f for sliding
+        # ones; a sliding pair whose slip would reverse in the step (a turning point) is solved
+        # again with k_s: it sticks if the force that holds it stays within k_s F_N.
         for j in range(c):
-            if not active[j] and (p[2 * j] != 0.0 or p[2 * j + 1] != 0.0):
-                for r2 in range(m2):
-                    y[r2] -= D[r2, 2 * j] * p[2 * j] + D[r2, 2 * j + 1] * p[2 * j + 1]
-                p[2 * j] = 0.0
-                p[2 * j + 1] = 0.0
+            target = -restitution * yold[2 * j] if yold[2 * j] > 0.0 else 0.0
+            y0[2 * j] = yfree[2 * j] - target
+            y0[2 * j + 1] = yfree[2 * j + 1] - wsurf[j]
+            gn_known[j] = 0.0
+            if kind[j] == NORMAL:
+                nmode[j] = 1 if active[j] else 0
+            else:
+                gn_known[j] = h * ((1.0 - theta) * fn_grid[k, j] + theta * fn_grid[k + 1, j])
+                nmode[j] = 2 if gn_known[j] > 0.0 else 0
+            tmode[j] = 1 if (has_t[j] and kf[j] > 0.0 and nmode[j] != 0) else 0
+            coef[j] = ks[j] if st_prev[j] == STICK else kf[j]
         sweeps = 0
-        converged = c == 0
-        while not converged and sweeps < max_sweeps:
-            sweeps += 1
-            change = 0.0
-            pscale = 1e-300
+        for attempt in range(2):
+            status, piv = solve_contact(D, y0, nmode, tmode, coef, gn_known, sgn, st_prev,
+                                        sg_prev, g, st, sg, Mm, T, fv, iv, max_pivots)
+            counts[0] += 1
+            counts[1] += piv
+            sweeps += piv
+            if status != 0:
+                return 3, k + 1
+            again = False
             for j in range(c):
-                if not active[j]:
-                    st[j] = OPEN
-                    continue
-                rn, rt = 2 * j, 2 * j + 1
-                qn = y[rn] - D[rn, rn] * p[rn] - D[rn, rt] * p[rt]
-                qt = y[rt] - D[rt, rn] * p[rn] - D[rt, rt] * p[rt]
-                target = -restitution * yold[rn] if yold[rn] > 0.0 else 0.0
-                pn_known = 0.0
-                if kind[j] != NORMAL:
-                    pn_known = h * ((1.0 - theta) * fn_grid[k, j] + theta * fn_grid[k + 1, j])
-                kfj = kf[j] if has_t[j] else 0.0
-                local_pair(D[rn, rn], D[rn, rt], D[rt, rn], D[rt, rt], qn, qt, target,
-                           wsurf[j], kfj, kind[j] == NORMAL, pn_known, out)
-                dn = out[0] - p[rn]
-                dtg = out[1] - p[rt]
-                if dn != 0.0 or dtg != 0.0:
-                    for r2 in range(m2):
-                        y[r2] += D[r2, rn] * dn + D[r2, rt] * dtg
-                p[rn] = out[0]
-                p[rt] = out[1]
-                st[j] = np.int64(out[2])
-                sg[j] = out[3]
-                change = max(change, abs(dn), abs(dtg))
-                pscale = max(pscale, abs(p[rn]), abs(p[rt]), pn_known)
-            if change <= tolerance * pscale:
-                converged = True
-        if not converged:
-            return 3, k + 1
+                if (tmode[j] == 1 and coef[j] < ks[j] and st_prev[j] == SLIP and st[j] == SLIP
+                        and sg[j] != sg_prev[j]):
+                    coef[j] = ks[j]
+                    again = True
+            if not again:
+                break
+            counts[2] += 1
+        for r in range(m2):
+            p[r] = -g[r]
+        for j in range(c):
+            st_prev[j] = st[j]
+            sg_prev[j] = sg[j]
         ITERS[k + 1] = sweeps
         finite = True
         for i in range(n):
@@ -266,8 +227,10 @@ def run(problem: Problem, *, theta: float = 0.5, restitution: float = 0.0,
         the free structure; ``theta = 1`` is implicit Euler, dissipative).
     restitution : Newton's coefficient ``e`` in ``[0, 1]`` (default 0: perfectly plastic, the
         paper's assumption).
-    tolerance, max_sweeps : projected Gauss-Seidel stop criterion (relative impulse change) and
-        sweep cap per step; the cap raises ContactSolverError naming the step.
+    tolerance, max_sweeps : kept for compatibility (the contact problem is solved exactly by
+        Lemke's method now; ``tolerance`` is checked and unused). ``max_sweeps`` caps the Lemke
+        pivots per step at ``max(max_sweeps, 50 (4 pairs + 1))``; the cap, or a problem Lemke
+        cannot solve, raises ContactSolverError naming the step.
     energy_tolerance : see :func:`vibrocontact.methods.stability.check_energy`.
     stop_at_rest, rest_velocity : as for ``"constraint"``.
 
@@ -275,7 +238,10 @@ def run(problem: Problem, *, theta: float = 0.5, restitution: float = 0.0,
     unknowns of the method); ``normal_force``/``tangent_force`` are their means ``P/h`` over the
     step (prescribed ``F_N`` at the grid time for prescribed-force pairs); ``a`` is the mean
     acceleration ``(v+ - v)/h`` of the step ending at each time (row 0 copies row 1);
-    ``iterations`` the Gauss-Seidel sweeps. ``lambda0``, ``lambda1`` are zeros.
+    ``iterations`` the Lemke pivots of each step. ``lambda0``, ``lambda1`` are zeros.
+    ``stats``: ``contact_solves`` (LCPs solved), ``lemke_pivots``, ``contact_solver_iterations``
+    (= pivots), ``static_resolves`` (steps solved again with ``k_s`` at a stop),
+    ``impulse_level_resolutions`` (always 0 here: the method works with impulses only).
     """
     t_setup = time.perf_counter()
     P = problem
@@ -312,17 +278,23 @@ def run(problem: Problem, *, theta: float = 0.5, restitution: float = 0.0,
         A[0] = P.solve_mass(P.load_at(0) - C @ P.v0 - K @ P.u0)
     rest_from = np.inf if stop_at_rest is None else check_scalar("stop_at_rest", stop_at_rest)
     rest_tol = -1.0 if rest_velocity is None else check_scalar("rest_velocity", rest_velocity)
+    counts = np.zeros(4, np.int64)
+    st_start = np.ascontiguousarray(ST[0]) if c else np.zeros(0, np.int64)
+    max_pivots = max(int(max_sweeps), 50 * (4 * c + 1))
+    args = tuple(np.ascontiguousarray(x) if isinstance(x, np.ndarray) else x for x in (
+        Lw, P.Ms, P.Cs, P.Ks, P.has_damping, rows, Yw, D, P.kind, P.has_t,
+        P.kf, P.ks, P.gap, P.wsurf, P.fn_grid, P.load_grid, P.load_vecs, P.load_sig, P.load_mode,
+        h, theta, restitution, P.u0, P.v0, st_start, max_pivots, rest_from, rest_tol))
+    args = args + (U, V, A, ST, SG, FN, FT, SN, STI, ITERS, counts, *lcp_workspace(c))
+    kernel = ready(run_moreau_jean, *args)
     setup_time = time.perf_counter() - t_setup
     t_run = time.perf_counter()
-    status, last = run_moreau_jean(
-        Lw, P.Ms, P.Cs, P.Ks, P.has_damping, rows, Yw, D, P.kind, P.has_t, P.kf, P.gap, P.wsurf,
-        P.fn_grid, P.load_grid, P.load_vecs, P.load_sig, P.load_mode, h, theta, restitution,
-        P.u0, P.v0, tolerance, int(max_sweeps), rest_from, rest_tol, U, V, A, ST, SG, FN, FT, SN, STI, ITERS)
+    status, last = kernel(*args)
     wall = time.perf_counter() - t_run
     where = f"step {last} (t = {last * h:.6g})"
     if status == 3:
-        raise ContactSolverError(f"moreau-jean: projected Gauss-Seidel did not converge in "
-                                 f"max_sweeps = {max_sweeps} sweeps at {where}")
+        raise ContactSolverError(f"moreau-jean: the contact problem was not solved at {where} "
+                                 f"(Lemke's method ended on a ray or hit {max_pivots} pivots)")
     if status == 5:
         raise FloatingPointError(f"moreau-jean: the solution became non-finite at {where}")
     N1 = last + 1
@@ -334,6 +306,8 @@ def run(problem: Problem, *, theta: float = 0.5, restitution: float = 0.0,
                  status=int(status), message=STATUS_MESSAGES[int(status)])
     growth = check_energy(P, res, energy_tolerance, method="moreau-jean")
     res.stats = dict(method="moreau-jean", steps=int(last), iterations=int(ITERS.sum()),
-                     gauss_seidel_sweeps=int(ITERS.sum()), wall_time=wall, setup_time=setup_time,
+                     contact_solver_iterations=int(ITERS.sum()), lemke_pivots=int(counts[1]),
+                     contact_solves=int(counts[0]), static_resolves=int(counts[2]),
+                     impulse_level_resolutions=0, wall_time=wall, setup_time=setup_time,
                      us_per_step=1e6 * wall / max(last, 1), bandwidth=P.p, energy_growth=growth)
     return res

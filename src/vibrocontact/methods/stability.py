@@ -1,7 +1,8 @@
 """Failure detection and stability maps for the method families.
 
 * :class:`EnergyGrowthWarning` and :func:`check_energy`: a passive system (no belt) must not gain
-  mechanical energy beyond the work of its loads; the runners of families 2, 3, 5 call the check.
+  mechanical energy beyond the work of its loads; every method's runner calls the check, which
+  watches the whole run (the rise of the energy balance above its running minimum).
 * :func:`largest_stable_dt`, :func:`stability_map`, :func:`power_law_slope`: the helpers the
   speed/accuracy chapter calls to draw stability maps. A *case* is any callable ``case(dt, ...)``
   returning True (works) / False (fails); a case that raises :class:`ContactSolverError`,
@@ -52,13 +53,44 @@ def load_work(problem, u: np.ndarray) -> np.ndarray:
 
 def balance_growth(balance: np.ndarray, scale: float) -> float:
     """Growth of an energy balance history ``E - W`` (which a passive scheme keeps from rising):
-    its largest value over the last quarter of the run minus its largest value over the first
-    quarter, relative to ``scale``.
+    the largest rise of its envelope (maximum over trailing windows of ``k/4``
+    samples) above the running minimum of that envelope, ``max_k (B_k - min_{i<=k} B_i)``,
+    relative to ``scale``.
 
-    Comparing windows, not single times, ignores the bounded oscillation of the measured energy
-    that GN22 with ``beta0 != 1/2`` shows in its stiff modes (it conserves a modified energy) and
-    keeps what grows: an instability or the energy created by a contact event mid-run.
+    The whole run is watched: energy created at any step, early or late, counts, and a rise is
+    measured from the lowest value reached before it (energy lost to friction or impacts is not
+    credited against energy created later). Negative values (no rise at all) are the largest
+    fall per step, ``max_k (B_k - B_{k-1})`` when every step falls.
     """
+    k = balance.size
+    if k < 2:
+        return 0.0
+    if not np.isfinite(balance).all():
+        return math.inf
+    if scale <= 0.0:
+        return 0.0
+    # the envelope (maximum over full trailing windows of w = k/4 samples) keeps the
+    # bounded oscillation of the measured energy of GN22 near its stability limit or with
+    # beta0 != 1/2 (it conserves a modified energy) from counting; a trend or a jump after the
+    # first window shows in it, measured from the lowest envelope before it
+    w = max(1, k // 4)
+    if w > 1:
+        from numpy.lib.stride_tricks import sliding_window_view
+        env = sliding_window_view(balance, w).max(axis=1)
+    else:
+        env = balance
+    rise = float((env - np.minimum.accumulate(env)).max())
+    if rise > 0.0:
+        return rise / scale
+    return float(np.diff(env).max() / scale) if env.size > 1 else 0.0
+
+
+def quarter_growth(balance: np.ndarray, scale: float) -> float:
+    """The largest value of ``balance`` over the last quarter of the run minus its largest value
+    over the first quarter, relative to ``scale``: a measure of unbounded growth (an unstable
+    step) that ignores any bounded oscillation, e.g. of the measured energy of the explicit
+    central difference near its limit. Not a watch of energy created at some step (that is
+    :func:`balance_growth`)."""
     k = balance.size
     if k < 2:
         return 0.0
@@ -317,7 +349,8 @@ def explicit_bar_case(dt: float, n_elements: int, periods: float = 200.0, seed: 
     """Free-free bar (L = EA = rhoA = 1) with the explicit central difference (GN22, beta0 = 0)
     through ``method="constraint"`` without contacts, from a small random displacement.
 
-    ``works``: no energy growth beyond 1 % (:func:`balance_growth`) over ``periods`` steps.
+    ``works``: no energy growth beyond 1 % (:func:`quarter_growth`: an instability, not the
+    bounded oscillation of the measured energy) over ``periods`` steps.
     ``limit_dt`` = ``2 / omega_max`` of the model (the theory).
     """
     from ..fe import bar_model
@@ -332,11 +365,14 @@ def explicit_bar_case(dt: float, n_elements: int, periods: float = 200.0, seed: 
     u0 -= u0.mean()
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", StabilityWarning)
-        res = integrate(Model(M, K), [], u0, np.zeros(n), periods * dt, dt, beta0=0.0, beta1=0.5)
+        # the case judges growth itself (quarter_growth); the run's own watch would count the
+        # bounded oscillation of the measured energy near the limit
+        res = integrate(Model(M, K), [], u0, np.zeros(n), periods * dt, dt, beta0=0.0, beta1=0.5,
+                        energy_tolerance=1e300)
     with np.errstate(all="ignore"):
         E = (0.5 * np.einsum("ij,jk,ik->i", res.v, M, res.v)
              + 0.5 * np.einsum("ij,jk,ik->i", res.u, K, res.u))
-    growth = balance_growth(E, E[0])
+    growth = quarter_growth(E, E[0])
     return dict(works=growth < 0.01, energy_growth=growth, limit_dt=2.0 / w_max,
                 omega_max=w_max)
 

@@ -1,0 +1,359 @@
+"""The contact problem of one step as a linear complementarity problem, solved by Lemke's method.
+
+Every contact solve of the package that must not fail goes through :func:`solve_contact`: the
+velocity-level step of ``method="moreau-jean"``, and in ``method="constraint"`` the fall-back of
+each level of a step (position, velocity jump, acceleration) whenever the paper's active-set loop
+cycles, stalls or returns an answer that breaks the step's complementarity or selection rules.
+
+The problem, in the row space of the pairs (pair ``j`` owns row ``2j``, its normal, and ``2j+1``,
+its tangent; ``g`` holds the multipliers in the paper's sign convention, force on the structure
+``-rows^T g``)::
+
+    y = y0 - W g                    (W: a Delassus matrix rows X^-1 rows^T, symmetric PSD)
+
+    normal, unknown:     0 <= g[2j]  ⊥  -y[2j] >= 0      (no approach / no penetration)
+    normal, known:       g[2j] = gn_known[j] >= 0         (a prescribed normal force)
+    friction, cone:      |g[2j+1]| <= k_j g[2j],  and g[2j+1] = k_j g[2j] sign(y[2j+1]) where
+                         y[2j+1] != 0 (the friction opposes the slip, maximal dissipation)
+    friction, sliding:   g[2j+1] = s_j k_j g[2j]          (slip direction s_j fixed)
+
+Planar Coulomb friction is written with two facets per pair and a slack ``sigma_j`` (the sliding
+speed), the form of Stewart & Trinkle and Anitescu & Potra: unknowns ``lambda, beta+, beta-,
+sigma >= 0`` with ``g_t = beta+ - beta-`` and::
+
+    w_beta+ = sigma - y_t >= 0,   w_beta- = sigma + y_t >= 0,   w_sigma = k lambda - beta+ - beta- >= 0
+
+each complementary to its unknown. For a positive semi-definite ``W`` this LCP always has a
+solution and Lemke's complementary pivoting finds one (its matrix is copositive-plus); with the
+sliding form (a fixed slip direction, a non-symmetric column) a solution may not exist (a
+Painleve-type case), and Lemke then ends on a secondary ray, which is reported, not hidden.
+
+Lemke runs on a dense tableau with lexicographic ratio tests (so degenerate steps, e.g. dependent
+rows or pairs on one DOF, do not cycle). It is warm-started from a guess of the pair states (a
+complementary basis): when the guess is right the solve is the few principal pivots of the guess;
+else Lemke starts from that basis, and if it ends on a ray from there, from the cold start, where
+the theory guarantees termination. Nothing allocates: the scratch comes from :func:`workspace`,
+so the function can be called from kernels compiled without numba's reference counting.
+"""
+import numpy as np
+from numba import njit
+
+OPEN, STICK, SLIP = 0, 1, 2
+#: status codes of :func:`solve_contact` and :func:`lemke`
+SOLVED, RAY, PIVOT_CAP = 0, 1, 2
+#: normal modes (nmode) and friction modes (tmode) of a pair in :func:`solve_contact`
+N_NONE, N_UNILATERAL, N_KNOWN = 0, 1, 2
+T_NONE, T_CONE, T_SLIDING = 0, 1, 2
+
+
+def workspace(pairs: int):
+    """Scratch of :func:`solve_contact` for up to ``pairs`` pairs: ``(Mm, T, fv, iv)``."""
+    m = max(4 * pairs, 1)
+    r = max(m, 2 * pairs, 1)
+    return (np.zeros((m, m)), np.zeros((m, 2 * m + 1)), np.zeros((8, r)),
+            np.zeros((6, r), np.int64))
+
+
+@njit(cache=True, error_model="numpy", _nrt=False, inline="always")
+def _pivot(T, rhs, m, r, col):
+    ncol = 2 * m + 1
+    p = T[r, col]
+    for k in range(ncol):
+        T[r, k] /= p
+    rhs[r] /= p
+    T[r, col] = 1.0
+    for i in range(m):
+        if i == r:
+            continue
+        f = T[i, col]
+        if f != 0.0:
+            for k in range(ncol):
+                T[i, k] -= f * T[r, k]
+            rhs[i] -= f * rhs[r]
+            T[i, col] = 0.0
+
+
+@njit(cache=True, error_model="numpy", _nrt=False, inline="always")
+def _ratio_row(T, rhs, basis, m, col, cand):
+    """Leaving row of the lexicographic minimum-ratio test for entering column ``col``
+    (rows with ``T[i, col] > 0``); the artificial variable leaves first among ties. ``cand`` is
+    int scratch of length m. Returns -1 when the column has no positive entry (a ray)."""
+    colmax = 0.0
+    for i in range(m):
+        colmax = max(colmax, abs(T[i, col]))
+    tol = 1e-12 * colmax
+    best = np.inf
+    for i in range(m):
+        if T[i, col] > tol:
+            best = min(best, max(rhs[i], 0.0) / T[i, col])
+    if best == np.inf:
+        return -1
+    nc = 0
+    for i in range(m):
+        if T[i, col] > tol:
+            rt = max(rhs[i], 0.0) / T[i, col]
+            if rt <= best + 1e-12 * (abs(best) + 1e-300) + 1e-300:
+                if basis[i] == 2 * m:
+                    return i
+                cand[nc] = i
+                nc += 1
+    # lexicographic tie-break on the rows of B^-1 (the w columns) divided by the pivot entries
+    k = 0
+    while nc > 1 and k < m:
+        lo = np.inf
+        for q in range(nc):
+            i = cand[q]
+            lo = min(lo, T[i, k] / T[i, col])
+        keep = 0
+        for q in range(nc):
+            i = cand[q]
+            if T[i, k] / T[i, col] <= lo + 1e-12 * (abs(lo) + 1e-300):
+                cand[keep] = i
+                keep += 1
+        nc = keep
+        k += 1
+    return cand[0]
+
+
+@njit(cache=True, error_model="numpy", _nrt=False, inline="always")
+def _load_tableau(Mm, q, m, T, rhs, basis):
+    for i in range(m):
+        for k in range(2 * m + 1):
+            T[i, k] = 0.0
+        T[i, i] = 1.0
+        for k in range(m):
+            T[i, m + k] = -Mm[i, k]
+        T[i, 2 * m] = -1.0
+        rhs[i] = q[i]
+        basis[i] = i
+
+
+@njit(cache=True, error_model="numpy", _nrt=False, inline="always")
+def _lemke_from(T, rhs, basis, m, cand, max_pivots, pivots):
+    """Lemke's iteration from the tableau's current (complementary) basis with the covering
+    column ``T[:, 2m]`` (all -1). Returns ``(status, pivots)``."""
+    qmin = 0.0
+    r = -1
+    for i in range(m):
+        if rhs[i] < qmin:
+            qmin = rhs[i]
+            r = i
+    if r < 0:
+        return SOLVED, pivots
+    # ties of the first ratio test: lexicographic as well (the covering column is -1 everywhere)
+    nc = 0
+    for i in range(m):
+        if rhs[i] <= qmin + 1e-12 * abs(qmin):
+            cand[nc] = i
+            nc += 1
+    k = 0
+    while nc > 1 and k < m:
+        lo = np.inf
+        for q in range(nc):
+            lo = min(lo, T[cand[q], k])
+        keep = 0
+        for q in range(nc):
+            if T[cand[q], k] <= lo + 1e-12 * (abs(lo) + 1e-300):
+                cand[keep] = cand[q]
+                keep += 1
+        nc = keep
+        k += 1
+    r = cand[0]
+    leaving = basis[r]
+    _pivot(T, rhs, m, r, 2 * m)
+    basis[r] = 2 * m
+    pivots += 1
+    # the artificial variable at (round-off) zero is a solution: degenerate steps, where the
+    # path would go on along a zero-length edge and may end on a ray, stop here
+    ztol = 1e-13 * (-qmin)
+    while pivots < max_pivots:
+        for i in range(m):
+            if basis[i] == 2 * m and rhs[i] <= ztol:
+                rhs[i] = 0.0
+                return SOLVED, pivots
+        entering = leaving + m if leaving < m else leaving - m
+        r = _ratio_row(T, rhs, basis, m, entering, cand)
+        if r < 0:
+            return RAY, pivots
+        leaving = basis[r]
+        _pivot(T, rhs, m, r, entering)
+        basis[r] = entering
+        pivots += 1
+        if leaving == 2 * m:
+            return SOLVED, pivots
+    return PIVOT_CAP, pivots
+
+
+@njit(cache=True, error_model="numpy", _nrt=False)
+def lemke(Mm, q, m, warm, z, T, rhs, basis, cand, max_pivots):
+    """Solve the LCP ``w = Mm z + q >= 0, z >= 0, w.z = 0`` (the leading ``m x m`` of ``Mm``).
+
+    ``warm[i]`` (int) is 1 where ``z_i`` is guessed basic (positive); the guess is pivoted in
+    first and kept if it is feasible, else Lemke runs from it, and from the cold start (basis
+    ``w``, covering vector 1) if that ends on a ray. Writes ``z``; returns ``(status, pivots)``
+    with status 0 solved, 1 ray (no solution found: for a copositive-plus ``Mm`` the LCP is then
+    infeasible), 2 pivot cap. ``T`` (m, 2m+1), ``rhs``, ``basis``, ``cand`` (int) are scratch.
+    """
+    pivots = 0
+    status = RAY
+    nwarm = 0
+    for i in range(m):
+        if warm[i] != 0:
+            nwarm += 1
+    for attempt in range(2):
+        if attempt == 1 and nwarm == 0:
+            break
+        _load_tableau(Mm, q, m, T, rhs, basis)
+        if attempt == 0 and nwarm > 0:
+            for i in range(m):
+                if warm[i] == 0:
+                    continue
+                rowmax = 0.0
+                for k in range(2 * m):
+                    rowmax = max(rowmax, abs(T[i, k]))
+                if abs(T[i, m + i]) > 1e-9 * rowmax and basis[i] == i:
+                    _pivot(T, rhs, m, i, m + i)
+                    basis[i] = m + i
+                    pivots += 1
+            for i in range(m):
+                T[i, 2 * m] = -1.0  # the covering vector of the warm basis
+        status, pivots = _lemke_from(T, rhs, basis, m, cand, max_pivots, pivots)
+        if status == SOLVED:
+            break
+    for i in range(m):
+        z[i] = 0.0
+    if status == SOLVED:
+        for i in range(m):
+            b = basis[i]
+            if m <= b < 2 * m:
+                z[b - m] = max(rhs[i], 0.0)
+    return status, pivots
+
+
+@njit(cache=True, error_model="numpy", _nrt=False)
+def solve_contact(W, y0, nmode, tmode, coef, gn_known, sgn, st_guess, sg_guess, g, st_out,
+                  sg_out, Mm, T, fv, iv, max_pivots):
+    """The step's contact problem (see the module docstring) by Lemke's method.
+
+    Parameters (pair ``j`` owns rows ``2j``, ``2j+1``; ``c`` pairs, arrays of length c or 2c)
+    ----------
+    W : (2c, 2c) Delassus matrix of the level (row response ``y = y0 - W g``).
+    y0 : (2c,) row values without contact (normal: gap violation measure, > 0 penetrates or
+        approaches; tangent: slip velocity relative to the surface, or its acceleration).
+    nmode : int, 0 no normal unknown (open), 1 unilateral unknown, 2 known ``gn_known[j]``.
+    tmode : int, 0 no friction, 1 Coulomb cone of coefficient ``coef[j]``, 2 sliding in the
+        fixed direction ``sgn[j]`` with ``g_t = sgn coef g_n``.
+    st_guess, sg_guess : warm start, the guessed pair states (0 open, 1 stick, 2 slip; sign).
+    g : (2c,) out, the multipliers. st_out, sg_out : out, the pair states of the solution.
+    Mm, T, fv, iv : scratch from :func:`workspace`. max_pivots : pivot cap.
+
+    Returns ``(status, pivots)``: 0 solved, 1 no solution found (ray), 2 pivot cap.
+    """
+    c = nmode.shape[0]
+    q, rhs, z, gfix, yfix = fv[0], fv[1], fv[2], fv[3], fv[4]
+    basis, vpair, vtype, warm, cand, first = iv[0], iv[1], iv[2], iv[3], iv[4], iv[5]
+    # unknowns: 0 lambda, 1 beta+, 2 beta-, 3 sigma
+    m = 0
+    for j in range(c):
+        first[j] = m
+        if nmode[j] == N_UNILATERAL:
+            vpair[m] = j
+            vtype[m] = 0
+            m += 1
+        if tmode[j] == T_CONE and nmode[j] != N_NONE:
+            for t in range(1, 4):
+                vpair[m] = j
+                vtype[m] = t
+                m += 1
+    for r in range(2 * c):
+        gfix[r] = 0.0
+    for j in range(c):
+        if nmode[j] == N_KNOWN:
+            gfix[2 * j] = gn_known[j]
+            if tmode[j] == T_SLIDING:
+                gfix[2 * j + 1] = sgn[j] * coef[j] * gn_known[j]
+    for r in range(2 * c):
+        s = y0[r]
+        for rr in range(2 * c):
+            s -= W[r, rr] * gfix[rr]
+        yfix[r] = s
+    for a in range(m):
+        ja = vpair[a]
+        ta = vtype[a]
+        if ta == 3:
+            q[a] = coef[ja] * gn_known[ja] if nmode[ja] == N_KNOWN else 0.0
+        elif ta == 0:
+            q[a] = -yfix[2 * ja]
+        elif ta == 1:
+            q[a] = -yfix[2 * ja + 1]
+        else:
+            q[a] = yfix[2 * ja + 1]
+        for b in range(m):
+            jb = vpair[b]
+            tb = vtype[b]
+            val = 0.0
+            if ta == 3:
+                if jb == ja:
+                    if tb == 0:
+                        val = coef[ja]
+                    elif tb == 1 or tb == 2:
+                        val = -1.0
+            else:
+                ra = 2 * ja if ta == 0 else 2 * ja + 1
+                sa = -1.0 if ta == 2 else 1.0
+                if tb == 0:
+                    val = W[ra, 2 * jb]
+                    if tmode[jb] == T_SLIDING:
+                        val += sgn[jb] * coef[jb] * W[ra, 2 * jb + 1]
+                elif tb == 1:
+                    val = W[ra, 2 * jb + 1]
+                elif tb == 2:
+                    val = -W[ra, 2 * jb + 1]
+                val *= sa
+                if tb == 3 and jb == ja and ta != 0:
+                    val += 1.0
+            Mm[a, b] = val
+        # warm start from the guessed pair state
+        st = st_guess[ja]
+        pos = sg_guess[ja] >= 0.0
+        if ta == 0:
+            warm[a] = 1 if st != OPEN else 0
+        elif ta == 1:
+            warm[a] = 1 if (st != OPEN and pos) or nmode[ja] == N_KNOWN and st != OPEN and pos else 0
+        elif ta == 2:
+            warm[a] = 1 if st != OPEN and not pos else 0
+        else:
+            warm[a] = 1 if st == SLIP else 0
+    status, pivots = lemke(Mm, q, m, warm, z, T, rhs, basis, cand, max_pivots)
+    for r in range(2 * c):
+        g[r] = gfix[r]
+    for a in range(m):
+        j = vpair[a]
+        if vtype[a] == 0:
+            g[2 * j] += z[a]
+            if tmode[j] == T_SLIDING:
+                g[2 * j + 1] += sgn[j] * coef[j] * z[a]
+        elif vtype[a] == 1:
+            g[2 * j + 1] += z[a]
+        elif vtype[a] == 2:
+            g[2 * j + 1] -= z[a]
+    for j in range(c):
+        gn = g[2 * j]
+        sg_out[j] = 1.0
+        if nmode[j] == N_NONE or gn <= 0.0:
+            st_out[j] = OPEN
+        elif tmode[j] == T_NONE:
+            st_out[j] = SLIP
+        elif tmode[j] == T_SLIDING:
+            st_out[j] = SLIP
+            sg_out[j] = sgn[j]
+        else:
+            sigma = z[first[j] + (3 if nmode[j] == N_UNILATERAL else 2)]
+            gt = g[2 * j + 1]
+            if sigma > 0.0 and abs(gt) >= coef[j] * gn * (1.0 - 1e-12):
+                st_out[j] = SLIP
+                sg_out[j] = 1.0 if gt > 0.0 else -1.0
+            else:
+                st_out[j] = STICK
+                sg_out[j] = 1.0 if gt >= 0.0 else -1.0
+    return status, pivots
