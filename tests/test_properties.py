@@ -1,36 +1,43 @@
-"""Property-based tests of the constraint integrator on random small systems (hypothesis).
+"""Property-based tests of the constraint integrator on random systems (hypothesis).
 
-Systems come from ``tests/strategies.py``: n = 1..6 DOFs, SPD mass, PSD stiffness and damping,
-0..3 pairs (unilateral normal rows and prescribed-normal-force pairs), Coulomb friction with
-static >= kinetic, smooth separable loads, belts, an admissible initial state.
+Systems come from ``tests/strategies.py``:
 
-Every run is checked at every saved time by :func:`check_invariants`. The runs are reproducible in
-CI: ``derandomize=True`` (the examples are a fixed function of the test) and no example database.
-Budget (2 cores, numba cache warm): the whole file takes about 20-30 s; the number of examples of
-each test is ``max_examples`` below (``EXAMPLES``).
+* ``systems``: n = 1..6 DOFs, SPD mass, PSD stiffness and damping, 0..3 pairs (unilateral normal
+  rows and prescribed-normal-force pairs), Coulomb friction with static >= kinetic, smooth
+  separable loads, belts, an admissible initial state;
+* ``awkward_systems``: passive systems with wedges, channels, fans of redundant walls, grazing
+  starts, ``k_s > k_f``, prescribed-force pairs and up to 16 pairs (the tests marked ``slow``).
+
+Every run is checked at every saved time: :func:`check_invariants` for the contact laws, the
+energy balance at every step (state changes included; see the block "energy of passive
+systems"). The number of examples, derandomisation and the example database come from the
+hypothesis profile chosen by ``VIBROCONTACT_HYPOTHESIS_PROFILE`` (``tests/conftest.py``). The
+issue's reproducers are explicit ``@example`` cases, so they run under every profile.
 
 A :class:`vibrocontact.ContactSolverError` is not an invariant violation when the configuration is
-genuinely ill-posed; the tests below say which errors they accept and why, and the one family of
-errors found to be a solver bug (a single frictionless unilateral pair cycling) was an xfail test
-with a deterministic reproducer in ``test_fault_cases.py`` until the kernel was fixed.
+genuinely ill-posed (random loads and belts, the tests on ``systems``); on passive awkward systems
+every step has a physical solution, so there an error fails the test.
 """
 from __future__ import annotations
 
 import inspect
 
 import numpy as np
-from hypothesis import HealthCheck, Phase, given, reject, settings
+import pytest
+from hypothesis import HealthCheck, Phase, example, given, reject, settings
 from hypothesis import strategies as st
 
 import vibrocontact as vc
 from vibrocontact.methods import constraint
 from vibrocontact import _kernel
-from strategies import systems
+from strategies import (System, awkward_systems, channel_reproducer, frictional_fan_reproducer,
+                        redundant_walls_reproducer, systems, thin_wedge_apex_reproducer,
+                        wedge_reproducer)
 
-EXAMPLES = 150
-CI = settings(max_examples=EXAMPLES, deadline=None, derandomize=True, database=None,
-              suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large,
-                                     HealthCheck.filter_too_much])
+HEALTH = [HealthCheck.too_slow, HealthCheck.data_too_large, HealthCheck.filter_too_much]
+# the number of examples, derandomisation and the example database come from the hypothesis
+# profile (tests/conftest.py, VIBROCONTACT_HYPOTHESIS_PROFILE); only the deadline is set here
+CI = settings(deadline=None, suppress_health_check=HEALTH)
 # for xfail tests: no shrinking (a known failure must not spend the CI budget on minimising it)
 CI_XFAIL = settings(CI, phases=[Phase.explicit, Phase.reuse, Phase.generate])
 
@@ -175,20 +182,108 @@ def test_contact_laws_other_newmark_parameters(system, betas):
 
 
 # ---- energy of passive systems ----------------------------------------------------------------
+#
+# The energy balance checked at EVERY step. For a passive system (no belt, no continuous friction
+# part, at most a constant load f) the trapezoidal rule (beta0 = beta1 = 1/2) conserves
+#     E = 1/2 v'Mv + 1/2 u'Ku - f.(u - u0)
+# exactly in free flight; damping, plastic impacts and friction can only remove energy, and the
+# closed normal rows do no work. So:
+#   * frictionless: no step may raise E by more than ENERGY_RTOL of the run's energy scale;
+#   * with friction: the same at every step where no pair changes state; at a state change the
+#     discrete friction impulse may do a little positive work, which must be a discretisation
+#     error: second order (test_frictional_energy_rise_is_second_order).
+# The scale is S = max over the run of 1/2 |v|'|M||v| + 1/2 |u|'|K||u| + |f|.|u - u0| (the size of
+# the terms E is summed from; S >= |E|). Round-off: the steps solve with matrices of condition
+# number below ~1e2 here, so v and u carry relative errors ~1e-14 and E ~ 1e-13 of S: 1e-12 is
+# one decade above it. The absolute floor: positions are only known to round-off at the run's
+# length scale L = 1 + max|u0| + max|gap| (a body at rest against a wall moves by ~eps L per step
+# in floating point), so the load's and the springs' potentials carry an absolute round-off of
+# ~eps (|f| L + |K| L^2); S is taken at least |f| L + |K| L^2 (ENERGY_FLOOR guards the all-zero
+# case).
+ENERGY_RTOL = 1e-12
+ENERGY_FLOOR = 1e-300
 
-@CI
-@given(systems(passive=True, sparse_rows=None))
-def test_passive_energy_never_increases_on_steps_without_events(system):
-    """No load, no belt, gamma = 0, trapezoidal rule (beta0 = beta1 = 1/2, which conserves
-    1/2 v'Mv + 1/2 u'Ku exactly in free flight): on every step where no pair changes state, the
-    closed normal rows do no work, sticking rows do not move and sliding friction opposes the
-    slip, so the energy cannot grow beyond round-off."""
-    res = run_or_reject(system, beta0=0.5, beta1=0.5)
-    E = energy(system.M, system.K, res)
-    dE = np.diff(E)
-    quiet = ~event_steps(res)
-    tol = RTOL * E.max() + 1e-300
-    assert np.all(dE[quiet] <= tol), (dE[quiet].max(), system.repro())
+
+def energy_balance(system, res):
+    """``(E, S)``: the energy minus the work of the constant load at each saved time, and the
+    run's energy scale (see above)."""
+    f = system.constant_load
+    M, K = system.M, system.K
+    du = res.u - system.u0
+    E = (0.5 * np.einsum("ki,ij,kj->k", res.v, M, res.v)
+         + 0.5 * np.einsum("ki,ij,kj->k", res.u, K, res.u) - du @ f)
+    av, au = np.abs(res.v), np.abs(res.u)
+    S = (0.5 * np.einsum("ki,ij,kj->k", av, np.abs(M), av)
+         + 0.5 * np.einsum("ki,ij,kj->k", au, np.abs(K), au) + np.abs(du) @ np.abs(f))
+    gaps = [abs(p.gap) for p in system.pairs if p.normal is not None]
+    L = 1.0 + np.abs(system.u0).max(initial=0.0) + max(gaps, default=0.0)
+    floor = np.abs(f).sum() * L + np.abs(K).max(initial=0.0) * L * L
+    return E, max(float(S.max(initial=0.0)), floor)
+
+
+def energy_rises(system, res):
+    """Per step: the rise of the energy balance (positive part) relative to the run's scale, and
+    whether a pair changed state in that step."""
+    E, S = energy_balance(system, res)
+    return np.clip(np.diff(E), 0.0, None) / (S + ENERGY_FLOOR), event_steps(res)
+
+
+def run_passive(system, **options):
+    """Integrate a passive awkward system: a solver error is a failure here (every step of a
+    passive system with an admissible start has a physical solution)."""
+    return system.run(beta0=0.5, beta1=0.5, **options)
+
+
+@pytest.mark.slow
+@settings(deadline=None, suppress_health_check=HEALTH)
+@example(wedge_reproducer(0.01))
+@example(redundant_walls_reproducer())
+@example(thin_wedge_apex_reproducer())
+@given(awkward_systems(friction=False, prescribed=False))
+def test_passive_frictionless_energy_never_rises_at_any_step(system):
+    """Wedges, channels, fans of redundant walls, grazing starts, up to 16 pairs, every step."""
+    res = run_passive(system)
+    rise, _ = energy_rises(system, res)
+    k = int(np.argmax(rise)) if rise.size else 0
+    assert rise.max(initial=0.0) <= ENERGY_RTOL, (k, rise.max(initial=0.0), system.repro())
+
+
+@pytest.mark.slow
+@settings(deadline=None, suppress_health_check=HEALTH)
+@example(channel_reproducer(nsteps=200))
+@example(frictional_fan_reproducer())
+@given(awkward_systems(friction=True))
+def test_passive_frictional_energy_never_rises_without_a_state_change(system):
+    """With friction (k_s > k_f, prescribed-force pairs), every step: where no pair changes
+    state the energy balance cannot rise beyond round-off; where one does, a rise is bounded by
+    the order test below and, here, by 1 % of the scale at these coarse steps."""
+    res = run_passive(system)
+    rise, events = energy_rises(system, res)
+    quiet = rise[~events].max(initial=0.0)
+    assert quiet <= ENERGY_RTOL, (quiet, system.repro())
+    assert rise.max(initial=0.0) <= 1e-2, (int(np.argmax(rise)), rise.max(), system.repro())
+
+
+def rerun(system, dt):
+    """The same system over the same time span with step ``dt``."""
+    return System(system.M, system.K, system.C, system.load_vectors, system.load_functions,
+                  system.pairs, system.u0, system.v0, dt, int(round(system.t_end / dt)))
+
+
+@pytest.mark.slow
+@settings(deadline=None, suppress_health_check=HEALTH)
+@example(channel_reproducer(nsteps=100))
+@given(awkward_systems(friction=True, dts=(0.01, 0.02, 0.05), nsteps=(20, 60)))
+def test_frictional_energy_rise_is_second_order(system):
+    """The largest one-step rise of the energy balance, at dt, dt/2, dt/4 over the same span.
+    Bound stated: rise(dt/4) <= rise(dt)/8 + ENERGY_RTOL, i.e. an observed order of at least 1.5
+    over two halvings (second order shrinks it 16x; the factor 2 of slack allows the largest
+    rise to move to another event as dt changes). Rises at round-off pass trivially."""
+    rises = []
+    for dt in (system.dt, system.dt / 2, system.dt / 4):
+        r, _ = energy_rises(system, run_passive(rerun(system, dt)))
+        rises.append(r.max(initial=0.0))
+    assert rises[2] <= rises[0] / 8 + ENERGY_RTOL, (rises, system.repro())
 
 
 @CI
@@ -196,14 +291,14 @@ def test_passive_energy_never_increases_on_steps_without_events(system):
 def test_newmark_half_conserves_its_algorithmic_energy(system):
     """GN22 with beta0 = 1 (the default before 4ac8445; beta1 = 1/2, i.e. classical Newmark beta = 1/2, gamma = 1/2)
     conserves E + (beta0/2 - 1/4) dt^2 1/2 a'Ma in free flight, not E itself; on quiet steps of a
-    passive system that quantity cannot grow beyond round-off."""
+    passive system that quantity cannot grow beyond round-off. (The steps next to a state change
+    are left out here only because that modified energy contains the accelerations, which jump
+    there by definition; E itself is checked at every step by the trapezoidal tests above.)"""
     res = run_or_reject(system, beta0=1.0)
     E = energy(system.M, system.K, res) + 0.5 * 0.25 * system.dt ** 2 * np.einsum(
         "ki,ij,kj->k", res.a, system.M, res.a)
     dE = np.diff(E)
     quiet = ~event_steps(res)
-    # a step is quiet only if the acceleration-level forces did not jump either: steps next to an
-    # event carry the jump of a (stick -> slip etc.) in the a'Ma term
     quiet[1:] &= quiet[:-1]
     tol = RTOL * E.max() + 1e-300
     assert np.all(dE[quiet] <= tol), (dE[quiet].max(), system.repro())
@@ -215,6 +310,22 @@ def test_passive_energy_never_increases_frictionless(system):
     res = run_or_reject(system, beta0=0.5, beta1=0.5)
     E = energy(system.M, system.K, res)
     assert np.all(np.diff(E) <= RTOL * E.max() + 1e-300), system.repro()
+
+
+# ---- the contact laws where solvers break -------------------------------------------------------
+
+@pytest.mark.slow
+@settings(deadline=None, suppress_health_check=HEALTH)
+@example(wedge_reproducer(0.01))
+@example(channel_reproducer(nsteps=200))
+@example(redundant_walls_reproducer())
+@example(frictional_fan_reproducer())
+@given(awkward_systems())
+def test_contact_laws_awkward_configurations(system):
+    """Wedges, channels, fans, grazing, k_s > k_f, prescribed-force pairs, up to 16 pairs: every
+    run ends without a solver error and obeys the contact laws at every step."""
+    res = run_passive(system)
+    assert check_invariants(system, res) == [], system.repro()
 
 
 # ---- the active-set loop ------------------------------------------------------------------------

@@ -1160,5 +1160,6 @@ def ready(dispatcher, *args):
     """Compile (or load from numba's cache) ``dispatcher`` for these arguments' types now, so
     that a timer started after this call measures the run, not the loading of the cache."""
     import numba
-    dispatcher.compile(tuple(numba.typeof(a) for a in args))
+    if hasattr(dispatcher, "compile"):  # not with NUMBA_DISABLE_JIT=1 (a plain function)
+        dispatcher.compile(tuple(numba.typeof(a) for a in args))
     return dispatcher

@@ -154,3 +154,163 @@ def belt_stick_slip(mass: float, stiffness: float, kf_fn: float, ks_fn: float, b
     return dict(t_stick=2 * (xs - xk) / belt_speed,
                 t_slip=(math.pi + 2 * math.atan(belt_speed / (w * (xs - xk)))) / w,
                 x_stick=2 * xk - xs, x_break=xs, x_high=xk + R, x_low=xk - R)
+
+
+def _enumerate_lcp(W: np.ndarray, q: np.ndarray) -> np.ndarray:
+    """The solution ``z`` of the small LCP ``w = W z + q >= 0, z >= 0, z.w = 0`` (``W`` symmetric
+    positive semidefinite), found by trying every active set (exact; for a handful of rows).
+
+    Among several solutions (a singular ``W``) the one with the smallest ``sum(z)`` is taken; the
+    velocities or accelerations it gives are unique all the same (``W`` is a Gram matrix).
+    """
+    m = q.size
+    scale = 1.0 + np.abs(q).max(initial=0.0) + np.abs(W).max(initial=0.0)
+    tol = 1e-12 * scale
+    best = None
+    for mask in range(1 << m):
+        act = [i for i in range(m) if mask >> i & 1]
+        z = np.zeros(m)
+        if act:
+            sub = W[np.ix_(act, act)]
+            sol, *_ = np.linalg.lstsq(sub, -q[act], rcond=None)
+            z[act] = sol
+        w = W @ z + q
+        if z.min(initial=0.0) >= -tol and w.min(initial=0.0) >= -tol * (1 + np.abs(z).sum()):
+            if best is None or z.sum() < best.sum() - tol:
+                best = np.clip(z, 0.0, None)
+    if best is None:  # pragma: no cover - a PSD LCP of this kind always has a solution
+        raise RuntimeError("no solution of the contact LCP was found")
+    return best
+
+
+def wedge_particle(M, normals, gaps, u0, v0, t, force=None):
+    """Exact motion of a rigid body (mass matrix ``M``, no stiffness) between frictionless walls.
+
+    The admissible set is ``normals[j] @ u <= gaps[j]`` (a wedge for two walls, a channel when
+    they face each other); every impact is perfectly plastic; ``force`` is a constant load
+    (default zero). Between events the motion is ``u + v s + a s^2/2`` with constant ``a``; at an
+    event:
+
+    * impact (a wall reached, or several at once, e.g. the wedge's edge): the velocity after it
+      is the ``M``-orthogonal projection of the velocity onto the cone of admissible velocities,
+      ``v+ = v - M^-1 N^T P`` with ``0 <= P`` complementary to ``-N v+ >= 0`` on the touching
+      walls (Moreau's impact law; the kinetic energy lost is ``P.(N v)/2``-type and never
+      negative);
+    * then the accelerations: ``a = M^-1 (force - N^T F)``, ``0 <= F`` complementary to
+      ``-N a >= 0`` on the walls touched with zero normal velocity.
+
+    Both complementarity problems are solved exactly by enumerating the active sets.
+
+    Parameters
+    ----------
+    M : (n, n) symmetric positive definite mass matrix.
+    normals : (m, n) wall rows; gaps : (m,) their right-hand sides (length units).
+    u0, v0 : (n,) admissible initial state (``normals @ u0 <= gaps``).
+    t : array of times (>= 0) at which to return the state.
+    force : (n,) constant load (force units), optional.
+
+    Returns
+    -------
+    dict with ``u``, ``v`` ((len(t), n) arrays), ``events`` (list of ``(time, walls touched,
+    kinetic energy before, after)`` of each impact), ``energy`` (``v M v/2 - force.u`` on ``t``,
+    the mechanical energy minus the work of the constant load, which can only fall).
+    """
+    M = np.atleast_2d(np.asarray(M, dtype=float))
+    Nw = np.atleast_2d(np.asarray(normals, dtype=float))
+    g = np.atleast_1d(np.asarray(gaps, dtype=float))
+    n = M.shape[0]
+    u = np.asarray(u0, dtype=float).copy()
+    v = np.asarray(v0, dtype=float).copy()
+    f = np.zeros(n) if force is None else np.asarray(force, dtype=float)
+    t = np.atleast_1d(np.asarray(t, dtype=float))
+    if Nw.shape[1] != n or g.size != Nw.shape[0] or u.size != n or v.size != n or f.size != n:
+        raise ValueError("wedge_particle: M (n x n), normals (m x n), gaps (m,), u0, v0, force "
+                         "(n,) must agree")
+    if np.any(np.diff(t) < 0) or t.size and t[0] < 0:
+        raise ValueError("t must be non-decreasing and >= 0")
+    Minv = np.linalg.inv(M)
+    Minv = 0.5 * (Minv + Minv.T)
+    lscale = 1.0 + np.abs(u).max() + np.abs(g).max(initial=0.0)
+    if np.any(Nw @ u - g > 1e-12 * lscale):
+        raise ValueError("the initial position violates a wall (normals @ u0 > gaps)")
+    tol_x = 1e-12 * lscale
+    out_u, out_v = np.empty((t.size, n)), np.empty((t.size, n))
+    events = []
+    t_now, k = 0.0, 0
+    t_final = float(t[-1]) if t.size else 0.0
+    kinetic = lambda w: 0.5 * w @ M @ w  # noqa: E731
+    vscale = 1.0 + np.abs(v).max()
+    for _ in range(10000):
+        touching = np.nonzero(g - Nw @ u <= tol_x)[0]
+        # impact: the walls touched and approached
+        if touching.size and np.any(Nw[touching] @ v > 1e-13 * vscale * np.abs(Nw[touching]).sum(1)):
+            Nj = Nw[touching]
+            P = _enumerate_lcp(Nj @ Minv @ Nj.T, -(Nj @ v))
+            e_before = kinetic(v)
+            v = v - Minv @ Nj.T @ P
+            events.append((t_now, touching[P > 0].tolist(), e_before, kinetic(v)))
+        # acceleration level on the walls touched and not separating
+        held = touching[np.abs(Nw[touching] @ v) <= 1e-12 * vscale * np.abs(Nw[touching]).sum(1)]
+        a = Minv @ f
+        if held.size:
+            Nh = Nw[held]
+            F = _enumerate_lcp(Nh @ Minv @ Nh.T, -(Nh @ a))
+            a = Minv @ (f - Nh.T @ F)
+        # next event: a wall not held closes (the first root s > 0 of its gap function, reached
+        # while approaching)
+        s_next = math.inf
+        for j in range(Nw.shape[0]):
+            if j in held:
+                continue
+            h0, h1, h2 = g[j] - Nw[j] @ u, -(Nw[j] @ v), -0.5 * (Nw[j] @ a)
+            roots = np.roots([h2, h1, h0]) if abs(h2) > 0 else (
+                np.array([-h0 / h1]) if h1 != 0 else np.array([]))
+            for r in np.atleast_1d(roots):
+                if abs(r.imag) > 1e-14 * (1 + abs(r.real)):
+                    continue
+                s = float(r.real)
+                if s > 1e-14 * (1 + t_now) and h1 + 2 * h2 * s < 0:
+                    s_next = min(s_next, s)
+        t_next = t_now + s_next
+        while k < t.size and t[k] <= t_next:
+            s = t[k] - t_now
+            out_u[k], out_v[k] = u + v * s + 0.5 * a * s * s, v + a * s
+            k += 1
+        if k == t.size or not math.isfinite(s_next):
+            break
+        u, v = u + v * s_next + 0.5 * a * s_next ** 2, v + a * s_next
+        t_now = t_next
+        if t_now > t_final:
+            break
+    else:  # pragma: no cover
+        raise RuntimeError("wedge_particle: more than 10000 events")
+    energy = 0.5 * np.einsum("ki,ij,kj->k", out_v, M, out_v) - out_u @ f
+    return dict(u=out_u, v=out_v, events=events, energy=energy)
+
+
+def slope_block(t, v_up: float, phi: float, kf: float, ks: float, g: float = 9.81):
+    """A block launched up a rigid slope at speed ``v_up`` (> 0) and decelerated by gravity and
+    kinetic friction, then held by static friction or sliding back.
+
+    Up the slope (angle ``phi``, rad) the deceleration is ``g (sin phi + k_f cos phi)``; it stops
+    at ``s = v_up^2 / (2 g (sin phi + k_f cos phi))`` at ``t_s = v_up / (g (sin phi + k_f cos
+    phi))``. There static friction holds it for good if ``tan phi <= k_s``; otherwise it slides
+    back with acceleration ``g (sin phi - k_f cos phi)`` down the slope.
+
+    Returns ``(x, info)``: the distance up the slope at the times ``t`` (m) and a dict with
+    ``stop_time``, ``stop_distance``, ``held`` (bool).
+    """
+    if not v_up > 0:
+        raise ValueError(f"v_up must be > 0, got {v_up!r}")
+    t = np.asarray(t, dtype=float)
+    s, c = math.sin(phi), math.cos(phi)
+    dec = g * (s + kf * c)
+    ts = v_up / dec
+    xs = 0.5 * v_up * ts
+    held = math.tan(phi) <= ks
+    back = 0.0 if held else g * (s - kf * c)
+    up = np.clip(t, 0.0, ts)
+    x = v_up * up - 0.5 * dec * up * up
+    after = np.clip(t - ts, 0.0, None)
+    x = x - 0.5 * back * after * after
+    return x, dict(stop_time=ts, stop_distance=xs, held=held)

@@ -5,6 +5,7 @@ Run with the *system* interpreter (Debian's ``python3-siconos`` is not in the ve
 
     /usr/bin/python3 src/vibrocontact/siconos_peer.py --case bar --dofs 21 --dt 1e-3 --t-end 4 --repeat 3
     /usr/bin/python3 src/vibrocontact/siconos_peer.py --case coulomb --dt 1e-3 --t-end 20
+    /usr/bin/python3 src/vibrocontact/siconos_peer.py --case frame --pairs 64 --dt 2.5e-4
 
 Prints ONE JSON object on stdout and exits 0.  If siconos cannot be imported it prints
 ``{"available": false, "reason": ...}`` (still exit 0).  Bad arguments: exit 2.
@@ -20,6 +21,22 @@ Cases (see benchmarks/README.md):
   RelayNSL on y' = v with bounds +-F*dt (MoreauJeanOSI multipliers are impulses over a
   step) solved as a Relay one-step problem.  See ``_coulomb_model`` for the activation
   work-around (a constant offset in the relation).
+* ``frame``: the frame landing of ``vibrocontact.scenes.frame_landing``, built here again from
+  its parameters (``--pairs`` nodes; ``--length --EA --EI --rho-a --drop --tilt --speed
+  --friction --g --damping``, defaults as the scene's): a free planar frame (rod + Euler-Bernoulli beam,
+  consistent mass) dropped onto a rigid floor, one Interaction per node with a 2-row
+  LagrangianLinearTIR (y_N = v_i + drop >= 0, y_T = u_i), NewtonImpactFrictionNSL(e = 0,
+  e_t = 0, mu, 2), stiffness-proportional damping C, gravity as a constant FExt, MoreauJeanOSI(theta = 0.5), TimeStepping and a
+  2-D FrictionContact problem. ``--fc-solver``: ``nsgs`` (default: Gauss-Seidel over the
+  contacts with Siconos' exact 2-D local solver, ``--fc-tolerance`` default 1e-9, at most
+  10000 sweeps) or ``lemke`` (the 2-D cone as an LCP by Siconos' pivoting; at 16 pairs and up
+  on this scene it returns impulses that disagree with NSGS and with vibrocontact's own
+  Moreau-Jean, which agree with each other to 1e-10, so it is not used). The tolerance
+  1e-9 is the loosest whose landing outputs agree with 1e-12 to about 1e-7; at 1e-6 the final
+  position moves by 1e-3 relative.
+  Outputs: the centre of mass's history (``com_x``, ``com_y``, m) on the time grid, from which
+  the caller reads the rebound and the final position, and the number of steps with at least
+  one active contact.
 
 Timing: one untimed warm-up/measurement run records the physical outputs; then ``--repeat``
 fresh models are built (setup timed separately) and, for each, the first step (which does
@@ -49,7 +66,7 @@ def _emit(obj, code=0):
 
 def _parse(argv):
     p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    p.add_argument("--case", required=True, choices=["bar", "coulomb"])
+    p.add_argument("--case", required=True, choices=["bar", "coulomb", "frame"])
     p.add_argument("--dofs", type=int, default=None,
                    help="bar: number of nodes N >= 1 (default 21); coulomb: must be 1")
     p.add_argument("--dt", type=float, default=1e-3)
@@ -61,17 +78,44 @@ def _parse(argv):
                    help="set OPENBLAS_NUM_THREADS/OMP_NUM_THREADS before loading "
                         "siconos (default: inherit the environment)")
     # coulomb parameters (defaults = the benchmark case)
-    p.add_argument("--friction", type=float, default=0.1, help="coulomb: F = mu*N")
+    p.add_argument("--friction", type=float, default=None,
+                   help="coulomb: F = mu*N (default 0.1); frame: mu (default 0.3)")
     p.add_argument("--x0", type=float, default=1.0, help="coulomb: initial position")
+    # frame parameters (defaults = vibrocontact.scenes.frame_landing.DEFAULTS)
+    p.add_argument("--pairs", type=int, default=16, help="frame: nodes, one pair each (>= 2)")
+    p.add_argument("--length", type=float, default=1.0)
+    p.add_argument("--EA", type=float, default=1.0e4)
+    p.add_argument("--EI", type=float, default=10.0)
+    p.add_argument("--rho-a", type=float, default=1.0)
+    p.add_argument("--drop", type=float, default=0.05)
+    p.add_argument("--tilt", type=float, default=0.02)
+    p.add_argument("--speed", type=float, default=0.5)
+    p.add_argument("--g", type=float, default=9.81)
+    p.add_argument("--damping", type=float, default=0.05,
+                   help="frame: damping ratio of the first bending mode, C = c K")
+    p.add_argument("--fc-solver", choices=["nsgs", "lemke"], default="nsgs")
+    p.add_argument("--fc-tolerance", type=float, default=1e-9)
     a = p.parse_args(argv)
     if a.dt <= 0 or a.repeat < 1:
         p.error("need dt > 0 and repeat >= 1")
-    if a.case == "bar":
+    if a.case == "frame":
+        a.t_end = 0.6 if a.t_end is None else a.t_end
+        a.dofs = 3 * a.pairs
+        a.friction = 0.3 if a.friction is None else a.friction
+        if a.pairs < 2:
+            p.error("frame needs --pairs >= 2")
+        for name in ("length", "EA", "EI", "rho_a"):
+            if getattr(a, name) <= 0:
+                p.error(f"--{name.replace('_', '-')} must be > 0")
+        if a.drop < 0 or a.friction < 0 or a.damping < 0:
+            p.error("need --drop >= 0, --friction >= 0 and --damping >= 0")
+    elif a.case == "bar":
         a.dofs = 21 if a.dofs is None else a.dofs
         a.t_end = 4.0 if a.t_end is None else a.t_end
         if a.dofs < 1:
             p.error("bar needs --dofs >= 1")
     else:
+        a.friction = 0.1 if a.friction is None else a.friction
         a.dofs = 1 if a.dofs is None else a.dofs
         a.t_end = 20.0 if a.t_end is None else a.t_end
         if a.dofs != 1:
@@ -294,6 +338,114 @@ def _coulomb_physics(sk, a):
     return out, steps
 
 
+# ----------------------------------------------------------------------------- frame
+def frame_matrices(nodes, length, ea, ei, rhoa):
+    """Consistent M, K of a free straight planar frame (rod + Euler-Bernoulli beam) of
+    ``nodes - 1`` equal elements; DOFs (u, v, theta) node by node."""
+    import numpy as np
+    h = length / (nodes - 1)
+    k = np.zeros((6, 6))
+    m = np.zeros((6, 6))
+    ax, be = [0, 3], [1, 2, 4, 5]
+    k[np.ix_(ax, ax)] = ea / h * np.array([[1.0, -1.0], [-1.0, 1.0]])
+    m[np.ix_(ax, ax)] = rhoa * h / 6.0 * np.array([[2.0, 1.0], [1.0, 2.0]])
+    k[np.ix_(be, be)] = ei / h ** 3 * np.array([
+        [12.0, 6 * h, -12.0, 6 * h], [6 * h, 4 * h * h, -6 * h, 2 * h * h],
+        [-12.0, -6 * h, 12.0, -6 * h], [6 * h, 2 * h * h, -6 * h, 4 * h * h]])
+    m[np.ix_(be, be)] = rhoa * h / 420.0 * np.array([
+        [156.0, 22 * h, 54.0, -13 * h], [22 * h, 4 * h * h, 13 * h, -3 * h * h],
+        [54.0, 13 * h, 156.0, -22 * h], [-13 * h, -3 * h * h, -22 * h, 4 * h * h]])
+    n = 3 * nodes
+    M = np.zeros((n, n))
+    K = np.zeros((n, n))
+    for e in range(nodes - 1):
+        M[3 * e:3 * e + 6, 3 * e:3 * e + 6] += m
+        K[3 * e:3 * e + 6, 3 * e:3 * e + 6] += k
+    return M, K
+
+
+def _frame_setup(a):
+    """Matrices, initial state, gravity and the centre-of-mass rows of the frame scene."""
+    import numpy as np
+    nodes = a.pairs
+    M, K = frame_matrices(nodes, a.length, a.EA, a.EI, a.rho_a)
+    n = 3 * nodes
+    x = np.linspace(0.0, a.length, nodes)
+    ry, rx = np.zeros(n), np.zeros(n)
+    ry[1::3] = 1.0
+    rx[0::3] = 1.0
+    q0, v0 = np.zeros(n), np.zeros(n)
+    q0[1::3] = x * math.tan(a.tilt)
+    q0[2::3] = a.tilt
+    v0[0::3] = a.speed
+    # stiffness-proportional damping, ratio a.damping on the first free-free bending mode
+    omega1 = 4.730040745 ** 2 * math.sqrt(a.EI / (a.rho_a * a.length ** 4))
+    C = (2.0 * a.damping / omega1) * K
+    return M, K, C, q0, v0, -a.g * (M @ ry), M @ rx, M @ ry, float(ry @ M @ ry)
+
+
+def _frame_model(sk, a, setup):
+    import numpy as np
+    import siconos.numerics as sn
+    M, K, C, q0, v0, fext, *_ = setup
+    n = M.shape[0]
+    ds = sk.LagrangianLinearTIDS(q0.copy(), v0.copy(), M)
+    ds.setKPtr(K)
+    ds.setCPtr(C)
+    ds.setFExtPtr(fext)
+    nsds = sk.NonSmoothDynamicalSystem(0.0, a.t_end)
+    nsds.insertDynamicalSystem(ds)
+    inters = []
+    for i in range(a.pairs):
+        H = np.zeros((2, n))
+        H[0, 3 * i + 1] = 1.0  # y_N = v_i + drop >= 0: the node above the floor
+        H[1, 3 * i] = 1.0      # y_T = u_i: slip along the floor
+        rel = sk.LagrangianLinearTIR(H, np.array([a.drop, 0.0]))
+        inter = sk.Interaction(sk.NewtonImpactFrictionNSL(0.0, 0.0, a.friction, 2), rel)
+        nsds.link(inter, ds)
+        inters.append(inter)
+    osi = sk.MoreauJeanOSI(a.theta)
+    td = sk.TimeDiscretisation(0.0, a.dt)
+    solver = {"lemke": sn.SICONOS_FRICTION_2D_LEMKE, "nsgs": sn.SICONOS_FRICTION_2D_NSGS,
+              }[a.fc_solver]
+    osnspb = sk.FrictionContact(2, solver)
+    opts = osnspb.numericsSolverOptions()
+    opts.dparam[sn.SICONOS_DPARAM_TOL] = a.fc_tolerance
+    if a.fc_solver == "nsgs":
+        opts.iparam[sn.SICONOS_IPARAM_MAX_ITER] = 10000
+    sim = sk.TimeStepping(nsds, td, osi, osnspb)
+    sim.initialize()
+    return sim, ds, inters, osnspb
+
+
+def _frame_physics(sk, a, setup):
+    import numpy as np
+    M, K, C, q0, v0, fext, mass_x, mass_y, total = setup
+    sim, ds, inters, _ = _frame_model(sk, a, setup)
+    times, cx, cy = [0.0], [float(mass_x @ q0) / total], [float(mass_y @ q0) / total]
+    contact_steps, pen = 0, 0.0
+    while sim.hasNextEvent():
+        sim.computeOneStep()
+        times.append(sim.nextTime())
+        q = np.asarray(ds.q())
+        cx.append(float(mass_x @ q) / total)
+        cy.append(float(mass_y @ q) / total)
+        pen = max(pen, float(-(q[1::3] + a.drop).min()))
+        # an interaction took an impulse this step (Lemke returns exact zeros otherwise)
+        if any(float(it.lambda_(1)[0]) > 0.0 for it in inters if it.lambda_(1) is not None):
+            contact_steps += 1
+        sim.nextStep()
+    steps = len(times) - 1
+    cy_arr = np.array(cy)
+    rising = np.nonzero(np.diff(cy_arr) > 0)[0]
+    out = {"steps": steps, "t": times, "com_x": cx, "com_y": cy,
+           "contact_steps": contact_steps, "max_penetration": max(pen, 0.0),
+           "final_position": cx[-1]}
+    # the same reading as vibrocontact.scenes.frame_landing.landing_outputs
+    out["rebound"] = (float(cy_arr[rising[0]:].max() + a.drop) if rising.size else None)
+    return out, steps
+
+
 # ----------------------------------------------------------------------------- timing
 def _timed_runs(build, repeat):
     setups, firsts, per_step, loops, nsteps = [], [], [], [], None
@@ -361,6 +513,17 @@ def main(argv=None):
         res["exact"] = _bar_exact(a.dofs)
         M, K = bar_matrices(a.dofs)
         timing = _timed_runs(lambda: _bar_model(sk, a, M, K, -1.0), a.repeat)
+    elif a.case == "frame":
+        res["formulation"] = ("LagrangianLinearTIDS (dense consistent frame M, K, constant "
+                              "gravity FExt), one Interaction per node: LagrangianLinearTIR "
+                              "y = (v_i + drop, u_i), NewtonImpactFrictionNSL(0, 0, mu, 2), "
+                              f"MoreauJeanOSI({a.theta}), TimeStepping, FrictionContact(2) "
+                              f"with {a.fc_solver}")
+        res.update(pairs=a.pairs, friction=a.friction, fc_solver=a.fc_solver,
+                   fc_tolerance=a.fc_tolerance)
+        setup = _frame_setup(a)
+        phys, steps = _frame_physics(sk, a, setup)
+        timing = _timed_runs(lambda: _frame_model(sk, a, setup), a.repeat)
     else:
         res["formulation"] = ("LagrangianLinearTIDS m=k=1, LagrangianLinearTIR y = x + e "
                               "(constant offset e << 0 keeps the interaction active), "
