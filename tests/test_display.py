@@ -132,21 +132,190 @@ def test_static_rejects_unknown_static_values(book_build, shown):
         vd.interact(draw_sine, static={"phase": 1.0}, omega=(0.5, 3.0))
 
 
-def test_live_mode_returns_a_working_interactive(live, shown, capsys):
+def _live_box(shown):
+    boxes = [o for o in shown if isinstance(o, ipywidgets.VBox)]
+    assert len(boxes) == 1
+    return boxes[0]
+
+
+def _outputs(box):
+    return box.children[-1].outputs
+
+
+def _png_of(box):
+    import base64
+
+    (image,) = [r for r in _outputs(box) if r["output_type"] == "display_data"]
+    return base64.b64decode(image["data"]["image/png"])
+
+
+def _pixels(png):
+    from PIL import Image as PILImage
+    import io
+
+    return np.asarray(PILImage.open(io.BytesIO(png)).convert("L"), dtype=float)
+
+
+def test_live_mode_shows_a_working_widget(live, shown):
+    expected = {omega: draw_sine(omega) + "\n" for omega in (1.0, 2.0)}
+    plt.close("all")
     assert vd.interact(draw_sine, omega=(0.5, 3.0, 0.1)) is None
-    assert len(shown) == 1
-    box = shown[0]
-    assert isinstance(box, ipywidgets.interactive)
-    slider = box.children[0]
+    box = _live_box(shown)
+    assert "widget-interact" in box._dom_classes
+    slider, output = box.children
     assert isinstance(slider, ipywidgets.FloatSlider) and slider.value == 1.0
+    assert isinstance(output, ipywidgets.Output)
+    # one draw on load: the figure (drawn, not blank) and the text, in the widget's own output
+    text = [r["text"] for r in _outputs(box) if r["output_type"] == "stream"]
+    assert text == [expected[1.0]]
+    first = _png_of(box)
+    assert first[:8] == b"\x89PNG\r\n\x1a\n" and _pixels(first).std() > 5
+    assert plt.get_fignums() == []  # each call closes the figure it drew
     slider.value = 2.0  # what moving the slider does
-    # only the named controls: damped keeps its default and gets no checkbox
-    assert box.kwargs == {"omega": 2.0}
-    assert sum(isinstance(c, ipywidgets.ValueWidget) for c in box.children) == 1
-    # func ran at creation and again on the change; its text was printed
-    printed = capsys.readouterr().out
-    assert draw_sine(1.0) in printed and draw_sine(2.0) in printed
-    assert box.result is None  # so ipywidgets does not display a repr as well
+    assert [r["text"] for r in _outputs(box) if r["output_type"] == "stream"] == [expected[2.0]]
+    assert _png_of(box) != first
+    assert plt.get_fignums() == []
+
+
+def test_live_mode_runs_once_on_load_and_once_per_move(live, shown):
+    calls = []
+
+    def record(omega=1.0):
+        calls.append(omega)
+        return f"{omega}"
+
+    vd.interact(record, omega=vd.Slider(0.5, 3.0, 0.25, "ω (rad/s)"))
+    assert calls == [1.0]
+    box = _live_box(shown)
+    box.children[0].value = 1.25
+    assert calls == [1.0, 1.25]
+
+
+def test_live_mode_shows_an_error_and_stays_usable(live, shown):
+    def fragile(x=1.0):
+        if x > 1.5:
+            raise RuntimeError("too big")
+        return "ok"
+
+    vd.interact(fragile, x=vd.Slider(0.0, 2.0, 0.5))
+    box = _live_box(shown)
+    box.children[0].value = 2.0
+    assert "too big" in _outputs(box)[0]["text"] and _outputs(box)[0]["name"] == "stderr"
+    box.children[0].value = 0.5
+    assert _outputs(box)[0]["text"] == "ok\n"
+
+
+class _View:
+    """A view: draws once into its own figure, then moves the line's data."""
+
+    def __init__(self):
+        from matplotlib.figure import Figure
+
+        self.figure = Figure(figsize=(3, 2), layout="constrained")
+        ax = self.figure.subplots()
+        (self.line,) = ax.plot([], [])
+        self.ax = ax
+        self.layout = None
+        self.calls = 0
+
+    def __call__(self, omega=1.0):
+        self.calls += 1
+        t = np.linspace(0.0, 10.0, 201)
+        self.line.set_data(t, np.sin(omega * t))
+        self.ax.relim()
+        self.ax.autoscale_view()
+        self.layout = vd.relayout_if_needed(self.figure, self.layout)
+        return f"omega = {omega}"
+
+
+def test_live_mode_reuses_the_figure_of_a_view(live, shown):
+    view = _View()
+    figure, line = view.figure, view.line
+    vd.interact(view, omega=vd.Slider(0.5, 3.0, 0.25))
+    box = _live_box(shown)
+    first = _png_of(box)
+    box.children[0].value = 2.0
+    assert view.figure is figure and list(view.figure.axes[0].lines) == [line]  # not rebuilt
+    assert view.calls == 2 and _png_of(box) != first
+    assert _pixels(_png_of(box)).std() > 5
+    assert plt.get_fignums() == []  # pyplot never knew the view's figure
+
+
+def test_static_mode_renders_a_view(book_build, shown, capsys):
+    vd.interact(_View(), omega=vd.Slider(0.5, 3.0, 0.25), note=False)
+    images = [o for o in shown if isinstance(o, Image)]
+    assert len(images) == 1 and _pixels(images[0].data).std() > 5
+    assert capsys.readouterr().out == "omega = 1.0\n"
+
+
+def test_figure_png_renders_once_without_a_second_layout_pass(monkeypatch):
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=(3, 2), layout="constrained")
+    fig.subplots().plot([0, 1], [0, 1])
+    draws = []
+    original = Figure.draw
+
+    def counting(self, renderer):
+        draws.append(1)
+        return original(self, renderer)
+
+    monkeypatch.setattr(Figure, "draw", counting)
+    png = vd.figure_png(fig)
+    assert len(draws) == 1
+    assert _pixels(png).shape == (200, 300)
+
+
+def test_slider_labels_formats_and_continuous_update(live, shown):
+    def func(a=0.0059478868928860805, n=3, phi=0.0, mode="x"):
+        return "ok"
+
+    vd.interact(func, continuous_update=True,
+                a=vd.Slider(0.001, 0.1, 0.01, "s (m/s)", ".2g", log=True),
+                n=vd.Slider(1, 10, 1, "N"), phi=vd.Slider(-10.0, 20.0, 0.5, "φ (deg)"),
+                mode=vd.Choice(["x", "y"], "mode"))
+    a, n, phi, mode = _live_box(shown).children[:4]
+    assert isinstance(a, ipywidgets.FloatLogSlider) and a.value == func.__defaults__[0]
+    assert a.description == "s (m/s)" and a.readout_format == ".2g"
+    assert isinstance(n, ipywidgets.IntSlider) and n.continuous_update
+    # 0 is not a position of this slider in the browser's arithmetic (it would show
+    # 1.8e-15 and send it back): such a slider updates on release only
+    assert vd._nouislider_snap(0.0, -10.0, 20.0, 0.5) != 0.0
+    assert phi.description == "φ (deg)" and not phi.continuous_update
+    assert not a.continuous_update  # log sliders are never exact
+    assert isinstance(mode, ipywidgets.Dropdown) and mode.description == "mode"
+
+
+def test_a_default_off_the_slider_grid_is_refused(live, shown):
+    def func(x=0.0059478868928860805):
+        return "ok"
+
+    with pytest.raises(ValueError, match="would show 0.0060 for the default 0.0059"):
+        vd.interact(func, x=vd.Slider(0.001, 0.1, 0.0005, "x", ".4f"))
+    with pytest.raises(ValueError, match="outside the slider's range"):
+        vd.interact(func, x=vd.Slider(0.01, 0.1, 0.01))
+
+
+@pytest.mark.parametrize("low, high, step", [(0.0, 1.0, 0.1), (0.005, 0.05, 0.001),
+                                             (-10.0, 20.0, 0.5), (0.25, 4.0, 0.25)])
+def test_nouislider_snap_keeps_grid_points_in_range_and_near(low, high, step):
+    for k in range(int(round((high - low) / step)) + 1):
+        value = low + k * step
+        snapped = vd._nouislider_snap(value, low, high, step)
+        assert low <= snapped <= high and snapped == pytest.approx(value, abs=1e-9)
+    assert vd._nouislider_snap(low, low, high, step) == low
+    assert vd._nouislider_snap(high, low, high, step) == high
+
+
+def test_slider_spec_is_checked():
+    with pytest.raises(ValueError, match="'x': step must be > 0"):
+        vd.default_values(lambda x=1.0: x, {"x": vd.Slider(0.0, 2.0, 0.0)})
+    with pytest.raises(ValueError, match="'x': low must be < high"):
+        vd.default_values(lambda x=1.0: x, {"x": vd.Slider(2.0, 1.0, 0.1)})
+    with pytest.raises(ValueError, match="log slider needs low > 0"):
+        vd.default_values(lambda x=1.0: x, {"x": vd.Slider(0.0, 2.0, 0.1, log=True)})
+    with pytest.raises(TypeError, match="'x': step must be a finite number"):
+        vd.default_values(lambda x=1.0: x, {"x": vd.Slider(0.0, 2.0, "0.1")})
 
 
 def test_live_and_static_call_func_with_the_same_values(monkeypatch, shown):

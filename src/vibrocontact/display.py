@@ -1,6 +1,10 @@
 """Notebook display helpers that work both live and in the static HTML book.
 
-In a live Jupyter kernel :func:`interact` builds sliders with ``ipywidgets``.
+In a live Jupyter kernel :func:`interact` builds labelled sliders (:class:`Slider`,
+:class:`Choice`) with ``ipywidgets``; each change runs the function once and replaces the
+widget's own ``Output`` with the fully drawn figure (PNG, rendered once) and its text
+(:class:`LiveControls`). A *view* object that keeps its figure and updates it in place is
+drawn once and reused, so a slider move costs the simulation and one render.
 When the book is built (environment variable ``VIBROCONTACT_BOOK_BUILD`` set to
 a true value by ``tools/build-book.sh``) there is no kernel behind the page, so
 a widget would be an empty box: :func:`interact` then calls the function once at
@@ -20,21 +24,27 @@ from __future__ import annotations
 import base64
 import inspect
 import io
+import math
 import os
 import re
 from collections.abc import Callable, Mapping, Sequence
 from numbers import Real
-from typing import Any
+from typing import Any, NamedTuple
 
 import matplotlib
 
 __all__ = [
     "BOOK_BUILD_ENV",
     "BOOK_STYLE",
+    "Choice",
+    "LiveControls",
+    "Slider",
     "animation_html",
     "building_book",
     "default_values",
+    "figure_png",
     "interact",
+    "relayout_if_needed",
     "use_book_style",
 ]
 
@@ -92,6 +102,135 @@ def display(obj: Any) -> None:
     ipython_display(obj)
 
 
+# ---------------------------------------------------------------- controls
+
+
+class Slider(NamedTuple):
+    """A slider control of :func:`interact`: range, step, a label and a readout format.
+
+    ``low`` and ``high`` are values of the parameter (also for ``log=True``); ``step`` is in
+    the parameter's units, or in decades (powers of ten) when ``log`` is true. ``label`` is
+    what the reader sees beside the slider: the symbol with its unit (HTML allowed, e.g.
+    ``"k<sub>f</sub>F<sub>N</sub>"``); empty: the parameter's name. ``readout_format`` is a
+    Python/d3 format such as ``".4f"`` or ``".3g"``; ``None``: as many decimals as the step
+    has (``".3g"`` for a log slider). The readout must show the value the callback gets, so
+    :func:`interact` refuses a default that the slider would display as another number.
+
+    Integer ``low``, ``high`` and ``step`` (and no ``log``) give an integer slider. Being a
+    tuple, ``spec[0]``, ``spec[1]`` and ``spec[:2]`` are the two ends of the range.
+    """
+
+    low: float
+    high: float
+    step: float
+    label: str = ""
+    readout_format: str | None = None
+    log: bool = False
+
+
+class Choice(list):
+    """A dropdown control of :func:`interact`: a list of options with a label.
+
+    ``Choice(["mass", "stiffness"], label="C ∝")``; it is a list, so ``spec[0]`` and
+    ``spec[-1]`` are the first and the last option.
+    """
+
+    def __init__(self, options, label: str = ""):
+        super().__init__(options)
+        if not self:
+            raise ValueError("Choice needs at least one option")
+        self.label = label
+
+
+def _is_int_slider(spec: Slider) -> bool:
+    return not spec.log and all(
+        isinstance(x, int) and not isinstance(x, bool) for x in spec[:3])
+
+
+def _check_slider(name: str, spec: Slider) -> None:
+    for field in ("low", "high", "step"):
+        x = getattr(spec, field)
+        if isinstance(x, bool) or not isinstance(x, Real) or not math.isfinite(x):
+            raise TypeError(f"control {name!r}: {field} must be a finite number, got {x!r}")
+    if not spec.low < spec.high:
+        raise ValueError(f"control {name!r}: low must be < high, got {spec.low!r}, {spec.high!r}")
+    if not spec.step > 0:
+        raise ValueError(f"control {name!r}: step must be > 0, got {spec.step!r}")
+    if spec.log and not spec.low > 0:
+        raise ValueError(f"control {name!r}: a log slider needs low > 0, got {spec.low!r}")
+
+
+def _js_round(x: float) -> float:
+    """JavaScript's ``Math.round`` (halves go up)."""
+    return math.floor(x + 0.5)
+
+
+def _nouislider_snap(value: float, low: float, high: float, step: float) -> float:
+    """Where the front end's slider (noUiSlider 15, linear range) puts ``value``.
+
+    The arithmetic of noUiSlider's ``toStepping``, ``getStep`` and ``fromStepping``, in the
+    same order (JavaScript numbers are IEEE doubles, as Python floats are). The browser
+    shows this number as the slider's position and readout as soon as the slider is drawn,
+    and a slider with ``continuous_update`` sends it back to the kernel: a default that is
+    not its own snap makes the scene run a second time at a slightly different value.
+    """
+    span = high - low
+    pct = 100.0 if value >= high else (100 * ((value + abs(low)) if low < 0 else (value - low))
+                                       / span) / (100 / 100)
+    step_pct = (100 * step / span) / (100 / 100)
+    if pct != 100:
+        pct = _js_round(pct / step_pct) * step_pct
+    pct = max(min(pct, 100.0), 0.0)
+    if pct >= 100:
+        return high
+    return pct * (100 / 100) * span / 100 + low
+
+
+def _shown_value(spec: Slider, value: float) -> float:
+    """The value the front end's slider shows for ``value`` (see :func:`_nouislider_snap`)."""
+    if _is_int_slider(spec):
+        return _js_round(_nouislider_snap(value, spec.low, spec.high, spec.step))
+    if spec.log:  # FloatLogSlider: the handle moves on the exponent
+        lo, hi = math.log10(spec.low), math.log10(spec.high)
+        exponent = min(max(math.log(value) / math.log(10), lo), hi)
+        return 10.0 ** _nouislider_snap(exponent, lo, hi, spec.step)
+    return _nouislider_snap(value, spec.low, spec.high, spec.step)
+
+
+def _step_decimals(step: float) -> int:
+    text = f"{step:.10f}".rstrip("0")
+    return len(text.split(".")[1]) if "." in text else 0
+
+
+def readout_format(spec: Slider) -> str:
+    """The readout format of a :class:`Slider` (its own, or one derived from the step)."""
+    if spec.readout_format:
+        return spec.readout_format
+    if _is_int_slider(spec):
+        return "d"
+    return ".3g" if spec.log else f".{_step_decimals(spec.step)}f"
+
+
+def slider_problem(name: str, spec: Slider, value: Any) -> str | None:
+    """Why ``value`` cannot be the start of the slider ``spec``, or ``None`` if it can.
+
+    It can when it lies in the range and the front end would show it as the same number
+    (formatted with the readout format) that the callback receives.
+    """
+    if isinstance(value, bool) or not isinstance(value, Real):
+        return f"control {name!r}: the default {value!r} is not a number"
+    if not spec.low <= value <= spec.high:
+        return (f"control {name!r}: the default {value!r} lies outside the slider's range "
+                f"[{spec.low!r}, {spec.high!r}]")
+    fmt = readout_format(spec)
+    shown = _shown_value(spec, value)
+    if format(shown, fmt) != format(value, fmt):
+        return (f"control {name!r}: the slider would show {format(shown, fmt)} for the default "
+                f"{format(value, fmt)} (not on its grid of step {spec.step!r}); choose a grid "
+                "through the default or a coarser readout_format")
+    return None
+
+
 # ---------------------------------------------------------------- interact
 
 
@@ -112,6 +251,11 @@ def _slider_default(low: Real, high: Real, step: Real | None = None) -> Real:
 
 def _abbreviation_default(name: str, abbrev: Any) -> Any:
     """Initial value of the control that ipywidgets would build from ``abbrev``."""
+    if isinstance(abbrev, Slider):
+        _check_slider(name, abbrev)
+        if abbrev.log:
+            return abbrev.low
+        return _slider_default(abbrev.low, abbrev.high, abbrev.step)
     try:  # widgets passed explicitly (only possible when ipywidgets is installed)
         import ipywidgets
 
@@ -140,7 +284,7 @@ def _abbreviation_default(name: str, abbrev: Any) -> Any:
             return first[1]
         return first
     raise TypeError(
-        f"control {name!r}: cannot build a control from {abbrev!r}; use "
+        f"control {name!r}: cannot build a control from {abbrev!r}; use a Slider, a Choice, "
         "(min, max[, step]), a list or dict of options, a bool, a str, a number "
         "or an ipywidgets widget"
     )
@@ -162,14 +306,16 @@ def default_values(func: Callable, controls: Mapping[str, Any]) -> dict[str, Any
     )
     if unknown and not accepts_kwargs:
         raise TypeError(
-            f"controls {sorted(unknown)} are not parameters of {func.__name__}"
-            f"{signature}"
+            f"controls {sorted(unknown)} are not parameters of "
+            f"{getattr(func, '__name__', type(func).__name__)}{signature}"
         )
     values = {}
     for name, abbrev in controls.items():
         parameter = signature.parameters.get(name)
         has_default = parameter is not None and parameter.default is not parameter.empty
         if has_default and not _is_widget_or_fixed(abbrev):
+            if isinstance(abbrev, Slider):
+                _check_slider(name, abbrev)
             values[name] = parameter.default
         else:
             values[name] = _abbreviation_default(name, abbrev)
@@ -194,35 +340,114 @@ def _show_result(result: Any) -> None:
         display(result)
 
 
-def _figure_png(fig) -> bytes:
+def figure_png(fig) -> bytes:
+    """The figure as PNG bytes, drawn and rendered once.
+
+    ``fig.savefig`` draws a figure that has a layout engine twice (once to lay it out, once
+    to render; ``bbox_inches="tight"`` adds a third pass to measure), so this draws the
+    figure once on its Agg canvas (which runs the layout engine in the same pass) and
+    encodes the pixels with Pillow. A figure without an Agg canvas (one made with
+    ``matplotlib.figure.Figure``) gets one.
+    """
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from PIL import Image as PILImage
+
+    canvas = fig.canvas if isinstance(fig.canvas, FigureCanvasAgg) else FigureCanvasAgg(fig)
+    canvas.draw()
+    size = canvas.get_width_height(physical=True)
+    pixels = PILImage.frombuffer("RGBA", size, canvas.buffer_rgba(), "raw", "RGBA", 0, 1)
     buffer = io.BytesIO()
-    fig.savefig(buffer, format="png", bbox_inches="tight")  # as the inline backend does
+    pixels.save(buffer, format="png", compress_level=PNG_COMPRESS_LEVEL)
     return buffer.getvalue()
 
 
+#: zlib level of :func:`figure_png` (1: fast; line plots compress well at any level).
+PNG_COMPRESS_LEVEL = 1
+
+
+def layout_signature(fig) -> tuple:
+    """What a data update can change of ``fig``'s constrained layout.
+
+    Per axes: the length (characters) of its longest y tick label, which sets the left
+    margin, and its title. A view that moves data in place compares this before each render
+    and lays the figure out again only when it changed (:func:`relayout_if_needed`); the
+    layout solve is about a third of a draw.
+    """
+    key = []
+    for ax in fig.axes:
+        axis = ax.yaxis
+        locs = [x for x in axis.get_majorticklocs()
+                if min(ax.get_ylim()) <= x <= max(ax.get_ylim())]
+        labels = axis.get_major_formatter().format_ticks(locs) if locs else []
+        key.append((max((len(t) for t in labels), default=0), ax.get_title()))
+    return tuple(key)
+
+
+def relayout_if_needed(fig, previous: tuple | None) -> tuple:
+    """Turn ``fig``'s constrained layout on for its next draw only if it would change.
+
+    ``previous`` is the signature returned last time (``None`` at first). Returns the
+    current :func:`layout_signature`, to pass next time. In between, the axes keep the
+    positions of the last layout.
+    """
+    signature = layout_signature(fig)
+    fig.set_layout_engine("constrained" if signature != previous else "none")
+    return signature
+
+
+def _view_figure(func: Callable):
+    """The figure a view object draws into (``func.figure``), or ``None`` for a function."""
+    from matplotlib.figure import Figure
+
+    figure = getattr(func, "figure", None)
+    return figure if isinstance(figure, Figure) else None
+
+
+def _call_and_render(func: Callable, values: Mapping[str, Any]) -> tuple[Any, list[bytes]]:
+    """Call ``func(**values)`` and render what it drew: ``(result, [PNG bytes, ...])``.
+
+    A view (an object with a ``figure`` attribute, see :func:`interact`) updates its own
+    figure, which is rendered once. A plain function draws new pyplot figures: each is
+    rendered once and closed, so the inline backend never shows it a second time.
+    """
+    import matplotlib.pyplot as plt
+
+    figure = _view_figure(func)
+    if figure is not None:
+        result = func(**values)
+        return result, [figure_png(figure)]
+    before = set(plt.get_fignums())
+    try:
+        result = func(**values)
+    finally:
+        new = [n for n in plt.get_fignums() if n not in before]
+        images = []
+        for number in new:
+            fig = plt.figure(number)
+            try:
+                images.append(figure_png(fig))
+            finally:
+                plt.close(fig)
+    return result, images
+
+
 def _render_static(func: Callable, values: Mapping[str, Any]) -> list[Any]:
-    """Call ``func(**values)``; display its text and its new figures as PNG.
+    """Call ``func(**values)``; display its text and its figures as PNG.
 
     Returns what was shown (strings and ``IPython.display.Image`` objects), in
     order, so tests can inspect it.
     """
-    import matplotlib.pyplot as plt
     from IPython.display import Image
 
-    before = set(plt.get_fignums())
-    result = func(**values)
+    result, pngs = _call_and_render(func, values)
     shown: list[Any] = []
     if result is not None:
         shown.append(result)
         _show_result(result)
-    for number in plt.get_fignums():
-        if number in before:
-            continue
-        fig = plt.figure(number)
-        image = Image(data=_figure_png(fig), format="png")
+    for png in pngs:
+        image = Image(data=png, format="png")
         display(image)
         shown.append(image)
-        plt.close(fig)
     return shown
 
 
@@ -235,11 +460,124 @@ def _format_values(values: Mapping[str, Any]) -> str:
     return ", ".join(f"`{k}` = {fmt(v)}" for k, v in values.items())
 
 
+def _plain(label: str) -> str:
+    return re.sub(r"<[^>]+>", "", label)
+
+
+def _build_control(name: str, abbrev: Any, value: Any, continuous_update: bool):
+    """The ipywidgets control for one parameter, starting at ``value``."""
+    import ipywidgets
+
+    if _is_widget_or_fixed(abbrev):
+        return abbrev
+    common = dict(description_allow_html=True)
+    if isinstance(abbrev, Slider):
+        problem = slider_problem(name, abbrev, value)
+        if problem:
+            raise ValueError(problem)
+        # a slider sends its drawn position back when it updates continuously: only where
+        # that is the default itself, or the scene would run twice on load
+        continuous = continuous_update and _shown_value(abbrev, value) == value
+        label = abbrev.label or name
+        options = dict(description=label, readout_format=readout_format(abbrev),
+                       continuous_update=continuous, **common)
+        if _is_int_slider(abbrev):
+            return ipywidgets.IntSlider(value=int(value), min=abbrev.low, max=abbrev.high,
+                                        step=abbrev.step, **options)
+        if abbrev.log:
+            return ipywidgets.FloatLogSlider(value=value, base=10.0,
+                                             min=math.log10(abbrev.low),
+                                             max=math.log10(abbrev.high), step=abbrev.step,
+                                             **options)
+        return ipywidgets.FloatSlider(value=value, min=abbrev.low, max=abbrev.high,
+                                      step=abbrev.step, **options)
+    if isinstance(abbrev, Choice):
+        return ipywidgets.Dropdown(options=list(abbrev), value=value,
+                                   description=abbrev.label or name, **common)
+    # a plain ipywidgets abbreviation
+    widget = ipywidgets.interactive.widget_from_abbrev(abbrev, value)
+    widget.description = name
+    if isinstance(widget, ipywidgets.FloatSlider):  # continuous only if drawn where it is
+        continuous_update = continuous_update and _nouislider_snap(
+            widget.value, widget.min, widget.max, widget.step) == widget.value
+    if hasattr(widget, "continuous_update"):
+        widget.continuous_update = continuous_update
+    return widget
+
+
+def _output_records(result: Any, pngs: Sequence[bytes]) -> tuple[dict, ...]:
+    """Jupyter output records (as in a notebook file) of the figures and the result."""
+    records = [{"output_type": "display_data", "metadata": {},
+                "data": {"image/png": base64.b64encode(png).decode("ascii"),
+                         "text/plain": "<figure>"}} for png in pngs]
+    if isinstance(result, str):
+        records.append({"output_type": "stream", "name": "stdout", "text": result + "\n"})
+    elif result is not None:
+        try:
+            from IPython import get_ipython
+
+            data, metadata = get_ipython().display_formatter.format(result)
+        except AttributeError:  # no IPython shell (a plain interpreter, a test)
+            data, metadata = {"text/plain": repr(result)}, {}
+        records.append({"output_type": "display_data", "data": data, "metadata": metadata})
+    return tuple(records)
+
+
+class LiveControls:
+    """The live widget of :func:`interact`: the controls and one ``ipywidgets.Output``.
+
+    Each change of a control calls ``func`` once with the current values and replaces the
+    output's content in one message: the figure as PNG (rendered once, after it is fully
+    drawn) and the text. ``box`` is the widget displayed; ``calls`` counts the calls.
+    """
+
+    def __init__(self, func: Callable, controls: Mapping[str, Any],
+                 values: Mapping[str, Any], continuous_update: bool):
+        import ipywidgets
+
+        self.func = func
+        self.controls = {name: _build_control(name, abbrev, values[name], continuous_update)
+                         for name, abbrev in controls.items()}
+        self.output = ipywidgets.Output()
+        labelled = [w for w in self.controls.values()
+                    if isinstance(w, ipywidgets.DOMWidget) and hasattr(w, "description")]
+        width = max([len(_plain(w.description)) for w in labelled] or [0])
+        for widget in labelled:
+                # room for the whole label: the default width cuts long labels off
+                widget.style.description_width = f"{0.62 * width + 1:.1f}em"
+                widget.layout.width = f"{0.62 * width + 26:.1f}em"
+        shown = [w for w in self.controls.values() if isinstance(w, ipywidgets.Widget)]
+        self.box = ipywidgets.VBox([*shown, self.output])
+        self.box.add_class("widget-interact")
+        self.calls = 0
+        self.update()  # the one draw on load
+        for widget in shown:
+            if isinstance(widget, ipywidgets.ValueWidget):
+                widget.observe(self.update, names="value")
+
+    def values(self) -> dict[str, Any]:
+        return {name: w.value for name, w in self.controls.items()}
+
+    def update(self, change=None) -> None:
+        """Run ``func`` at the controls' values and show its figure and text."""
+        self.calls += 1
+        try:
+            result, pngs = _call_and_render(self.func, self.values())
+            records = _output_records(result, pngs)
+        except Exception:  # noqa: BLE001 - a widget shows the error and stays usable
+            import traceback
+
+            records = ({"output_type": "stream", "name": "stderr",
+                        "text": traceback.format_exc()},)
+        self.output.outputs = records
+
+
 def interact(
     func: Callable,
     *,
     static: Mapping[str, Any] | Sequence[Mapping[str, Any]] | None = None,
     note: bool = True,
+    continuous_update: bool = False,
     **controls: Any,
 ):
     """Show ``func`` with controls: live sliders in Jupyter, a snapshot in the book.
@@ -247,8 +585,11 @@ def interact(
     Parameters
     ----------
     func
-        Called as ``func(**values)``. It may draw matplotlib figures and may
-        return text (printed, so nbval can check it) or any displayable object.
+        Called as ``func(**values)``; it may return text (printed) or any displayable
+        object. Either a plain function that draws new matplotlib figures (each is
+        rendered to PNG once and closed), or a *view*: an object with a ``figure``
+        attribute (a ``matplotlib.figure.Figure``) that ``func(**values)`` updates in
+        place, which is rendered once per call (drawn once, reused: fast).
     static
         What the static book shows. ``None``: one call at the default values
         (see :func:`default_values`). A mapping: those values override the
@@ -256,23 +597,29 @@ def interact(
     note
         In the static book, precede the output with a one-line note saying
         that the controls are live in Jupyter and which values are shown.
+    continuous_update
+        ``False`` (default): the scene runs when the slider is released, once per move.
+        ``True``: also while it is dragged (for fast functions); only sliders whose
+        default is exactly a slider position get it, so that drawing the slider in the
+        browser never sends a changed value back and runs ``func`` again on load.
     **controls
-        ``ipywidgets.interact`` abbreviations: ``(min, max[, step])`` for a
-        slider, a list or dict for a dropdown, a bool for a checkbox, a widget,
-        or ``ipywidgets.fixed(value)``. Only these parameters get a control;
-        the others keep their defaults (``ipywidgets.interact`` would make a
-        control for every parameter with a default).
+        :class:`Slider` (range, step, label with unit, readout format, log scale),
+        :class:`Choice` (a labelled dropdown), or ``ipywidgets.interact`` abbreviations:
+        ``(min, max[, step])``, a list or dict for a dropdown, a bool for a checkbox, a
+        widget, or ``ipywidgets.fixed(value)``. Only these parameters get a control; the
+        others keep their defaults.
 
     Returns
     -------
-    None. Everything is displayed, as by ``ipywidgets.interact``; returning the
-    box as well would show it twice when the call ends a cell.
+    None. Everything is displayed, as by ``ipywidgets.interact``.
 
     Notes
     -----
     The mode is chosen by :func:`building_book`, i.e. the environment variable
-    ``VIBROCONTACT_BOOK_BUILD``; without it a kernel shows live widgets. Each
-    snapshot closes the figures it created, so nothing is shown twice.
+    ``VIBROCONTACT_BOOK_BUILD``; without it a kernel shows live widgets
+    (:class:`LiveControls`): ``func`` runs once on load, then once per change, and each
+    call replaces the widget's own output with the fully drawn figure and the text.
+    The book shows PNG snapshots and creates no widget (no widget state in the pages).
     """
     defaults = default_values(func, controls)
     if building_book():
@@ -298,21 +645,8 @@ def interact(
             _render_static(func, values)
         return None
 
-    import ipywidgets
-
-    def shown(**values):
-        _show_result(func(**values))
-
-    shown.__name__ = getattr(func, "__name__", "shown")
-    # Only the named controls, with func's defaults, so ipywidgets starts where
-    # the static book does and makes no control for the other parameters.
-    parameters = inspect.signature(func).parameters
-    shown.__signature__ = inspect.Signature(
-        [parameters[name].replace(kind=inspect.Parameter.KEYWORD_ONLY)
-         if name in parameters else
-         inspect.Parameter(name, inspect.Parameter.KEYWORD_ONLY)
-         for name in controls])
-    display(ipywidgets.interactive(shown, **controls))
+    live = LiveControls(func, controls, defaults, continuous_update)
+    display(live.box)
     return None
 
 

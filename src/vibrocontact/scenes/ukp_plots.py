@@ -7,11 +7,13 @@ and a test can inspect it.
 """
 from __future__ import annotations
 
+import inspect
 import math
 
 import numpy as np
 
 from .. import ContactSolverError, friction_laws
+from ..display import Choice, Slider, relayout_if_needed
 from .ukp import (
     DEFAULT_DAMPING,
     DEFAULT_ELEMENTS,
@@ -76,29 +78,57 @@ def plot_fig2(runs, labels=None):
     return fig
 
 
+def _state_bars(run: UKPRun, states, code, y: float):
+    """Rectangles (as vertex lists) of the time spans in which ``states == code``, at row ``y``."""
+    mask = np.concatenate([[False], states == code, [False]])
+    edges = np.flatnonzero(np.diff(mask.astype(np.int8)))
+    bars = []
+    for a, b in zip(edges[0::2], edges[1::2]):
+        t0, width = run.t[a], max(run.t[b - 1] - run.t[a], run.dt)
+        bars.append([(t0, y - 0.3), (t0 + width, y - 0.3), (t0 + width, y + 0.3), (t0, y + 0.3)])
+    return bars
+
+
+_TIMELINE_ROWS = ((1.0, "left"), (0.0, "right"))
+
+
+def _timeline_axes(ax):
+    """Empty stick/slip bars on ``ax`` with the timeline's ticks and legend; returns the bars."""
+    from matplotlib.collections import PolyCollection
+    from matplotlib.patches import Patch
+
+    bars = {}
+    for y, end in _TIMELINE_ROWS:
+        for code, colour in ((STICK, STICK_COLOUR), (SLIP, SLIP_COLOUR)):
+            bars[end, code] = ax.add_collection(
+                PolyCollection([], facecolors=colour, edgecolors="none"), autolim=False)
+    ax.set_yticks([0, 1], ["right end", "left end"])
+    ax.set_xlabel(r"time $\tilde t$")
+    ax.set_ylim(-0.5, 1.5)
+    ax.grid(False)
+    ax.legend(handles=[Patch(color=STICK_COLOUR, label="stick"),
+                       Patch(color=SLIP_COLOUR, label="slip")],
+              loc="upper right", ncol=2, fontsize=8, bbox_to_anchor=(1.0, 1.35))
+    return bars
+
+
+def _set_timeline(bars, run: UKPRun):
+    for y, end in _TIMELINE_ROWS:
+        states = run.left_state if end == "left" else run.right_state
+        for code in (STICK, SLIP):
+            bars[end, code].set_verts(_state_bars(run, states, code, y))
+
+
 def plot_timeline(run: UKPRun, ax=None):
-    """Stick (blue) / slip (red) timeline of the two ends, with the rod's displacement."""
+    """Stick (blue) / slip (red) timeline of the two ends of the rod."""
     plt = _plt()
     if ax is None:
         fig, ax = plt.subplots(figsize=(8.0, 2.4))
     else:
         fig = ax.figure
-    dt = run.dt
-    for y, states, name in ((1.0, run.left_state, "left end"), (0.0, run.right_state, "right end")):
-        for code, colour in ((STICK, STICK_COLOUR), (SLIP, SLIP_COLOUR)):
-            mask = np.concatenate([[False], states == code, [False]])
-            edges = np.flatnonzero(np.diff(mask.astype(np.int8)))
-            spans = [(run.t[a], max(run.t[b - 1] - run.t[a], dt))
-                     for a, b in zip(edges[0::2], edges[1::2])]
-            ax.broken_barh(spans, (y - 0.3, 0.6), color=colour)
-    ax.set_yticks([0, 1], ["right end", "left end"])
-    ax.set_xlabel(r"time $\tilde t$")
-    ax.set_ylim(-0.5, 1.5)
-    ax.grid(False)
-    from matplotlib.patches import Patch
-    ax.legend(handles=[Patch(color=STICK_COLOUR, label="stick"),
-                       Patch(color=SLIP_COLOUR, label="slip")],
-              loc="upper right", ncol=2, fontsize=8, bbox_to_anchor=(1.0, 1.35))
+    bars = _timeline_axes(ax)
+    _set_timeline(bars, run)
+    ax.set_xlim(run.t[0], run.t[-1])
     return fig
 
 
@@ -245,22 +275,38 @@ def plot_fig4(alpha_sweep, gamma_sweeps, breakdown=None, alpha_gamma=40):
 # ------------------------------------------------------------------ animation
 
 
-def animate_step(run: UKPRun, frames: int = 90, rod_length: float = 6.0, dpi: int = 60,
-                 interval_ms: int = 60):
+def animate_step(run: UKPRun, frames: int | None = None, rod_length: float = 6.0,
+                 dpi: int = 60, interval_ms: int = 80, frames_per_period: int = 8):
     """``FuncAnimation`` of the rod stepping along the plate; ends coloured stick/slip.
 
-    The rod is drawn ``rod_length`` long (in displacement units ``U~``, so the nodal
-    displacements, elastic and rigid, are to scale against each other but the rod's length is
-    not); each node sits at ``x_i + u_i(t)``. Below it, the rod displacement so far. Embed with
+    The frames are ``frames_per_period`` per drive period ``2 pi/omega~`` (8: the vibration
+    of the ends is resolved, not aliased as it is with a few frames per period). ``frames``
+    (``None``: until one period after the rod comes to rest, at most 200) is the number of
+    frames, so the animation shows the first ``frames/frames_per_period`` periods: the
+    burst, then the slide after it. The rod is drawn ``rod_length`` long (in
+    displacement units ``U~``, so the nodal displacements, elastic and rigid, are to scale
+    against each other but the rod's length is not); each node sits at ``x_i + u_i(t)``.
+    Below it, the envelope: the right end ``U~_N`` and the rod displacement over the whole
+    run (grey), the animated stretch shaded, and the part shown so far in colour. Embed with
     :func:`vibrocontact.display.animation_html` (which closes the figure).
     """
     plt = _plt()
     from matplotlib.animation import FuncAnimation
 
+    period = 2 * math.pi / run.parameters["omega"]
+    if frames is None:
+        end = run.rest_time + period if np.isfinite(run.rest_time) else run.t[-1]
+        frames = min(200, int(math.ceil(end / period * frames_per_period)) + 1)
+    if int(frames) < 1 or int(frames_per_period) < 2:
+        raise ValueError(f"frames must be >= 1 and frames_per_period >= 2, got {frames!r}, "
+                         f"{frames_per_period!r}")
+    frames = int(frames)
     u = run.result.u
     n = u.shape[1]
     x0 = np.linspace(0.0, rod_length, n)
-    idx = np.linspace(0, len(run.t) - 1, frames).round().astype(int)
+    t_shown = min(run.t[-1], frames * period / frames_per_period)
+    times = run.t[0] + np.arange(frames) * (period / frames_per_period)
+    idx = np.unique(np.searchsorted(run.t, times[times <= t_shown + 1e-12]).clip(0, len(run.t) - 1))
     fig, (ax, ax2) = plt.subplots(2, 1, figsize=(6.0, 3.4), dpi=dpi,
                                   gridspec_kw={"height_ratios": [1.2, 1]})
     lo = min(u.min(), 0.0) - 0.3
@@ -278,12 +324,17 @@ def animate_step(run: UKPRun, frames: int = 90, rod_length: float = 6.0, dpi: in
                 arrowprops={"arrowstyle": "->", "lw": 1.5})
     ax.text(hi - 1.0, 0.58, "F", fontsize=9)
     label = ax.text(lo + 0.1, 0.55, "", fontsize=9)
-    ax2.plot(run.t, run.displacement, color="0.8")
-    (trace,) = ax2.plot([], [], color="C0")
+    ax2.axvspan(run.t[0], run.t[idx[-1]], color="0.93", lw=0, zorder=0)
+    ax2.plot(run.t, run.right_displacement, color="0.8", lw=0.8)
+    ax2.plot(run.t, run.displacement, color="0.55", lw=1.0)
+    (trace_end,) = ax2.plot([], [], color="C1", lw=0.9, label=r"$\tilde U_N$")
+    (trace,) = ax2.plot([], [], color="C0", label="rod")
     ax2.set_xlim(run.t[0], run.t[-1])
-    ax2.set_ylim(min(run.displacement.min(), 0) - 0.05, run.displacement.max() * 1.1 + 0.05)
+    both = np.concatenate([run.displacement, run.right_displacement])
+    ax2.set_ylim(min(both.min(), 0) - 0.05, both.max() * 1.1 + 0.05)
     ax2.set_xlabel(r"time $\tilde t$")
-    ax2.set_ylabel(r"$\tilde U$ (rod)")
+    ax2.set_ylabel(r"$\tilde U$")
+    ax2.legend(fontsize=7, loc="lower right", ncol=2)
     colour = {STICK: STICK_COLOUR, SLIP: SLIP_COLOUR}
 
     def draw(k):
@@ -295,59 +346,148 @@ def animate_step(run: UKPRun, frames: int = 90, rod_length: float = 6.0, dpi: in
         ends.set_color([colour.get(int(run.left_state[i]), OPEN_COLOUR),
                         colour.get(int(run.right_state[i]), OPEN_COLOUR)])
         trace.set_data(run.t[: i + 1], run.displacement[: i + 1])
+        trace_end.set_data(run.t[: i + 1], run.right_displacement[: i + 1])
         phase = "burst" if run.t[i] < run.burst_duration else "free"
         label.set_text(f"t = {run.t[i]:5.1f} ({phase})   U = {run.displacement[i]:.3f}")
-        return rod, nodes, ends, trace, label
+        return rod, nodes, ends, trace, trace_end, label
 
-    return FuncAnimation(fig, draw, frames=frames, interval=interval_ms, blit=False)
+    return FuncAnimation(fig, draw, frames=len(idx), interval=interval_ms, blit=False)
 
 
 # ------------------------------------------------------------------ widget
 
-
-#: The sliders of the chapter's replay (ipywidgets abbreviations: (min, max, step) or a list).
-#: The book and the corner test both use this dict, so the test covers the real slider range.
+#: The sliders of the chapter's replay: symbol, unit and range of each parameter of
+#: :func:`replay`. The book and the corner test both use this dict, so the test covers the
+#: real slider range; every default lies on its slider's grid (tests/test_scene_plots.py).
 REPLAY_CONTROLS = dict(
-    elements=(1, 40, 1), kf_fn=(0.005, 0.05, 0.001), force_ratio=(0.0, 2.5, 0.05),
-    omega=(0.5, 1.5, 0.01), periods=(0, 20, 1), alpha=(0.0, 1.0, 0.05), gamma=(0.0, 100.0, 5.0),
-    damping=(0.02, 0.3, 0.01), damping_form=["mass", "stiffness"],
-    velocity_scale=(0.001, 0.1, 0.0005))
+    elements=Slider(1, 40, 1, "N (elements)"),
+    kf_fn=Slider(0.005, 0.05, 0.001, "k<sub>f</sub>F<sub>N</sub> per foot"),
+    force_ratio=Slider(0.0, 2.5, 0.05, "F\u0303 / k<sub>f</sub>F<sub>N</sub>"),
+    omega=Slider(0.5, 1.5, 0.01, "\u03c9\u0303 (drive)"),
+    periods=Slider(0, 20, 1, "burst (periods)"),
+    alpha=Slider(0.0, 1.0, 0.05, "\u03b1 (F<sub>N</sub> modulation)"),
+    gamma=Slider(0.0, 100.0, 5.0, "\u03b3 (friction law)", ".0f"),
+    damping=Slider(0.02, 0.3, 0.01, "\u03bc\u0303 (damping)"),
+    damping_form=Choice(["mass", "stiffness"], "C \u221d"),
+    velocity_scale=Slider(0.001, 0.1, 0.01, "s (m/s per unit)", ".2g", log=True))
+
+
+def _simulate_replay(elements, kf_fn, force_ratio, omega, periods, alpha, gamma, damping,
+                     damping_form, velocity_scale):
+    """The run of :func:`replay`, or the message that says why there is none."""
+    try:
+        return ukp(elements=int(elements), kf_fn=kf_fn, force=force_ratio * kf_fn, omega=omega,
+                   periods=periods, alpha=alpha, gamma=gamma, damping=damping,
+                   damping_form=damping_form, velocity_scale=velocity_scale)
+    except (ValueError, ContactSolverError, FloatingPointError) as error:
+        # a widget must not die on one bad combination of sliders
+        return f"no result for these values: {error}"
+
+
+class ReplayView:
+    """The replay's figure, drawn once and updated in place: the chapter's live widget.
+
+    ``view(**values)`` takes the arguments of :func:`replay`, runs the scene and moves the
+    data of the existing lines, burst shading and stick/slip bars of ``view.figure``, then
+    returns the text line. ``view.figure`` is a matplotlib ``Figure`` that pyplot does not
+    manage (a notebook never shows it by itself); :func:`vibrocontact.display.interact`
+    renders it once per slider move::
+
+        interact(ReplayView(), **REPLAY_CONTROLS)
+
+    ``simulate`` and ``draw`` are the two halves of a call (for timing them apart).
+    """
+
+    def __init__(self, figure=None):
+        if figure is None:
+            from matplotlib.figure import Figure
+
+            figure = Figure(figsize=(8.0, 4.6))
+        figure.set_layout_engine("constrained")
+        self.figure = figure
+        self._layout = None  # see vibrocontact.display.relayout_if_needed
+        ax, ax2 = figure.subplots(2, 1, sharex=True, gridspec_kw={"height_ratios": [2.2, 1]})
+        self.axes = (ax, ax2)
+        self.burst = ax.axvspan(0.0, 1.0, color="0.92", zorder=0, lw=0)
+        (self.end_displacement,) = ax.plot([], [], label=r"$\tilde U_N$")
+        (self.end_velocity,) = ax.plot([], [], lw=0.8, label=r"$\dot{\tilde U}_N$")
+        (self.mean_velocity,) = ax.plot([], [], lw=0.8, label="10 x mean velocity")
+        (self.stop,) = ax.plot([], [], "ko", ms=4)
+        self.message = ax.text(0.5, 0.5, "", transform=ax.transAxes, ha="center", va="center",
+                               wrap=True)
+        ax.set_ylabel("right end")
+        ax.legend(fontsize=8, ncol=3, loc="upper left")
+        self.bars = _timeline_axes(ax2)
+
+    def simulate(self, **values):
+        """The scene's run at ``values`` (those of :func:`replay`), or a message string."""
+        return _simulate_replay(**{**_REPLAY_DEFAULTS, **values})
+
+    def draw(self, run) -> None:
+        """Show ``run`` (a :class:`UKPRun`, or a message string: empty axes with the text)."""
+        lines = (self.end_displacement, self.end_velocity, self.mean_velocity, self.stop)
+        ax = self.axes[0]
+        if isinstance(run, str):
+            for line in lines:
+                line.set_data([], [])
+            self.burst.set_visible(False)
+            for bar in self.bars.values():
+                bar.set_verts([])
+            self.message.set_text(run)
+            self._layout = relayout_if_needed(self.figure, self._layout)
+            return
+        self.message.set_text("")
+        self.burst.set_visible(run.burst_duration > 0)
+        self.burst.set_x(0.0)
+        self.burst.set_width(run.burst_duration)
+        # a breakdown runs away to huge speeds: draw only the part before it
+        shown = np.abs(run.right_velocity) < 1e3
+        t = run.t[shown]
+        self.end_displacement.set_data(t, run.right_displacement[shown])
+        self.end_velocity.set_data(t, run.right_velocity[shown])
+        self.mean_velocity.set_data(t, 10 * run.mean_velocity[shown])
+        if run.started and np.isfinite(run.t_max):
+            self.stop.set_data([run.t_max], [run.psi_max])
+        else:
+            self.stop.set_data([], [])
+        _set_timeline(self.bars, run)
+        ax.relim()
+        ax.autoscale_view()
+        self._layout = relayout_if_needed(self.figure, self._layout)
+
+    def __call__(self, elements: int = DEFAULT_ELEMENTS, kf_fn: float = PAPER_KF_FN,
+                 force_ratio: float = 0.5, omega: float = 1.0, periods: int = 5,
+                 alpha: float = 0.0, gamma: float = 0.0, damping: float = DEFAULT_DAMPING,
+                 damping_form: str = "mass",
+                 velocity_scale: float = DEFAULT_VELOCITY_SCALE) -> str:
+        run = _simulate_replay(elements, kf_fn, force_ratio, omega, periods, alpha, gamma,
+                               damping, damping_form, velocity_scale)
+        self.draw(run)
+        return run if isinstance(run, str) else _replay_text(run)
+
+
+_REPLAY_DEFAULTS = {name: p.default
+                    for name, p in inspect.signature(ReplayView.__call__).parameters.items()
+                    if name != "self"}
 
 
 def replay(elements: int = DEFAULT_ELEMENTS, kf_fn: float = PAPER_KF_FN, force_ratio: float = 0.5,
            omega: float = 1.0, periods: int = 5, alpha: float = 0.0, gamma: float = 0.0,
            damping: float = DEFAULT_DAMPING, damping_form: str = "mass",
            velocity_scale: float = DEFAULT_VELOCITY_SCALE, draw: bool = True):
-    """Widget callback: simulate one step and plot the ends and the stick/slip timeline.
+    """Simulate one step and plot the ends and the stick/slip timeline (a new pyplot figure).
 
     ``force_ratio`` is ``F~/(k_f F_N)~`` (the paper's 1/2); the other arguments are those of
     :func:`~vibrocontact.scenes.ukp.ukp`. Returns the text line with ``psi_max`` and ``T_max``
-    (``draw=False``: the text only, for sweeping the sliders' corners in a test).
+    (``draw=False``: the text only, for sweeping the sliders' corners in a test). The live
+    widget uses :class:`ReplayView`, which draws the same figure once and updates it.
     """
-    try:
-        run = ukp(elements=int(elements), kf_fn=kf_fn, force=force_ratio * kf_fn, omega=omega,
-                  periods=periods, alpha=alpha, gamma=gamma, damping=damping,
-                  damping_form=damping_form, velocity_scale=velocity_scale)
-    except (ValueError, ContactSolverError, FloatingPointError) as error:
-        # a widget must not die on one bad combination of sliders
-        return f"no result for these values: {error}"
-    if not draw:
-        return _replay_text(run)
-    plt = _plt()
-    _fig, (ax, ax2) = plt.subplots(2, 1, figsize=(8.0, 4.6), sharex=True,
-                                  gridspec_kw={"height_ratios": [2.2, 1]})
-    _shade_burst(ax, run)
-    # a breakdown runs away to huge speeds: draw only the part before it
-    shown = np.abs(run.right_velocity) < 1e3
-    t = run.t[shown]
-    ax.plot(t, run.right_displacement[shown], label=r"$\tilde U_N$")
-    ax.plot(t, run.right_velocity[shown], lw=0.8, label=r"$\dot{\tilde U}_N$")
-    ax.plot(t, 10 * run.mean_velocity[shown], lw=0.8, label="10 x mean velocity")
-    if run.started and np.isfinite(run.t_max):
-        ax.plot(run.t_max, run.psi_max, "ko", ms=4)
-    ax.set_ylabel("right end")
-    ax.legend(fontsize=8, ncol=3, loc="upper left")
-    plot_timeline(run, ax2)
+    run = _simulate_replay(elements, kf_fn, force_ratio, omega, periods, alpha, gamma, damping,
+                           damping_form, velocity_scale)
+    if isinstance(run, str):
+        return run
+    if draw:
+        ReplayView(_plt().figure(figsize=(8.0, 4.6))).draw(run)
     return _replay_text(run)
 
 

@@ -6,6 +6,7 @@ the link position keep the sign of (22): the link's forward step is negative.
 """
 from __future__ import annotations
 
+import inspect
 import math
 import time
 
@@ -14,8 +15,9 @@ import numpy as np
 from matplotlib.animation import FuncAnimation
 from matplotlib.patches import Polygon
 
+from ..display import Slider, relayout_if_needed
 from ..integrate import ContactSolverError
-from .vibromotor import ENERGY_TOLERANCE, LENGTH, quiet_run, run_checks
+from .vibromotor import ENERGY_TOLERANCE, LENGTH, quiet_run, run_checks, vibromotor
 
 STATE_NAMES = {0: "open", 1: "stick", 2: "slip"}
 STATE_COLOURS = {0: "tab:red", 1: "tab:green", 2: "tab:orange"}
@@ -93,40 +95,39 @@ def plot_model_size(study):
     return fig
 
 
-#: Step counts the widget tries in turn (over 10 T): the paper's 500 first.
+#: Step counts the widget tries in turn over :data:`WIDGET_SPAN`: the paper's 500 first.
 WIDGET_STEPS = (500, 2000, 8000)
+#: Span of the widget's runs in periods ``T`` (the paper's 500 steps over 10 T).
+WIDGET_SPAN = 10.0
+
+_SCENE_DEFAULTS = {name: p.default for name, p in inspect.signature(vibromotor).parameters.items()}
+#: The scene's default contact angle in degrees (the slider's start; rounded so that it is the
+#: decimal number of degrees the scene's radians were made from).
+DEFAULT_PHI_DEG = round(math.degrees(_SCENE_DEFAULTS["phi"]), 9)
+
+#: The sliders of the chapter's view: symbol, unit and range of each parameter of
+#: :func:`scene_view`. The book and the corner test both use this dict, so the test covers the
+#: real slider range; every default lies on its slider's grid (tests/test_scene_plots.py).
+VIEW_CONTROLS = dict(
+    fy_ratio=Slider(0.01, 0.3, 0.005, "F<sub>y</sub>/F<sub>x</sub>"),
+    phi_deg=Slider(-20.0, 20.0, 0.5, "\u03c6 (deg)"),
+    kf=Slider(0.1, 1.0, 0.05, "k<sub>f</sub> (friction)"),
+    elements=Slider(0, 12, 1, "elements (0: 2 springs)"),
+    mass_ratio=Slider(0.25, 4.0, 0.25, "m<sub>0</sub>/m (link)"),
+    ks_over_kl=Slider(0.002, 0.1, 0.002, "k<sub>s</sub>/k<sub>l</sub>"))
 
 
-#: The sliders of the chapter's view (ipywidgets abbreviations); the book and the corner test
-#: both use this dict, so the test covers the real slider range.
-VIEW_CONTROLS = dict(fy_ratio=(0.01, 0.3, 0.005), phi_deg=(-10.0, 20.0, 0.5), kf=(0.1, 1.0, 0.05),
-                     elements=(0, 12, 1), mass_ratio=(0.25, 4.0, 0.25),
-                     ks_over_kl=(0.002, 0.1, 0.002))
-
-
-def scene_view(fy_ratio=0.075, phi_deg=0.0, kf=0.5, elements=6, mass_ratio=1.0,
-               ks_over_kl=0.01, draw=True):
-    """Widget callback: run the scene and draw its Fig. 6 panel; returns a one-line summary.
-
-    ``phi_deg`` is the contact angle in degrees. The run uses the paper's 500 steps. Where the
-    integrator had to hold the pair stuck at some steps because no stick/slip state satisfied
-    Coulomb's law for that step (``forced_stick_steps > 0``, a ContactWarning, caught here and
-    reported in the summary instead), the run is repeated with the next count of
-    :data:`WIDGET_STEPS`; the finest run is shown if it still has forced steps, and the summary
-    says so. A run that fails or whose energy rises above ``E(0)`` (neither was seen in the
-    book's checks) is also refined, and rejected if it is the last. Values outside the model's
-    range (the preload would open the contact) return a message and draw nothing.
-    ``draw=False`` returns the summary only (for sweeping the sliders' corners in a test).
-    """
+def _simulate_view(fy_ratio, phi_deg, kf, elements, mass_ratio, ks_over_kl):
+    """``(run, summary)`` of :func:`scene_view`; ``run`` is ``None`` when there is no result."""
     t0 = time.perf_counter()
     notes = []
     for steps in WIDGET_STEPS:
         try:
             run, _ = quiet_run(elements=int(elements), fy_ratio=fy_ratio, kf=kf,
                                phi=math.radians(phi_deg), mass_ratio=mass_ratio,
-                               ks_over_kl=ks_over_kl, steps=steps)
+                               ks_over_kl=ks_over_kl, steps=steps, span=WIDGET_SPAN)
         except ValueError as err:
-            return f"outside the model's range: {err}"
+            return None, f"outside the model's range: {err}"
         except (ContactSolverError, FloatingPointError) as err:
             notes.append(f"{steps} steps: integrator failed ({err})")
             continue
@@ -140,9 +141,7 @@ def scene_view(fy_ratio=0.075, phi_deg=0.0, kf=0.5, elements=6, mass_ratio=1.0,
             continue
         break
     else:
-        return "no trustworthy result for these values: " + "; ".join(notes)
-    if draw:
-        plot_time_histories([run])
+        return None, "no trustworthy result for these values: " + "; ".join(notes)
     shown = f"shown: {steps} steps"
     if forced:
         shown += f", still {forced} forced-stick step(s): no pair state satisfied Coulomb there"
@@ -152,9 +151,111 @@ def scene_view(fy_ratio=0.075, phi_deg=0.0, kf=0.5, elements=6, mass_ratio=1.0,
     else:
         step = (f"link step {run.link_step:+.4f} u_p at t = {run.first_stop_time:.3f} T, "
                 f"drift psi_p {run.psi_p:+.4f} u_p, ")
-    return (step + f"final {run.final_position:+.4f} u_p, "
-            f"at rest: {run.at_rest}; run in {1e3 * (time.perf_counter() - t0):.0f} ms"
-            + refined)
+    return run, (step + f"final {run.final_position:+.4f} u_p, "
+                 f"at rest: {run.at_rest}; run in {1e3 * (time.perf_counter() - t0):.0f} ms"
+                 + refined)
+
+
+def scene_view(fy_ratio=_SCENE_DEFAULTS["fy_ratio"], phi_deg=DEFAULT_PHI_DEG,
+               kf=_SCENE_DEFAULTS["kf"], elements=_SCENE_DEFAULTS["elements"],
+               mass_ratio=_SCENE_DEFAULTS["mass_ratio"],
+               ks_over_kl=_SCENE_DEFAULTS["ks_over_kl"], draw=True):
+    """Run the scene and draw its Fig. 6 panel (a new pyplot figure); returns a one-line summary.
+
+    ``phi_deg`` is the contact angle in degrees. The run uses the paper's 500 steps. Where the
+    integrator had to hold the pair stuck at some steps because no stick/slip state satisfied
+    Coulomb's law for that step (``forced_stick_steps > 0``, a ContactWarning, caught here and
+    reported in the summary instead), the run is repeated with the next count of
+    :data:`WIDGET_STEPS`; the finest run is shown if it still has forced steps, and the summary
+    says so. A run that fails or whose energy rises above ``E(0)`` (neither was seen in the
+    book's checks) is also refined, and rejected if it is the last. Values outside the model's
+    range (the preload would open the contact) return a message and draw nothing.
+    ``draw=False`` returns the summary only (for sweeping the sliders' corners in a test).
+    The live widget uses :class:`SceneView`, which draws the same panel once and updates it.
+    """
+    run, text = _simulate_view(fy_ratio, phi_deg, kf, elements, mass_ratio, ks_over_kl)
+    if run is not None and draw:
+        plot_time_histories([run])
+    return text
+
+
+class SceneView:
+    """The view's Fig. 6 panel, drawn once and updated in place: the chapter's live widget.
+
+    ``view(**values)`` takes the arguments of :func:`scene_view`, runs the scene, moves the
+    data of the existing lines of ``view.figure`` and returns the summary. ``view.figure`` is a
+    matplotlib ``Figure`` that pyplot does not manage (a notebook never shows it by itself);
+    :func:`vibrocontact.display.interact` renders it once per slider move::
+
+        interact(SceneView(), **VIEW_CONTROLS)
+
+    ``simulate`` and ``draw`` are the two halves of a call (for timing them apart).
+    """
+
+    def __init__(self, figure=None):
+        if figure is None:
+            from matplotlib.figure import Figure
+
+            figure = Figure(figsize=(5.2, 6.0))
+        figure.set_layout_engine("constrained")
+        self.figure = figure
+        self._layout = None  # see vibrocontact.display.relayout_if_needed
+        top, bottom = figure.subplots(2, 1, sharex=True)
+        self.axes = (top, bottom)
+        self.lines = dict(
+            u_normal=top.plot([], [], label=r"$\bar u_N$ (tip, normal)")[0],
+            u_tangent=top.plot([], [], label=r"$\bar u_T$ (tip, tangential)")[0],
+            u_link=top.plot([], [], label=r"$\bar u_0$ (link)", color="k")[0],
+            s_normal=bottom.plot([], [], label=r"$\bar S_N$")[0],
+            s_tangent=bottom.plot([], [], label=r"$\bar S_T$")[0])
+        (self.stop,) = top.plot([], [], "o", color="k", mfc="w", label="first stop of the link")
+        self.message = top.text(0.5, 0.5, "", transform=top.transAxes, ha="center",
+                                va="center", wrap=True)
+        top.set_ylabel(r"displacement $/u_p$")
+        bottom.set_ylabel(r"impulse per step $/(k_l u_p)$")
+        bottom.set_xlabel(r"$\bar t = t/T$")
+        top.legend(loc="upper right", fontsize=8)
+        bottom.legend(loc="upper right", fontsize=8)
+
+    def simulate(self, **values):
+        """``(run, summary)`` at ``values`` (those of :func:`scene_view`)."""
+        return _simulate_view(**{**_VIEW_DEFAULTS, **values})
+
+    def draw(self, run, message: str = "") -> None:
+        """Show ``run`` (or, for ``None``, empty axes with ``message``)."""
+        top, bottom = self.axes
+        if run is None:
+            for line in (*self.lines.values(), self.stop):
+                line.set_data([], [])
+            top.set_title("")
+            self.message.set_text(message)
+            self._layout = relayout_if_needed(self.figure, self._layout)
+            return
+        self.message.set_text("")
+        for name, line in self.lines.items():
+            line.set_data(run.t, getattr(run, name))
+        if run.first_stop is not None:
+            self.stop.set_data([run.first_stop_time], [run.link_step])
+        else:
+            self.stop.set_data([], [])
+        top.set_title(_label(run))
+        for ax in self.axes:
+            ax.relim()
+            ax.autoscale_view()
+        self._layout = relayout_if_needed(self.figure, self._layout)
+
+    def __call__(self, fy_ratio=_SCENE_DEFAULTS["fy_ratio"], phi_deg=DEFAULT_PHI_DEG,
+                 kf=_SCENE_DEFAULTS["kf"], elements=_SCENE_DEFAULTS["elements"],
+                 mass_ratio=_SCENE_DEFAULTS["mass_ratio"],
+                 ks_over_kl=_SCENE_DEFAULTS["ks_over_kl"]) -> str:
+        run, text = _simulate_view(fy_ratio, phi_deg, kf, elements, mass_ratio, ks_over_kl)
+        self.draw(run, text)
+        return text
+
+
+_VIEW_DEFAULTS = {name: p.default
+                  for name, p in inspect.signature(SceneView.__call__).parameters.items()
+                  if name != "self"}
 
 
 def animate(run, t_max=3.0, frames=60, scale=0.15, dpi=60):
