@@ -144,12 +144,13 @@ def _simulate_view(fy_ratio, phi_deg, kf, elements, mass_ratio, ks_over_kl):
         return None, "no trustworthy result for these values: " + "; ".join(notes)
     shown = f"shown: {steps} steps"
     if forced:
-        shown += f", still {forced} forced-stick step(s): no pair state satisfied Coulomb there"
-    refined = f" [{'; '.join(notes + [shown])}]" if notes or forced else ""
+        shown += f", still {forced} forced-stick step(s):\nno pair state satisfied Coulomb there"
+    # one short line per fact: the text must fit the book's column (80 characters)
+    refined = "".join(f"\n[{note}]" for note in notes + [shown]) if notes or forced else ""
     if run.first_stop is None:
-        step = f"the link has not stopped by t = {run.t[-1]:.0f} T, "
+        step = f"the link has not stopped by t = {run.t[-1]:.0f} T\n"
     else:
-        step = (f"link step {run.link_step:+.4f} u_p at t = {run.first_stop_time:.3f} T, "
+        step = (f"link step {run.link_step:+.4f} u_p at t = {run.first_stop_time:.3f} T\n"
                 f"drift psi_p {run.psi_p:+.4f} u_p, ")
     return run, (step + f"final {run.final_position:+.4f} u_p, "
                  f"at rest: {run.at_rest}; run in {1e3 * (time.perf_counter() - t0):.0f} ms"
