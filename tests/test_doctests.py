@@ -12,7 +12,7 @@ import pytest
 import vibrocontact
 
 MODULES = ["vibrocontact.integrate", "vibrocontact.model", "vibrocontact.geometry",
-           "vibrocontact.fe"]
+           "vibrocontact.fe", "vibrocontact.result"]
 FLAGS = doctest.ELLIPSIS | doctest.NORMALIZE_WHITESPACE
 
 

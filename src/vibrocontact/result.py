@@ -7,22 +7,65 @@ import numpy as np
 
 
 class ContactSolverError(RuntimeError):
-    """The contact problem of a step could not be solved (cycling, iteration cap, singular)."""
+    """The contact problem of a step could not be solved (cycling, iteration cap, singular).
+
+    Examples
+    --------
+    >>> import numpy as np, vibrocontact as vc
+    >>> model = vc.Model(np.eye(2), np.zeros((2, 2)))
+    >>> wall = vc.Contact(normal=[0.0, 1.0], tangent=[1.0, 0.0], gap=0.01, friction=0.2)
+    >>> try:  # the paper's loop alone, capped at one iteration, cannot settle the impact
+    ...     vc.integrate(model, [wall], [0.0, 0.0], [1.0, 1.0], 0.1, 0.005,
+    ...                  max_iterations=1, contact_solve="paper")
+    ... except vc.ContactSolverError as error:
+    ...     print(type(error).__name__)
+    ContactSolverError
+    """
 
 
 class ContactWarning(UserWarning):
     """At some steps no Coulomb-consistent state existed at the acceleration level (a
     Painleve-type case) and the forces of the impulse level were used (see the message and
-    ``stats["impulse_level_resolutions"]``)."""
+    ``stats["impulse_level_resolutions"]``).
+
+    Examples
+    --------
+    >>> import warnings, vibrocontact as vc
+    >>> issubclass(vc.ContactWarning, UserWarning)  # filter it like any warning
+    True
+    >>> with warnings.catch_warnings():
+    ...     warnings.simplefilter("error", vc.ContactWarning)  # turn it into an error
+    """
 
 
 class EnergyGrowthWarning(UserWarning):
     """The mechanical energy of a passive system grew over the run beyond the tolerance
-    (numerical instability of the scheme or of the contact treatment)."""
+    (numerical instability of the scheme or of the contact treatment).
+
+    Examples
+    --------
+    >>> import warnings, vibrocontact as vc
+    >>> with warnings.catch_warnings(record=True) as caught:
+    ...     warnings.simplefilter("always")
+    ...     res = vc.integrate(vc.Model([[1.0]], [[1.0]]), [], [1.0], [0.0], 1.0, 0.1)
+    >>> [w.category.__name__ for w in caught]  # the trapezoidal rule conserves the energy
+    []
+    """
 
 
 class StabilityWarning(UserWarning):
-    """The chosen GN22 parameters are only conditionally stable for this model."""
+    """The chosen GN22 parameters are only conditionally stable for this model.
+
+    Examples
+    --------
+    >>> import warnings, vibrocontact as vc
+    >>> with warnings.catch_warnings(record=True) as caught:
+    ...     warnings.simplefilter("always")
+    ...     res = vc.integrate(vc.Model([[1.0]], [[1.0]]), [], [1.0], [0.0], 1.0, 0.5,
+    ...                        beta0=0.0)
+    >>> caught[0].category.__name__
+    'StabilityWarning'
+    """
 
 
 @dataclass
@@ -51,6 +94,15 @@ class Result:
         (constraint family, see :func:`vibrocontact.methods.constraint.run`).
     status : 0 reached ``t_end``, 1 stopped at rest (see ``stop_at_rest``).
     message : str
+
+    Examples
+    --------
+    >>> import vibrocontact as vc
+    >>> res = vc.integrate(vc.Model([[1.0]], [[1.0]]), [], [1.0], [0.0], 1.0, 0.5)
+    >>> res.t
+    array([0. , 0.5, 1. ])
+    >>> res.u.shape, res.status
+    ((3, 1), 0)
     """
 
     t: np.ndarray
