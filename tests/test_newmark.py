@@ -342,6 +342,12 @@ def test_newmark_energy_identity_with_damping_and_loads(system, beta0):
 
 
 @pytest.mark.slow
+def test_newmark_energy_identity_with_the_slow_budget():
+    """The identity above again, in CI's slow stage (the slow profile: 1000 examples)."""
+    test_newmark_energy_identity_with_damping_and_loads()
+
+
+@pytest.mark.slow
 @pytest.mark.xfail(reason="known defect: quiet steps with a scaled contact row gain 1e-8 of the energy "
                    "under the LCP fall-back (see CHANGELOG, 'Known defects')", strict=False)
 @settings(deadline=None, suppress_health_check=list(HealthCheck))
