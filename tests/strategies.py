@@ -436,7 +436,7 @@ def awkward_systems(draw, *, max_n: int = 4, max_pairs: int = 16, friction: bool
     return System(M, K, C, load_vectors, load_functions, pairs, u0, v0, dt, steps)
 
 
-# ---- reproducers of the issue, as systems (kept as explicit examples of the properties) -------
+# ---- reproducers of reported failures, as systems (kept as explicit examples of the properties) -------
 
 def wedge_reproducer(dt: float = 0.01) -> System:
     """A free particle with a full mass matrix between two frictionless walls (a wedge): at

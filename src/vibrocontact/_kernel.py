@@ -1014,7 +1014,7 @@ def run(Lfac, Lm, Ms, Cs, Ks, has_damping, rows, Y, Z, CZ, DA, DM, DCZ,
                                 return 5, k + 1, -1, counts[2]
                         return 2, k + 1, -1, counts[2]
             # a pair that carried force at t_n and opens in this step: its force, still in a_n,
-            # would push for half a step after the release and feed energy in (METHOD.md sec. 4).
+            # would push for half a step after the release and feed energy in.
             # Redo the step with the release at t_n: that force removed from a_n.
             released = False
             if attempt == 0:

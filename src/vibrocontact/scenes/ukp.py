@@ -45,7 +45,7 @@ from .. import (
 
 #: Paper's case (Figs. 2, 4): friction capacity of each end ``(k_f F_N)~``.
 PAPER_KF_FN = 0.019
-#: Project default for the damping ``mu~`` (the paper does not give it; METHOD.md section 5).
+#: Project default for the damping ``mu~`` (the paper does not give it).
 DEFAULT_DAMPING = 0.1
 #: Default number of elements: the smallest model from which the step stays within
 #: :data:`ELEMENT_TOLERANCE` of a fine-mesh reference (:func:`default_elements`, which the
