@@ -64,7 +64,7 @@ def test_replace_builds_a_checked_copy():
 
 
 def test_frozen_pair_gives_the_same_run_as_before():
-    """The block of the issue: k_f = 0.3 brakes a block at speed 1; the frozen pair keeps it."""
+    """The reported block: k_f = 0.3 brakes a block at speed 1; the frozen pair keeps it."""
     model = vc.Model([[1.0]], [[0.0]])
     pair = vc.Contact(tangent=[1.0], friction=0.3, normal_force=1.0)
     with pytest.raises(dataclasses.FrozenInstanceError):
