@@ -23,8 +23,11 @@ exclude_patterns:
   - README.md
 
 execute:
-  # Every build re-runs every notebook: the cache hashes code cells only, so a
-  # change in src/ would otherwise go unseen.
+  # Every build re-runs every notebook: jupyter-cache hashes code cells only, so a
+  # change in src/ would otherwise go unseen. tools/build-book.sh runs them first, in
+  # parallel, into an empty _build/.jupyter_cache, and builds with a copy of this file
+  # that reads it (execute_notebooks: cache); a plain `jupyter-book build .` runs them
+  # here, one after the other.
   execute_notebooks: force
   timeout: 600
   allow_errors: false

@@ -13,7 +13,9 @@ reference (dt_min / 4), so neither is judged by the other's bias; the two refere
 printed too (both schemes converge to the same motion). Equal accuracy: for the target error
 (``--target``, default 1e-2) each solver's cost is the CPU time (us per step x steps, the time
 loop only, one BLAS thread) of its cheapest measured point from which every finer point stays
-within the target (``vibrocontact.work_precision.cost_at_error``: nothing interpolated).
+within the target (``vibrocontact.work_precision.cost_at_error``: nothing interpolated). The
+scene is passive: a sweep in which any run's mechanical energy rises over its running minimum by
+more than ``ENERGY_RISE_LIMIT`` of the energy dissipated is shown as UNPHYSICAL and not costed.
 
 Siconos: Debian's python3-siconos under /usr/bin/python3 (``vibrocontact/siconos_peer.py --case
 frame``): MoreauJeanOSI(theta = 1/2), NewtonImpactFrictionNSL(e = 0, mu), FrictionContact(2) by
@@ -41,6 +43,8 @@ from vibrocontact import work_precision as wp  # noqa: E402
 from vibrocontact.scenes import frame_landing as fl  # noqa: E402
 
 DTS = (4e-3, 2e-3, 1e-3, 5e-4, 2.5e-4)
+#: relative energy rise (see frame_landing.energy_rise) beyond which a run counts as unphysical
+ENERGY_RISE_LIMIT = 1e-6
 QUICK_DTS = (4e-3, 2e-3, 1e-3)
 
 
@@ -63,7 +67,8 @@ def sweep_ours(pairs: int, dts, repeat: int):
                 best = out
         counters = {k: v / best["steps"] for k, v in fl.solver_counters(best["stats"]).items()}
         rows.append(dict(dt=dt, error=mc.frame_error(best, ref), us=best["us_per_step"],
-                         cpu=1e-6 * best["us_per_step"] * best["steps"], counters=counters))
+                         cpu=1e-6 * best["us_per_step"] * best["steps"], counters=counters,
+                         rise=max(best["energy_rise"], ref["energy_rise"])))
         progress(f"ours {pairs} pairs dt {dt:g}: error {rows[-1]['error']:.2e}, "
                  f"{best['us_per_step']:.1f} us/step")
     return rows, ref
@@ -121,17 +126,21 @@ def main(argv=None) -> int:
           f"target error {a.target:g}")
     if not have_siconos:
         print(f"Siconos columns skipped: {why}")
-    head = ("| pairs | us/step (dt=1e-3) | solver work per step | CPU at target (ms) "
-            "| Siconos us/step | Siconos CPU at target (ms) | Siconos / ours | refs apart |")
+    head = ("| pairs | us/step (dt=1e-3) | solver work per step | energy rise "
+            "| CPU at target (ms) | Siconos us/step | Siconos CPU at target (ms) | Siconos / ours | refs apart |")
     print(head)
-    print("|---" * 8 + "|")
+    print("|---" * 9 + "|")
     for pairs, ours, ref_ours, sic, ref_sic, failure in results:
         if ours is None:
-            print(f"| {pairs} | failed: {failure} | | | | | | |")
+            print(f"| {pairs} | failed: {failure} | | | | | | | |")
             continue
         at = next((r for r in ours if math.isclose(r["dt"], 1e-3)), ours[-1])
         work = ", ".join(f"{k} {v:.2f}" for k, v in at["counters"].items()) or "-"
-        c_ours = cost(ours, a.target)
+        # a passive scene: a run whose energy rose beyond round-off is not a result
+        rise = max(r["rise"] for r in ours)
+        unphysical = rise > ENERGY_RISE_LIMIT
+        work += f" | {rise:.1e}" + (" UNPHYSICAL" if unphysical else "")
+        c_ours = math.nan if unphysical else cost(ours, a.target)
         if sic:
             s_at = next((r for r in sic if math.isclose(r["dt"], 1e-3)), sic[-1])
             c_sic = cost(sic, a.target)
@@ -141,6 +150,9 @@ def main(argv=None) -> int:
                   f"| {ms(c_sic)} | {ratio:.3g} | {apart:.1e} |")
         else:
             print(f"| {pairs} | {at['us']:.1f} | {work} | {ms(c_ours)} | - | - | - | - |")
+    print(f"energy rise: largest rise of the mechanical energy over its running minimum, over "
+          f"the energy dissipated, at any dt or the reference; above {ENERGY_RISE_LIMIT:g} the "
+          f"row's cost is not counted")
     print("errors per dt (ours | Siconos):")
     for pairs, ours, _, sic, _, _ in results:
         if ours is None:
@@ -150,8 +162,10 @@ def main(argv=None) -> int:
         print(f"  {pairs:4d} pairs: {e_o} | {e_s}")
     goal = next((r for r in results if r[0] == 64), None)
     if goal and goal[1] and goal[3]:
-        ratio = cost(goal[3], a.target) / cost(goal[1], a.target)
-        verdict = ("undecided (a sweep did not reach the target: use finer dts or a larger "
+        unphysical = max(r["rise"] for r in goal[1]) > ENERGY_RISE_LIMIT
+        ratio = math.nan if unphysical else cost(goal[3], a.target) / cost(goal[1], a.target)
+        verdict = ("NOT met: our runs raise the energy (unphysical)" if unphysical else
+                   "undecided (a sweep did not reach the target: use finer dts or a larger "
                    "--target)" if not np.isfinite(ratio) else "met" if ratio >= 3 else "NOT met")
         print(f"goal at 64 pairs (>= 3x less CPU than Siconos at equal accuracy): "
               f"{ratio:.3g}x -> {verdict}")

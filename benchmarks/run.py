@@ -98,29 +98,20 @@ def first_call_cost(fresh_cache: bool) -> float:
 
 
 def widget_update_ms(repeat: int) -> dict:
-    """Median milliseconds of one widget update of each scene at its defaults: the very callback
-    the chapter's sliders call (simulation, figure drawn with Agg, summary text)."""
+    """Median milliseconds of one slider move of each scene's live widget at its defaults: the
+    very callback the chapter's sliders run (simulation, update of the kept figure, PNG of the
+    redrawn canvas). ``benchmarks/widgets.py`` measures the same moves, splits them into their
+    parts and compares them with earlier ways of drawing the figure."""
+    import importlib.util
+
     import matplotlib
 
     matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    from vibrocontact.scenes import ukp_plots, vibromotor_plots
-
-    out = {}
-    for name, view in (("UKP replay", ukp_plots.replay), ("vibromotor view", vibromotor_plots.scene_view)):
-        view()  # warm-up
-        plt.close("all")
-        samples = []
-        for _ in range(repeat):
-            t0 = time.perf_counter()
-            view()
-            fig = plt.gcf()
-            fig.canvas.draw()  # render, as the notebook does when it shows the figure
-            samples.append(1e3 * (time.perf_counter() - t0))
-            plt.close("all")
-        out[name] = statistics.median(samples)
-    return out
+    spec = importlib.util.spec_from_file_location("widgets_benchmark", HERE / "widgets.py")
+    widgets = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(widgets)
+    return {name: widgets.measure_view(view_class, controls, slider, repeat)["total"]
+            for name, view_class, controls, _, slider in widgets.SCENES}
 
 
 def work_precision_ratios(full: bool, repeat: int) -> list[str]:
@@ -215,7 +206,8 @@ def main(argv=None) -> int:
     print(f"first call (fresh interpreter): {first_call_cost(False):.2f} s with numba's cache, "
           f"{first_call_cost(True):.2f} s compiling from scratch")
     updates = widget_update_ms(3 if args.quick else 7)
-    print("widget update at the defaults (simulate + draw + render): "
+    print("widget slider move at the defaults (simulate + update + render; "
+          "benchmarks/widgets.py splits it): "
           + ", ".join(f"{k} {v:.0f} ms" for k, v in updates.items()))
     if not args.no_work_precision:
         print()

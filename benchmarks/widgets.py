@@ -6,14 +6,19 @@ JupyterLab does (``vibrocontact.display.LiveControls``: simulate, update the fig
 one PNG, replace the output). Printed per scene, as medians over the moves, in ms:
 
 * simulate: the scene's run (``view.simulate``);
-* draw: moving the data of the existing artists (``view.draw``);
-* render: the one PNG of the figure (``display.figure_png``);
-* total: the whole callback, measured separately through the widget.
+* update: moving the data of the existing artists (``view.draw``);
+* render: the PNG of the figure (``display.figure_png``: the view's ``LiveCanvas`` redraws
+  the moving artists over its kept background, then Pillow encodes the pixels);
+* total: the whole callback, measured separately through the widget (wall time), and its
+  CPU time ("cpu", ``time.process_time``: on a machine shared with other work, the wall time
+  grows with the load, the CPU time much less);
+* layouts: how many of the moves had to lay the figure out and draw its background again.
 
-Two reference rows show, in the same run, what a move costs when the callback draws a new
-pyplot figure each time (the plain-function path of ``interact``) and when that figure is
-also saved with ``bbox_inches="tight"`` (which renders it twice; the widgets did this
-before). Target: total <= 50 ms per move at the defaults.
+Three reference columns show, in the same run, the render of earlier ways of drawing the
+same figure: "full": the same view drawing into a plain Agg figure, every artist drawn and
+the layout solved at every move; "new fig": the plain function draws a new pyplot figure
+per move, rendered once; "+tight": that figure saved with ``bbox_inches="tight"`` (which
+renders it twice; an earlier version of the widgets did this). Target: total <= 50 ms per move.
 
     .venv/bin/python benchmarks/widgets.py [--moves N]
 """
@@ -56,12 +61,12 @@ def _positions(controls, name, defaults):
     return [start, start + controls[name].step]
 
 
-def measure_view(view_class, controls, slider, moves):
-    """Medians (ms) of simulate, draw, render and total per move of the live widget."""
-    view = view_class()
+def _moves(view, controls, slider, moves):
+    """Move ``slider`` ``moves`` times on ``view`` (after one warm-up move); the medians (ms)
+    of simulate, update and render of the moves."""
     defaults = vd.default_values(view, controls)
     positions = _positions(controls, slider, defaults)
-    parts = {"simulate": [], "draw": [], "render": []}
+    parts = {"simulate": [], "update": [], "render": []}
     for k in range(moves + 1):
         values = {**defaults, slider: positions[k % 2]}
         t0 = time.perf_counter()
@@ -76,29 +81,59 @@ def measure_view(view_class, controls, slider, moves):
         t3 = time.perf_counter()
         if k:  # the first move warms caches
             parts["simulate"].append(t1 - t0)
-            parts["draw"].append(t2 - t1)
+            parts["update"].append(t2 - t1)
             parts["render"].append(t3 - t2)
+    return {name: _ms(v) for name, v in parts.items()}
+
+
+def measure_view(view_class, controls, slider, moves):
+    """Medians (ms) of simulate, update, render and total per move of the live widget, and
+    the number of moves that laid the figure out again."""
+    view = view_class()
+    row = _moves(view, controls, slider, moves)
     # the whole callback, through the widget as the browser drives it
-    live = vd.LiveControls(view_class(), controls, defaults, continuous_update=False)
+    view = view_class()
+    defaults = vd.default_values(view, controls)
+    positions = _positions(controls, slider, defaults)
+    live = vd.LiveControls(view, controls, defaults, continuous_update=False)
     widget = live.controls[slider]
-    totals = []
-    for k in range(moves + 1):
-        t0 = time.perf_counter()
-        widget.value = positions[(k + 1) % 2]  # runs the observer synchronously
-        if k:
-            totals.append(time.perf_counter() - t0)
+    widget.value = positions[1]  # warm-up move
+    layouts = view.canvas.background_draws
+    totals, cpu = [], []
+    for k in range(moves):
+        t0, c0 = time.perf_counter(), time.process_time()
+        widget.value = positions[k % 2]  # runs the observer synchronously
+        totals.append(time.perf_counter() - t0)
+        cpu.append(time.process_time() - c0)
     assert live.calls == moves + 2, live.calls  # one draw on load, one per move
     assert live.output.outputs[0]["data"]["image/png"]
-    return {name: _ms(v) for name, v in parts.items()} | {"total": _ms(totals)}
+    return row | {"total": _ms(totals), "cpu": _ms(cpu),
+                  "layouts": view.canvas.background_draws - layouts}
+
+
+def measure_full_draw(view_class, controls, slider, moves):
+    """Median render (ms) when the same view draws into a plain Agg figure (all artists, the
+    layout solved at every move)."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
+    size = view_class().figure.get_size_inches()
+    figure = Figure(figsize=size)
+    FigureCanvasAgg(figure)
+    return _moves(view_class(figure), controls, slider, moves)["render"]
 
 
 def measure_function(func, controls, slider, moves, tight):
-    """Median ms per move when ``func`` draws a new pyplot figure each time."""
+    """Median ms per move when ``func`` draws a new pyplot figure each time (the render only:
+    the simulation is subtracted as measured in the same loop)."""
     defaults = vd.default_values(func, controls)
     positions = _positions(controls, slider, defaults)
-    totals = []
+    renders = []
     for k in range(moves + 1):
+        plt.close("all")
         t0 = time.perf_counter()
+        func(**{**defaults, slider: positions[k % 2]}, draw=False)
+        t1 = time.perf_counter()
         func(**{**defaults, slider: positions[k % 2]})
         for number in plt.get_fignums():
             fig = plt.figure(number)
@@ -107,9 +142,10 @@ def measure_function(func, controls, slider, moves, tight):
             else:
                 vd.figure_png(fig)
             plt.close(fig)
+        t2 = time.perf_counter()
         if k:
-            totals.append(time.perf_counter() - t0)
-    return _ms(totals)
+            renders.append((t2 - t1) - (t1 - t0))
+    return _ms(renders)
 
 
 def main(argv=None) -> int:
@@ -121,22 +157,30 @@ def main(argv=None) -> int:
     vd.use_book_style()
     print(f"machine: {platform.processor() or platform.machine()}, {os.cpu_count()} cores, "
           f"Python {platform.python_version()}, matplotlib {matplotlib.__version__}")
-    print(f"median of {args.moves} slider moves per scene, ms; target total <= {TARGET_MS:g} ms")
+    load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
+    print(f"median of {args.moves} slider moves per scene, ms; target total <= {TARGET_MS:g} ms; "
+          f"load average {load:.1f}")
     print()
-    header = (f"{'scene':16} {'slider':12} {'simulate':>9} {'draw':>7} {'render':>7} "
-              f"{'total':>7} {'target':>7} {'new fig':>8} {'+tight':>8}")
+    header = (f"{'scene':16} {'slider':12} {'simulate':>9} {'update':>7} {'render':>7} "
+              f"{'total':>7} {'cpu':>6} {'target':>7} {'layouts':>8} | {'full':>6} {'new fig':>8} "
+              f"{'+tight':>7}")
     print(header)
     print("-" * len(header))
     for name, view_class, controls, func, slider in SCENES:
         row = measure_view(view_class, controls, slider, args.moves)
+        full = measure_full_draw(view_class, controls, slider, args.moves)
         plain = measure_function(func, controls, slider, args.moves, tight=False)
         tight = measure_function(func, controls, slider, args.moves, tight=True)
         verdict = "met" if row["total"] <= TARGET_MS else "MISSED"
-        print(f"{name:16} {slider:12} {row['simulate']:9.1f} {row['draw']:7.1f} "
-              f"{row['render']:7.1f} {row['total']:7.1f} {verdict:>7} {plain:8.1f} {tight:8.1f}")
+        print(f"{name:16} {slider:12} {row['simulate']:9.1f} {row['update']:7.1f} "
+              f"{row['render']:7.1f} {row['total']:7.1f} {row['cpu']:6.1f} {verdict:>7} "
+              f"{row['layouts']:>4}/{args.moves:<3} | {full:6.1f} {plain:8.1f} {tight:7.1f}")
+        print(f"{'':16} render: {full / row['render']:.1f}x cheaper than full, "
+              f"{plain / row['render']:.1f}x than new fig, {tight / row['render']:.1f}x than "
+              "+tight")
     print()
-    print("new fig: a new pyplot figure per move, rendered once; +tight: the same saved with "
-          "bbox_inches='tight' (two renders)")
+    print("full, new fig, +tight: the render of one move (ms) drawn those ways (see the "
+          "module's docstring)")
     return 0
 
 

@@ -351,7 +351,7 @@ ACCEPTED = [
     ("normal_stiffness-per-pair", lambda: run("arctan", normal_stiffness=[0.0]),
      "one value per pair (documented)"),
     ("Model-sparse", lambda: vc.Model(sp.eye(2, format="csr"), sp.eye(2, format="csr")),
-     "scipy.sparse matrices are accepted (stored dense)"),
+     "scipy.sparse matrices are accepted (kept sparse)"),
     ("Model-int-matrices", lambda: vc.Model([[1]], [[2]]), "integers are numbers"),
     ("Model-K-indefinite", lambda: vc.Model([[1.0]], [[-1.0]]),
      "negative stiffness models an unstable equilibrium (buckling, a magnet's pull)"),

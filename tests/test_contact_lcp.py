@@ -131,7 +131,7 @@ def test_lemke_finds_a_solution_of_copositive_plus_lcps_when_one_exists():
     assert solved > 50 and rays > 5
 
 
-def test_lemke_warm_start_from_the_solution_takes_only_the_guess_pivots():
+def test_lemke_warm_start_from_the_solution_is_one_direct_solve():
     rng = np.random.default_rng(3)
     m = 12
     A = rng.normal(size=(m, m))
@@ -141,7 +141,7 @@ def test_lemke_warm_start_from_the_solution_takes_only_the_guess_pivots():
     assert status == L.SOLVED
     status, warm, z2 = lemke(M, q, warm=(z > 0).astype(int))
     assert status == L.SOLVED and np.allclose(z, z2, atol=1e-10)
-    assert warm == np.count_nonzero(z > 0) < cold + 1
+    assert warm == 1 < cold  # the guessed basis solved directly, no tableau pivots
     # a wrong guess still ends at the solution
     status, _, z3 = lemke(M, q, warm=(z <= 0).astype(int))
     assert status == L.SOLVED and np.allclose(z, z3, atol=1e-9)
@@ -260,11 +260,10 @@ def test_many_pairs(c):
     status, piv, g, st, sg = contact(W, y0, nmode, tmode, coef)
     assert status == L.SOLVED
     check_contact(W, y0, nmode, tmode, coef, g)
-    # warm start from the solution's states: only the pivots of the guess (one per positive
-    # unknown: lambda and one facet per closed pair, sigma per slipping pair), and a short path
+    # warm start from the solution's states: the guessed basis is solved directly (one solve,
+    # counted as one pivot) and is the same solution
     status, piv2, g2, _, _ = contact(W, y0, nmode, tmode, coef, guess=(st, sg))
-    guessed = np.count_nonzero(st != L.OPEN) * 2 + np.count_nonzero(st == L.SLIP)
-    assert status == L.SOLVED and np.allclose(g, g2, atol=1e-9) and piv2 <= guessed + c // 4
+    assert status == L.SOLVED and np.allclose(g, g2, atol=1e-9) and piv2 == 1 < piv
 
 
 def test_sliding_form_reports_a_painleve_case():
@@ -279,3 +278,83 @@ def test_sliding_form_reports_a_painleve_case():
     y0 = np.array([1.0, 0.0])  # approaching: needs a force, but the force pulls it further in
     status, _, g, st, sg = contact(W, y0, np.array([1]), np.array([2]), coef, sgn=np.array([1.0]))
     assert status == L.RAY
+
+
+def test_warm_guess_with_open_sliding_pairs_is_one_direct_solve():
+    """Open pairs that slip tangentially (a frame sliding along a floor, some nodes lifted):
+    their sliding-speed slack is basic (sigma = |y_t|), so a guess of the solution's states is
+    accepted by the direct solve, not only by pivoting."""
+    rng = np.random.default_rng(21)
+    hits = 0
+    for trial in range(100):
+        c = int(rng.integers(2, 12))
+        W, y0, coef = random_contact(rng, c)
+        y0[0::2] = rng.normal(size=c)  # some pairs approach, some separate
+        y0[1::2] = rng.normal(scale=3.0, size=c)  # all slip without friction
+        nmode, tmode = np.full(c, L.N_UNILATERAL), np.full(c, L.T_CONE)
+        status, piv, g, st, sg = contact(W, y0, nmode, tmode, coef)
+        assert status == L.SOLVED
+        status, piv2, g2, st2, sg2 = contact(W, y0, nmode, tmode, coef, guess=(st, sg))
+        assert status == L.SOLVED
+        check_contact(W, y0, nmode, tmode, coef, g2)
+        if np.any(st == L.OPEN) and np.any(st != L.OPEN):
+            assert piv2 == 1, (st, piv, piv2)
+            assert np.allclose(g, g2, atol=1e-9)
+            hits += 1
+    assert hits > 30
+
+
+def test_warm_guess_on_a_degenerate_resting_problem():
+    """The velocity jump of resting, sticking pairs: the step's kernels zero the row data
+    below round-off of their terms, so ``y0 = 0`` exactly, with a stick guess. The direct
+    solve accepts it (every unknown and every w zero: fully degenerate) with the zero impulse;
+    a guess of separation ends there too; and data at 1e-17 (not zeroed) are solved to their
+    own scale, the LCP's answer being invariant under scaling of ``y0``."""
+    rng = np.random.default_rng(22)
+    c = 16
+    W, y1, coef = random_contact(rng, c)
+    nmode, tmode = np.full(c, L.N_UNILATERAL), np.full(c, L.T_CONE)
+    guess = (np.full(c, L.STICK), np.ones(c))
+    status, piv, g, st, sg = contact(W, np.zeros(2 * c), nmode, tmode, coef, guess=guess)
+    assert status == L.SOLVED and piv == 1 and np.abs(g).max() == 0.0
+    status, piv, g, st, sg = contact(W, np.zeros(2 * c), nmode, tmode, coef,
+                                     guess=(np.zeros(c, np.int64), np.ones(c)))
+    assert status == L.SOLVED and np.abs(g).max() == 0.0
+    status, _, g_big, _, _ = contact(W, y1, nmode, tmode, coef, guess=guess)
+    status2, _, g_small, _, _ = contact(W, 1e-17 * y1, nmode, tmode, coef, guess=guess)
+    assert status == status2 == L.SOLVED
+    assert np.allclose(1e17 * g_small, g_big, rtol=1e-8, atol=1e-8 * np.abs(g_big).max())
+
+
+def test_warm_guess_with_a_singular_block_falls_back_to_lemke():
+    """Two pairs on the same DOFs (identical rows) guessed both closed: the guessed block is
+    singular, the direct solve declines, and Lemke's lexicographic pivoting solves it."""
+    rng = np.random.default_rng(23)
+    for trial in range(50):
+        W, y0, coef = random_contact(rng, 3, n=4)
+        rows = rng.normal(size=(6, 4))
+        rows[2:4] = rows[0:2]  # pair 1 = pair 0
+        A = rng.normal(size=(4, 4))
+        W = rows @ np.linalg.inv(A @ A.T + 0.1 * np.eye(4)) @ rows.T
+        y0[2:4] = y0[0:2]
+        nmode, tmode = np.full(3, L.N_UNILATERAL), np.full(3, L.T_CONE)
+        guess = (np.full(3, L.STICK), np.ones(3))
+        status, piv, g, st, sg = contact(W, y0, nmode, tmode, coef, guess=guess)
+        assert status == L.SOLVED and piv > 1
+        check_contact(W, y0, nmode, tmode, coef, g)
+
+
+def test_ukp_gamma_60_at_velocity_scale_0_06_runs_without_a_solver_failure():
+    """Regression: the verdict on gamma (paper, Fig. 4b) at velocity scale 0.06 once read
+    'undecided from gamma = 60', the step's LCP ending on a ray there. The run with the
+    verdict's own settings and no retry must finish (a ContactSolverError would raise here)
+    with a finite history; whether it is the breakdown is the verdict's business."""
+    import importlib
+    import math
+
+    ukp = importlib.import_module("vibrocontact.scenes.ukp")
+    verdicts = importlib.import_module("vibrocontact.verdicts")
+    run = ukp.ukp(gamma=60.0, velocity_scale=0.06, max_retries=0,
+                  max_time=5 * 2 * math.pi + verdicts.GAMMA_COAST)
+    assert run.parameters["retries"] == 0 and not run.parameters["overflowed"]
+    assert np.isfinite(run.displacement).all()

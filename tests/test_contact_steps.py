@@ -188,11 +188,12 @@ def test_frame_dropped_flat_on_a_floor(n_elements):
     assert (-res.u[:, 1::3] - 0.01).max() <= 1e-3 * 1.0 + 1e-12  # penetration <= dt v
 
 
-@pytest.mark.parametrize("n_elements", [
-    7, pytest.param(10, marks=pytest.mark.xfail(strict=True, reason=(
-        "known: one step of the 10-element frame at dt = 1e-3 raises the balance by 2.7e-6 E0 "
-        "(found, not yet fixed)")))])
+@pytest.mark.parametrize("n_elements", [7, 10])
 def test_frictionless_frame_dropped_flat_never_gains_energy(n_elements):
+    """The 10-element frame once gained 2.7e-6 E0 in a step: the energy check bounded the step
+    by the balance of its free step, which includes the work of the contact forces still in
+    a_n; and a pair opening after a first redo kept its old force. (The 7-element frame gained
+    3e-6 E0 through the same hole once the fall-back's plastic impacts changed its path.)"""
     model, res = frame_on_floor(n_elements, kf=0.0)
     E = ledger(model, res)
     assert np.diff(E).max() <= 1e-12 * E[0]

@@ -61,21 +61,31 @@ def test_touching_and_separating_start_is_open():
     assert np.allclose(res.u[:, 0], t - t * t / 2, atol=1e-12)
 
 
-@pytest.mark.xfail(reason="known defect: the new contact solve ends non-finite at step 1 here "
-                   "(see CHANGELOG, 'Known defects')", strict=False)
-def test_negative_continuous_friction_coefficient_is_mirror_symmetric():
-    """A free block sliding at -0.3 must be the mirror image of one sliding at +0.3. With
-    gamma = 2 the coefficient k_f(0.3) = -1.43 k_f < 0 (breakdown branch): the +0.3 run
-    accelerates along the slip as the law says; the -0.3 run reports F_T = +1.43 (against
-    the law's -1.43), slip_sign +1 while sliding in -tau, and moves with neither."""
+@pytest.mark.parametrize("contact_solve", ["checked", "paper", "lcp"])
+def test_negative_continuous_friction_coefficient_is_mirror_symmetric(contact_solve):
+    """Law (20) with gamma = 2 gives k_f(0.3) = -14.3 k_f < 0: friction falling with speed
+    below zero, which drives the slip (the paper's breakdown branch). The law is defined there,
+    so the run goes on (as it did before 0.3): finite, the block accelerating along its slip
+    with F_T = -k_f(v) F_N sign(v), and a block sliding at -0.3 the mirror image of one at +0.3.
+    Once the step's check took |F_T| > k_s F_N for a cone violation, and the LCP fall-back had no
+    cone for a negative coefficient: the run ended non-finite at step 1."""
     out = []
     for v0 in (0.3, -0.3):
         p = vc.Contact(tangent=[1.0], friction=0.1, normal_force=1.0, friction_gamma=2.0)
-        out.append(vc.integrate(vc.Model([[1.0]], [[0.0]]), [p], [0.0], [v0], 0.05, 0.01))
+        out.append(vc.integrate(vc.Model([[1.0]], [[0.0]]), [p], [0.0], [v0], 0.05, 0.01,
+                                contact_solve=contact_solve))
     pos, neg = out
+    assert np.all(np.isfinite(pos.u)) and np.all(np.isfinite(pos.v))
     assert np.allclose(neg.v, -pos.v, rtol=1e-12, atol=0)
     assert np.allclose(neg.tangent_force, -pos.tangent_force, rtol=1e-12, atol=0)
     assert np.all(neg.slip_sign[neg.state == 2] == -1)
+    assert np.all(pos.state[:, 0] == 2) and np.all(np.diff(pos.v[:, 0]) > 0)  # driven along
+    a, b, beta = p.friction_curve
+    k = 0.1 * (1 + 2.0 * (1 - a * np.exp(beta * pos.v[:, 0]) - b * np.exp(-beta * pos.v[:, 0])))
+    assert k[0] == pytest.approx(-1.4273074, rel=1e-6)
+    # the force at each t_k is the law's at that slip speed, F_T = -k_f(v) F_N, and m a = F_T
+    assert np.allclose(pos.tangent_force[:, 0], -k, rtol=1e-12, atol=0)
+    assert np.allclose(pos.a[:, 0], pos.tangent_force[:, 0], rtol=1e-12, atol=0)
 
 
 def test_default_scheme_is_the_trapezoidal_rule_as_documented():
@@ -168,10 +178,11 @@ def test_step_cap_gives_a_clear_error():
     assert capped.status == 0 and capped.stats["loop_failures"] >= 1
 
 
-@pytest.mark.xfail(reason="known defect: after one capped loop iteration the LCP fall-back "
-                   "reflects the normal velocity (an elastic bounce) instead of the plastic "
-                   "impact (see CHANGELOG, 'Known defects')", strict=True)
 def test_capped_loop_falls_back_to_the_same_plastic_impact():
+    """After a capped loop the step's LCP gives the plastic impact of the loop. It once gave an
+    elastic bounce: the position level places the pair with its normal velocity reflected (the
+    trapezoidal rule), and the velocity-level LCP, on the jump alone (``g1 >= 0``), could not take
+    that back; it is now posed on the step's whole impulse (``S_N >= 0``)."""
     model = vc.Model(np.eye(2), np.zeros((2, 2)))
     wall = vc.Contact(normal=[0.0, 1.0], gap=0.01)
     full = vc.integrate(model, [wall], [0.0, 0.0], [1.0, 1.0], 0.1, 0.005)

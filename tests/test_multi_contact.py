@@ -191,8 +191,9 @@ def test_landing_outputs_reading_rule():
 
 @pytest.mark.parametrize("method", [
     pytest.param("constraint", marks=pytest.mark.xfail(
-        reason="known defect: steps solved at mid-step placement leave a penetration of "
-               "1e-6..1e-4 (see CHANGELOG, 'Known defects')", strict=False)),
+        reason="known defect: at 8 pairs, after a step solved on the impulse level alone at "
+               "t = 0.335 (its projection onto the floor limited to add no energy), a penetration "
+               "of up to 3.9e-6 stays for 266 steps; 16 pairs: none (passes)", strict=False)),
     "moreau-jean"])
 @pytest.mark.parametrize("pairs", [8, 16])
 def test_frame_landing_runs_and_lands(pairs, method):

@@ -348,8 +348,6 @@ def test_newmark_energy_identity_with_the_slow_budget():
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(reason="known defect: quiet steps with a scaled contact row gain 1e-8 of the energy "
-                   "under the LCP fall-back (see CHANGELOG, 'Known defects')", strict=False)
 @settings(deadline=None, suppress_health_check=list(HealthCheck))
 @given(system=systems(sparse_rows=None), beta0=st.sampled_from([0.5, 1.0]))
 def test_newmark_half_conserves_its_algorithmic_energy(system, beta0):

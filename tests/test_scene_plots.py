@@ -99,18 +99,189 @@ def test_scene_view_shows_values_outside_the_model_as_text():
     assert view().startswith(("link step", "the link has not stopped"))
 
 
-def test_layout_is_solved_again_only_when_the_tick_labels_change():
-    view = ukp_plots.ReplayView()
-    view()
+def _full_draw(figure) -> np.ndarray:
+    """The figure drawn in full (every artist, as ``savefig`` does), as RGBA pixels."""
+    buffer = io.BytesIO()
+    figure.savefig(buffer, format="png", dpi=figure.dpi)
+    return np.asarray(Image.open(buffer).convert("RGBA"))
+
+
+def _rgba(png: bytes) -> np.ndarray:
+    return np.asarray(Image.open(io.BytesIO(png)).convert("RGBA"))
+
+
+def _draw_at(view, values):
+    result = view.simulate(**values)
+    if isinstance(result, tuple):
+        view.draw(*result)
+    else:
+        view.draw(result)
+
+
+#: Moves of each view that change the data, the axes' ranges, the tick labels' widths, the
+#: background (the model's name in the vibromotor legend) and show a refused combination.
+MOVES = {
+    "ukp": [{}, {"force_ratio": 0.55}, {"elements": 1, "periods": 20}, {"damping": 0.0},
+            {"omega": 0.8, "gamma": 40.0}, {}],
+    "vibromotor": [{}, {"fy_ratio": 0.06}, {"elements": 0}, {"phi_deg": 89.0},
+                   {"elements": 2, "kf": 0.9, "mass_ratio": 4.0}, {}],
+}
+
+
+def _scene(view_class) -> str:
+    return "ukp" if view_class is ukp_plots.ReplayView else "vibromotor"
+
+
+@pytest.mark.parametrize("style", ["book", "matplotlib"])
+@pytest.mark.parametrize("view_class, controls, func, slider", VIEWS)
+def test_redrawing_only_the_moving_artists_gives_the_full_drawing(view_class, controls, func,
+                                                                  slider, style):
+    """After every move (data, ranges, tick widths, a message, a new legend title) the image
+    the widget sends equals the figure drawn in full, pixel for pixel, and is not blank; in
+    the book's style (grid, no legend frame) and in matplotlib's (legend frame, all spines)."""
+    scene = _scene(view_class)
+    with matplotlib.rc_context(vd.BOOK_STYLE if style == "book" else {}):
+        _check_redraws(view_class, controls, scene)
+
+
+def _check_redraws(view_class, controls, scene):
+    view = view_class()
+    defaults = vd.default_values(view, controls)
+    previous = None
+    for move in MOVES[scene]:
+        _draw_at(view, {**defaults, **move})
+        sent = _rgba(vd.figure_png(view.figure))
+        full = _full_draw(view.figure)
+        assert sent.shape == full.shape
+        assert np.array_equal(sent, full), (move, int((sent != full).any(axis=2).sum()))
+        grey = sent[..., :3].mean(axis=2)
+        assert grey.std() > 8, move
+        if previous is not None:
+            assert np.abs(grey - previous).mean() > 0.01, move
+        previous = grey
+    assert view.canvas.moving_draws == len(MOVES[scene])
+    # tick labels that need more room than the layout gave them: laid out again
+    kept = view.canvas.background_draws
+    view.axes[0].set_ylim(-123456.0, 123456.0)
+    sent = _rgba(vd.figure_png(view.figure))
+    assert view.canvas.background_draws == kept + 1
+    assert np.array_equal(sent, _full_draw(view.figure))
+    _assert_labels_clear(view)
+
+
+@pytest.mark.parametrize("view_class, controls, func, slider", VIEWS)
+def test_a_moved_view_shows_what_a_fresh_one_shows(view_class, controls, func, slider):
+    """The figure updated in place holds the same data, ranges, ticks and texts as one built
+    at those values from scratch."""
+    view = view_class()
+    defaults = vd.default_values(view, controls)
+    moved = {**defaults, slider: defaults[slider] + 2 * controls[slider].step}
+    for values in (defaults, {**defaults, "elements": 1}, moved):
+        _draw_at(view, values)
     vd.figure_png(view.figure)
-    positions = [ax.get_position().bounds for ax in view.figure.axes]
-    assert view.figure.get_layout_engine() is not None
-    view(force_ratio=0.55)  # same ranges of the axes: the layout is kept
-    if view.figure.get_layout_engine().__class__.__name__ == "PlaceHolderLayoutEngine":
+    fresh = view_class()
+    _draw_at(fresh, moved)
+    vd.figure_png(fresh.figure)
+    for ax, ax_fresh in zip(view.figure.axes, fresh.figure.axes):
+        assert ax.get_xlim() == pytest.approx(ax_fresh.get_xlim())
+        assert ax.get_ylim() == pytest.approx(ax_fresh.get_ylim())
+        assert [t.get_text() for t in ax.get_yticklabels()] == \
+            [t.get_text() for t in ax_fresh.get_yticklabels()]
+        for line, line_fresh in zip(ax.lines, ax_fresh.lines):
+            assert np.array_equal(line.get_xydata(), line_fresh.get_xydata())
+        for col, col_fresh in zip(ax.collections, ax_fresh.collections):
+            assert len(col.get_paths()) == len(col_fresh.get_paths())
+            for p, q in zip(col.get_paths(), col_fresh.get_paths()):
+                assert np.array_equal(p.vertices, q.vertices)
+        assert [t.get_text() for t in ax.texts] == [t.get_text() for t in ax_fresh.texts]
+        legend, legend_fresh = ax.get_legend(), ax_fresh.get_legend()
+        assert legend.get_title().get_text() == legend_fresh.get_title().get_text()
+
+
+def _extent(artist, renderer):
+    return artist.get_window_extent(renderer)
+
+
+@pytest.mark.parametrize("t_end, end", [(105.0, 120.0), (101.0, 120.0), (58.0, 60.0),
+                                        (400.0, 400.0), (0.3, 0.3), (9.99, 10.0)])
+def test_the_replay_time_axis_ends_at_a_round_time_after_the_run(t_end, end):
+    start, stop = ukp_plots.time_range(t_end)
+    assert start == 0.0 and stop == end
+    assert t_end <= stop <= 1.2 * t_end + 1e-12
+
+
+@pytest.mark.parametrize("bad", [0.0, -1.0, float("nan"), float("inf")])
+def test_the_replay_time_axis_refuses_a_run_without_duration(bad):
+    with pytest.raises(ValueError, match="t_end"):
+        ukp_plots.time_range(bad)
+
+
+def _assert_labels_clear(view, note=None):
+    """The y tick labels (as drawn) lie between the axis label and the axes, the x tick
+    labels between the axes and the label below, and every text inside the figure."""
+    renderer = view.canvas.get_renderer()
+    figure_box = view.figure.bbox
+    for label in view.labels:
+        box = _extent(label, renderer)
+        assert figure_box.x0 <= box.x0 and box.x1 <= figure_box.x1, note
+        assert figure_box.y0 <= box.y0 and box.y1 <= figure_box.y1, note
+        ax = label.axes
+        axis = ax.yaxis if label.axis_name == "y" else ax.xaxis
+        axis.get_ticklabels()  # the ticks as the last draw made them
+        locs = axis.get_majorticklocs()
+        lo, hi = sorted(axis.get_view_interval())
+        shown = [_extent(tick.label1, renderer)
+                 for tick, loc in zip(axis.get_major_ticks(len(locs)), locs)
+                 if lo <= loc <= hi and tick.label1.get_visible() and tick.label1.get_text()]
+        assert shown, note
+        if label.axis_name == "y":
+            assert all(box.x1 <= b.x0 + 0.5 for b in shown), note
+        else:
+            assert all(box.y1 <= b.y0 + 0.5 for b in shown), note
+        assert all(figure_box.x0 <= b.x0 and b.x1 <= figure_box.x1 for b in shown), note
+
+
+@pytest.mark.parametrize("view_class, controls, func, slider", VIEWS)
+def test_axis_labels_stay_clear_of_the_tick_labels(view_class, controls, func, slider):
+    view = view_class()
+    defaults = vd.default_values(view, controls)
+    for move in MOVES[_scene(view_class)]:
+        _draw_at(view, {**defaults, **move})
         vd.figure_png(view.figure)
-        assert [ax.get_position().bounds for ax in view.figure.axes] == positions
-    view(elements=1, periods=20)  # other ranges: laid out again
-    assert type(view.figure.get_layout_engine()).__name__ == "ConstrainedLayoutEngine"
+        _assert_labels_clear(view, move)
+
+
+@pytest.mark.parametrize("view_class, controls, func, slider", VIEWS)
+def test_the_background_is_kept_while_nothing_in_it_changes(view_class, controls, func,
+                                                            slider):
+    view = view_class()
+    defaults = vd.default_values(view, controls)
+    _draw_at(view, defaults)
+    vd.figure_png(view.figure)
+    kept = view.canvas.background_draws
+    for _ in range(2):
+        _draw_at(view, defaults)
+        vd.figure_png(view.figure)
+    assert view.canvas.background_draws == kept
+    # a change of a background artist (here a legend's title) is seen and drawn
+    legend = view.axes[0].get_legend()
+    legend.set_title("changed")
+    png = vd.figure_png(view.figure)
+    assert view.canvas.background_draws == kept + 1
+    assert np.array_equal(_rgba(png), _full_draw(view.figure))
+
+
+@pytest.mark.parametrize("view_class, controls, func, slider", VIEWS)
+def test_the_book_snapshot_of_a_view_is_drawn(monkeypatch, view_class, controls, func,
+                                              slider):
+    """The static book (no kernel) shows the view once, at its defaults, as a drawn PNG."""
+    monkeypatch.setenv(vd.BOOK_BUILD_ENV, "1")
+    shown = []
+    monkeypatch.setattr(vd, "display", shown.append)
+    vd.interact(view_class(), **controls)
+    images = [s for s in shown if type(s).__name__ == "Image"]
+    assert len(images) == 1
+    assert _grey(images[0].data).std() > 8
 
 
 def test_animation_resolves_the_drive_period_and_stays_small():

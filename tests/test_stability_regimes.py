@@ -1,6 +1,6 @@
 """Failure regimes of the method families, each next to its working regime.
 
-The numbers in the comments were measured with vibrocontact.methods.stability (the helpers the
+The numbers in the comments were measured with vibrocontact.studies.stability_maps (the helpers the
 book's speed/accuracy chapter uses to draw the stability maps).
 """
 import math
@@ -11,7 +11,7 @@ import pytest
 
 from vibrocontact import Contact, ContactSolverError, Model, exact, integrate
 from vibrocontact.methods import EnergyGrowthWarning
-from vibrocontact.methods import stability as S
+from vibrocontact.studies import stability_maps as S
 
 F = 0.13  # k_f F_N of the Coulomb oscillator (m = k = 1)
 

@@ -136,6 +136,15 @@ def test_gamma_verdict_depends_on_the_velocity_unit_of_beta(ukp_study):
     assert np.nanmax(np.abs(sw["psi_max"][below] / sw["psi_max"][0] - 1)) > V.LITTLE
 
 
+def test_gamma_verdict_is_decided_at_both_velocity_scales(ukp_study, records):
+    """Regression: at s = 0.06 the runs from gamma = 60 on used to fail (the contact LCP
+    ended on a ray), which left the verdict "undecided"; every run must now be solved."""
+    for s in V.VELOCITY_SCALES:
+        assert not ukp_study["gamma_failures"][s], s
+    verdict = records["ukp-gamma"]["verdict"]
+    assert "undecided" not in verdict and verdict.startswith(("reproduced", "not"))
+
+
 def test_printed_15_is_exact_for_ferrite_supports_and_overstates_for_an_air_gap():
     n, I, l, S1, S2, h, mu_r, mu0 = sp.symbols("n I l S1 S2 h mu_r mu0", positive=True)
     printed = (mu_r * mu0 * I * n / (l * S2 / S1 + 2 * h))**2 * S2 / (2 * mu0)
@@ -187,3 +196,69 @@ def test_records_are_plain_and_render(records):
             assert isinstance(value, (int, float, str))
     table = V.table_markdown(list(records.values()))
     assert table.count("\n") == len(records) + 1
+
+
+# ---- the integrator: the base scheme's claims and the step as printed ----------------------
+
+from vibrocontact.studies import gn22_claims as G  # noqa: E402
+from vibrocontact.studies import paper_step as PS  # noqa: E402
+
+
+def test_gn22_order_is_two_at_beta1_half_and_one_above():
+    trapezoidal, dissipative = G.order_study(0.5, 0.5), G.order_study(0.5, 0.6)
+    assert trapezoidal["converged"] and dissipative["converged"]
+    assert trapezoidal["order"] > 1.95
+    assert 0.9 < dissipative["order"] < 1.1
+
+
+@pytest.mark.parametrize("beta0, beta1", [(0.0, 0.5), (1 / 6, 0.5), (0.3, 0.7)])
+def test_stability_limit_is_the_closed_form_and_integrate_blows_up_past_it(beta0, beta1):
+    found = G.numerical_limit(beta0, beta1)
+    assert found == pytest.approx(math.sqrt(2 / (beta1 - beta0)), rel=1e-8)
+    assert G.growth_over(beta0, beta1, 0.98 * found) < 1 + 1e-9
+    assert G.growth_over(beta0, beta1, 1.02 * found) > 1e6
+
+
+def test_unconditional_and_unstable_settings():
+    assert math.isinf(G.numerical_limit(0.5, 0.5))
+    assert math.isinf(G.numerical_limit(0.605, 0.6))
+    assert G.numerical_limit(0.5, 0.45) == 0.0
+
+
+def test_energy_conserved_at_beta1_half_and_lost_above_and_at_impacts():
+    assert abs(G.energy_drift(0.5, 0.5, 32)) < 1e-12
+    assert G.energy_drift(0.6, 0.6, 64) < -0.5
+    impact = G.impact_energy(10, 4)
+    assert impact["largest_rise"] < 1e-12 and impact["lost"] > 0.01
+
+
+def test_paper_step_as_printed_is_first_order_and_the_corrections_restore_two():
+    names = ("Coulomb oscillator", "Den Hartog", "ramp, k_s = k_f")
+    ev = PS.event_correction_orders(names)
+    for name in ("Coulomb oscillator", "Den Hartog"):
+        assert ev["with"][name][2] > 1.9, name
+        assert 0.8 < ev["without"][name][2] < 1.2, name
+        assert ev["without"][name][1][-1] > 10 * ev["with"][name][1][-1], name
+    # a breakaway without a force jump: nothing to correct, second order either way
+    assert ev["without"]["ramp, k_s = k_f"][2] > 1.8
+
+
+def test_one_pair_takes_a_second_pass_only_at_state_changes():
+    """The remark "with one pair no iteration is needed" fails literally: some steps take a
+    second (or third) pass, but only steps at which the pair changes state."""
+    share = PS.iteration_share(PS.single_pair_runs(**PS.PAPER))
+    assert 0 < share["iterating"] == share["at events"]
+    assert share["share"] < 0.01
+    assert all(c[4] == 0 for c in share["per case"].values())
+
+
+def test_integrator_records_follow_their_numbers():
+    recs = {r["key"]: r for r in V.integrator_records()}
+    assert recs["gn22-order"]["holds"] == 1 and "not for beta1 = 0.6" in \
+        recs["gn22-order"]["verdict"]
+    assert recs["gn22-stability"]["holds"] == 1
+    assert recs["gn22-stability"]["numbers"]["numerical limits equal the closed form"] == "yes"
+    assert recs["gn22-energy"]["holds"] == 1
+    assert recs["paper-step-order"]["holds"] == 0
+    assert "Coulomb oscillator" in recs["paper-step-order"]["verdict"]
+    assert recs["paper-one-pair"]["holds"] == 0

@@ -20,6 +20,9 @@ step's contact problem is solved as LCPs by Lemke's method (:func:`lcp_step`, an
 :func:`impulse_step` where the position level has no solution or would raise the energy). Then
 the forces at t+dt from an acceleration-level complementarity solve (the loop, else an LCP; where
 none exists, a Painleve-type case, the position-level forces are kept and the step is counted).
+A step that leaves pairs beyond their surfaces (placed at mid-step, or the impulse level alone)
+ends with its positions projected onto them (:func:`place_on_surfaces`), as far as that adds no
+energy. With ``events=False`` no event inside a step is located or corrected.
 
 Pair state codes: 0 open, 1 stick, 2 slip (``sign`` gives the slip direction).
 Status codes returned: 0 ok, 1 stopped at rest, 2 the step's LCP unsolved (or, with the paper's
@@ -345,41 +348,54 @@ def band_energy(Ms, Ks, u, v):
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)
-def step_is_physical(c, n, kind, frictional, st, st_prev, graze, gap, rq0, rfree, b0, umax, rnorm,
-                     S, ks, kfe, kfe_n, fn_prev, fn1, dt, gam, u, v, a, q0, q1, dfree, Y, Z, g0,
-                     g1, Ms, Ks, R, R_prev, unew, vnew, ufree, vfree, passive, vrow, rv):
-    """The checks of a step's answer from the active-set loop: 0 passed, else the failed check
-    (1 selection, 2 cone, 3 displacement, 4 energy; the step's LCP then decides).
+def step_is_physical(energy_only, c, n, kind, frictional, st, st_prev, graze, gap, rq0, rfree, b0,
+                     umax, rnorm, S, ks, kfe, kfe_n, fn_prev, fn1, dt, gam, u, v, a, q0, q1, dfree,
+                     Y, Z, g0, g1, Ms, Ks, R, R_prev, unew, vnew, ufree, vfree, dnew, passive,
+                     vrow, rv, e0_known, e0_given):
+    """The checks of a step's answer: returns ``(code, e1)``, code 0 passed, else the failed
+    check (1 selection, 2 cone, 3 displacement, 4 energy; the step's LCP then decides), and e1
+    the energy at t+dt (passive systems; else 0).
+
+    The state at t+dt is computed here once (``unew``, ``vnew`` and the increment ``dnew``) and
+    reused by the step's update when the answer is taken as it is; ``e0_known``: the energy at
+    t_n is ``e0_given`` (the previous step's e1), not recomputed. ``energy_only``: the energy
+    check alone (an LCP's answer, which meets the others by construction).
 
     * a pair the step closes is one the free motion (no contact force at t+dt) makes penetrate;
     * the friction impulse of the step is inside the cone ``max(k_s, k_f(v)) |S_N|``;
     * no DOF moves further than 1.5 x its velocities (before, after, free) and accelerations
       over the step allow;
     * a passive system (no belt, no continuous part (20)) gains no energy: the energy at t+dt
-      minus the load's work over the step is at most the energy at t_n (or that of the step
-      without contact forces, minus its load work), to 1e-10 relative, plus for frictional pairs
-      a second-order allowance (friction impulse x change of the slip speed over the step / 2).
+      minus the load's work over the step is at most the energy at t_n, to 1e-10 relative, plus
+      for frictional pairs a second-order allowance (friction impulse x change of the slip speed
+      over the step / 2). ``passive``: 0 not passive (no energy check), 2 the trapezoidal rule
+      (``beta0 = beta1 = 1/2``, which conserves the balance of a free step exactly), 1 another
+      GN22, whose free step does not: there the bound is the larger of the balance at t_n and
+      that of the step without contact forces. (With contact forces in ``a_n``, the free step's
+      balance includes their work over the step, so it is no bound for the trapezoidal rule.)
     """
-    for j in range(c):
+    for j in range(0 if energy_only else c):
         if st[j] == OPEN or graze[j]:
             continue
         if kind[j] == NORMAL:
             if st_prev[j] == OPEN:
                 tol_x = 1e-10 * (abs(gap[j]) + umax * rnorm[2 * j]) + 1e-300
                 if rq0[2 * j] + b0 * rfree[2 * j] - gap[j] < -tol_x:
-                    return 1
+                    return 1, 0.0
             sn = S[2 * j]
         else:
             sn = dt * ((1.0 - gam) * fn_prev[j] + gam * fn1[j])
         if frictional[j]:
-            kmax = max(ks[j], max(kfe[j], kfe_n[j]))
+            # |k_f(v)|: on the falling branch of (20) below zero the friction drives the slip
+            kmax = max(ks[j], max(abs(kfe[j]), abs(kfe_n[j])))
             if abs(S[2 * j + 1]) > kmax * abs(sn) * (1.0 + 1e-9) + 1e-300:
-                return 2
+                return 2, 0.0
     m2 = 2 * c
     for i in range(n):
         du = dfree[i]
         for r in range(m2):
             du -= Y[i, r] * g0[r]
+        dnew[i] = du
         unew[i] = q0[i] + b0 * du
         vv = q1[i] + (gam * dt) * du
         for r in range(m2):
@@ -387,21 +403,30 @@ def step_is_physical(c, n, kind, frictional, st, st_prev, graze, gap, rq0, rfree
         vnew[i] = vv
         ufree[i] = q0[i] + b0 * dfree[i]
         vfree[i] = q1[i] + (gam * dt) * dfree[i]
+        if energy_only:
+            continue
         bound = (dt * (abs(v[i]) + abs(vnew[i]) + abs(vfree[i]))
                  + dt * dt * (abs(a[i]) + abs(a[i] + dfree[i])))
         if abs(unew[i] - u[i]) > 1.5 * bound + 1e-12 * (abs(u[i]) + umax) + 1e-300:
-            return 3
-    if passive:
-        e0 = band_energy(Ms, Ks, u, v)
+            return 3, 0.0
+    e1 = 0.0
+    if passive != 0:
+        e0 = e0_given if e0_known else band_energy(Ms, Ks, u, v)
         e1 = band_energy(Ms, Ks, unew, vnew)
-        ef = band_energy(Ms, Ks, ufree, vfree)
         w = 0.0
-        wf = 0.0
         for i in range(n):
             w += 0.5 * (R_prev[i] + R[i]) * (unew[i] - u[i])
-            wf += 0.5 * (R_prev[i] + R[i]) * (ufree[i] - u[i])
-        # the balance E - W: at most that of t_n, or that of the free step (GN22 with
-        # beta0 != beta1 does not conserve the free energy exactly)
+        # the free step's energy sets the scale of round-off (a structure held at rest has
+        # e0 = e1 = 0 up to it)
+        ef = band_energy(Ms, Ks, ufree, vfree)
+        ref = e0
+        if passive == 1:
+            # the balance E - W: at most that of t_n, or that of the free step (GN22 other than
+            # the trapezoidal rule does not conserve the free energy exactly)
+            wf = 0.0
+            for i in range(n):
+                wf += 0.5 * (R_prev[i] + R[i]) * (ufree[i] - u[i])
+            ref = max(e0, ef - wf)
         scale = max(max(abs(e0), abs(ef)), max(abs(w), abs(e1)))
         # friction at a state change of a pair in contact (a stop, a breakaway, a reversal
         # inside the step) may move the balance by a second-order amount: the friction impulse
@@ -411,9 +436,80 @@ def step_is_physical(c, n, kind, frictional, st, st_prev, graze, gap, rq0, rfree
         for j in range(c):
             if frictional[j] and st[j] != OPEN and st_prev[j] != OPEN:
                 allow += 0.5 * abs(S[2 * j + 1]) * abs(vrow[2 * j + 1] - rv[2 * j + 1])
-        if e1 - w > max(e0, ef - wf) + 1e-10 * scale + allow:
-            return 4
-    return 0
+        if e1 - w > ref + 1e-10 * scale + allow:
+            return 4, e1
+    return 0, e1
+
+
+@njit(cache=True, error_model="numpy", _nrt=False)
+def place_on_surfaces(c, n, kind, gap, rows, rnorm, Z, DM, Ms, Ks, R, R_prev, u_n, v_n, u, v, wsf,
+                      wsi, du, Ku, Kdu, passive):
+    """Project the positions ``u`` at t+dt onto the surfaces of the normal pairs that
+    penetrate: ``u += s du`` with ``du = -M^-1 N_P^T (N_P M^-1 N_P^T)^-1 (N_P u - gap_P)`` (the
+    closest admissible positions in the kinetic metric; velocities unchanged). For a passive
+    system ``s`` in [0, 1] is the largest for which the energy balance of the step
+    ``E(u, v) - (R_n + R_{n+1})/2 (u - u_n)`` stays at most that of t_n (or where it already
+    is): the projection adds no energy. ``passive`` as in :func:`step_is_physical`. Returns
+    True if it moved anything.
+    """
+    rows_act = wsi[0]
+    m = 0
+    for j in range(c):
+        if kind[j] != NORMAL:
+            continue
+        s = 0.0
+        umax = 0.0
+        for i in range(n):
+            s += rows[2 * j, i] * u[i]
+            umax = max(umax, abs(u[i]))
+        pen = s - gap[j]
+        if pen > 1e-10 * (abs(gap[j]) + umax * rnorm[2 * j]) + 1e-300:
+            rows_act[m] = 2 * j
+            wsf[2 * c, m] = pen
+            m += 1
+    if m == 0:
+        return False
+    W = wsf[: 2 * c]
+    for a in range(m):
+        for b in range(m):
+            W[a, b] = DM[rows_act[a], rows_act[b]]
+    x = wsf[2 * c + 1]
+    if not small_solve(W, wsf[2 * c], m, x, wsi[1], wsf[2 * c + 2]):
+        return False
+    for i in range(n):
+        s = 0.0
+        for a in range(m):
+            s -= Z[i, rows_act[a]] * x[a]
+        du[i] = s
+    frac = 1.0
+    if passive != 0:
+        e_n = band_energy(Ms, Ks, u_n, v_n)
+        e_1 = band_energy(Ms, Ks, u, v)
+        for i in range(n):
+            e_1 -= 0.5 * (R_prev[i] + R[i]) * (u[i] - u_n[i])
+            Ku[i] = 0.0
+            Kdu[i] = 0.0
+        band_matvec_add(Ks, u, 1.0, Ku)
+        band_matvec_add(Ks, du, 1.0, Kdu)
+        lin = 0.0
+        quad = 0.0
+        for i in range(n):
+            lin += (Ku[i] - 0.5 * (R_prev[i] + R[i])) * du[i]
+            quad += 0.5 * du[i] * Kdu[i]
+        room = max(e_n - e_1, 0.0)  # the balance may rise to that of t_n, not beyond
+        if lin + quad > room:
+            if quad > 0.0:
+                frac = (-lin + np.sqrt(lin * lin + 4.0 * quad * room)) / (2.0 * quad)
+            elif lin > 0.0:
+                frac = room / lin
+            else:
+                frac = 1.0
+            frac = min(max(frac, 0.0), 1.0)
+    if frac <= 0.0:
+        return False
+    for i in range(n):
+        u[i] += frac * du[i]
+    return True
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)
@@ -428,15 +524,18 @@ def lcp_step(c, kind, frictional, st_prev, sg_prev, st, sg, gap, wsurf, ru, rq0,
        ``0 <= g0_N ⊥ gap - position >= 0``; Coulomb's law between ``g0_T`` and the slip velocity
        at t+dt (cone ``k_s`` for a pair stuck at t_n, ``k_f(v_n)`` for a sliding one; a slip that
        would reverse is solved again with ``k_s``: static friction takes over at a stop);
-    2. velocity jump ``g1`` of the placed pairs (matrix ``DM``): a plastic impact,
-       ``0 <= g1_N ⊥ -v_N >= 0``, with a tangential impulse inside its own cone.
+    2. velocity jump ``g1`` of the placed pairs (matrix ``DM``): a plastic impact on the
+       step's whole impulse ``S = dt ((1 - gam) g2_n + gam g0) + g1``, ``0 <= S_N ⊥ -v_N >= 0``
+       and ``S_T`` in the cone of ``S_N`` (maximal dissipation against the slip at t+dt). The
+       jump may be negative: placing a pair by the position level alone reflects its normal
+       velocity (the trapezoidal rule places it with ``v_N = -v_N^-``), and the jump takes that
+       back, as the paper's loop does with its equality rows.
 
-    Each level's multipliers are inside their cones, so the step's impulse ``S`` is. Returns
-    False if Lemke fails (not expected: both matrices are positive semi-definite).
+    Returns False if Lemke fails (not expected: both matrices are positive semi-definite).
     """
     lnm, ltm, lst, lst2 = li[0], li[1], li[2], li[3]
-    lco, lgk, lsg, lsgo, lsg2, ly0, gap_eff, mag = (lf[0], lf[1], lf[2], lf[3], lf[4], lf[5],
-                                                    lf[7], lf[8])
+    lco, lgk, lsg, lsgo, lsg2, ly0, gap_eff, mag, s0 = (lf[0], lf[1], lf[2], lf[3], lf[4],
+                                                        lf[5], lf[7], lf[8], lf[9])
     maxpiv = 50 * (4 * c + 1)
     for j in range(c):
         graze[j] = False
@@ -464,8 +563,13 @@ def lcp_step(c, kind, frictional, st_prev, sg_prev, st, sg, gap, wsurf, ru, rq0,
         if lnm[j] != 0 and frictional[j]:
             ltm[j] = 1
             lco[j] = ks[j] if st_prev[j] == STICK else kfe_n[j]
+            if st_prev[j] == SLIP and kfe_n[j] < 0.0:
+                # the falling branch of (20) below zero has no cone: the pair slides on in its
+                # direction at t_n with the friction along the slip, as the law says
+                ltm[j] = 2
+                lsg[j] = sg_prev[j]
     relaxed = False
-    for attempt in range(3):
+    for attempt in range(c + 3):
         for r in range(2 * c):
             if abs(ly0[r]) <= 1e-12 * mag[r]:
                 ly0[r] = 0.0
@@ -493,6 +597,20 @@ def lcp_step(c, kind, frictional, st_prev, sg_prev, st, sg, gap, wsurf, ru, rq0,
                     and lsgo[j] != sg_prev[j]):
                 lco[j] = ks[j]
                 again = True
+        for j in range(c):
+            # a pair the free motion left open but the others' forces push into its surface:
+            # a candidate too (else it would end inside)
+            if kind[j] == NORMAL and lnm[j] == 0:
+                s = 0.0
+                for rr in range(2 * c):
+                    s += DA[2 * j, rr] * g0[rr]
+                tol_x = 1e-10 * (abs(gap[j]) + umax * rnorm[2 * j]) + 1e-300
+                if rq0[2 * j] + b0 * (rfree[2 * j] - s) - gap_eff[j] > tol_x:
+                    lnm[j] = 1
+                    if frictional[j]:
+                        ltm[j] = 1
+                        lco[j] = ks[j] if st_prev[j] == STICK else max(kfe_n[j], 0.0)
+                    again = True
         if not again:
             break
     for r in range(2 * c):
@@ -510,13 +628,20 @@ def lcp_step(c, kind, frictional, st_prev, sg_prev, st, sg, gap, wsurf, ru, rq0,
             if g0[2 * j] > 0.0 or rq0[2 * j] + b0 * (rfree[2 * j] - s) - gap_eff[j] > -tol_x:
                 placed = 1
         lnm[j] = placed
-        ltm[j] = 1 if (placed == 1 and frictional[j]) else 0
+        ltm[j] = (ltm[j] if ltm[j] == 2 else 1) if (placed == 1 and frictional[j]) else 0
         lgk[j] = 0.0
-        ly0[2 * j] = vrow[2 * j]
-        ly0[2 * j + 1] = vrow[2 * j + 1] - wsurf[j]
+        # the unknown of a placed pair is its whole impulse over the step: g1 + s0
+        s0[2 * j] = dt * ((1.0 - gam) * g2_prev[2 * j] + gam * g0[2 * j]) if placed else 0.0
+        s0[2 * j + 1] = (dt * ((1.0 - gam) * g2_prev[2 * j + 1] + gam * g0[2 * j + 1])
+                         if ltm[j] != 0 else 0.0)
+    for j in range(c):
         for r in (2 * j, 2 * j + 1):
-            if abs(ly0[r]) <= 1e-12 * (abs(rq1[r]) + b1 * abs(rfree[r]) + abs(wsurf[j])):
-                ly0[r] = 0.0
+            s = vrow[r] - (wsurf[j] if r == 2 * j + 1 else 0.0)
+            size = abs(rq1[r]) + b1 * abs(rfree[r]) + abs(wsurf[j])
+            for rr in range(2 * c):
+                s += DM[r, rr] * s0[rr]
+                size += abs(DM[r, rr] * s0[rr])
+            ly0[r] = 0.0 if abs(s) <= 1e-12 * size else s
     status, piv = solve_contact(DM, ly0, lnm, ltm, lco, lgk, lsg, lst, lsgo, g1, lst2, lsg2,
                                 Mm, T, fv, iv, maxpiv)
     counts[0] += 1
@@ -524,25 +649,30 @@ def lcp_step(c, kind, frictional, st_prev, sg_prev, st, sg, gap, wsurf, ru, rq0,
     if status != 0:
         return False
     for j in range(c):
-        if kind[j] == NORMAL and g0[2 * j] <= 0.0 and g1[2 * j] <= 0.0:
-            st[j] = OPEN
-            sg[j] = 1.0
-        elif kind[j] == NORMAL and g1[2 * j] > 0.0:
+        for r in (2 * j, 2 * j + 1):
+            S[r] = dt * ((1.0 - gam) * g2_prev[r] + gam * g0[r]) + g1[r] - s0[r]
+            g1[r] -= s0[r]
+        if kind[j] == NORMAL and lnm[j] == 1 and S[2 * j] > 0.0:
             st[j] = lst2[j]
             sg[j] = lsg2[j]
+        elif kind[j] == NORMAL and g0[2 * j] <= 0.0:
+            st[j] = OPEN
+            sg[j] = 1.0
+        elif kind[j] == NORMAL and lnm[j] == 1:
+            # placed with no impulse over the step (its jump cancels the force's): it leaves
+            st[j] = OPEN
+            sg[j] = 1.0
         else:
             st[j] = lst[j]
             sg[j] = lsgo[j]
-        for r in (2 * j, 2 * j + 1):
-            S[r] = dt * ((1.0 - gam) * g2_prev[r] + gam * g0[r]) + g1[r]
     return True
 
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)
-def impulse_step(c, kind, frictional, st_prev, st, sg, gap, wsurf, rq0, rq1, rfree, b0, b1, dt,
-                 gam, umax, rnorm, ks, kfe_n, fn1, g2_prev, DA, DM, g0, g1, vrow, S, graze, li,
-                 lf, Mm, T, fv, iv, counts):
+def impulse_step(c, kind, frictional, st_prev, sg_prev, st, sg, gap, wsurf, rq0, rq1, rfree, b0,
+                 b1, dt, gam, umax, rnorm, ks, kfe_n, fn1, g2_prev, DA, DM, g0, g1, vrow, S, graze,
+                 li, lf, Mm, T, fv, iv, counts):
     """The step on the impulse level alone, the last resort of a step whose position-level LCP
     has no solution or raises the energy: no forces at t+dt that place pairs (``g0 = 0``), one
     LCP for the velocity jump of every candidate pair (closed at t_n, or made to penetrate by
@@ -574,6 +704,11 @@ def impulse_step(c, kind, frictional, st_prev, st, sg, gap, wsurf, rq0, rq1, rfr
         if lnm[j] != 0 and frictional[j]:
             ltm[j] = 1
             lco[j] = ks[j] if st_prev[j] == STICK else kfe_n[j]
+            if st_prev[j] == SLIP and kfe_n[j] < 0.0:
+                # the falling branch of (20) below zero has no cone: the pair slides on in its
+                # direction at t_n with the friction along the slip, as the law says
+                ltm[j] = 2
+                lsg[j] = sg_prev[j]
         ly0[2 * j] = vrow[2 * j]
         ly0[2 * j + 1] = vrow[2 * j + 1] - wsurf[j]
         for r in (2 * j, 2 * j + 1):
@@ -607,15 +742,15 @@ def workspace(n, c, max_iter):
             np.zeros((7, c), np.int64), np.zeros((3, c), np.bool_),
             np.zeros((2 * c + 3, 2 * c)), np.zeros((2, 2 * c), np.int64),
             np.zeros((2, h, c), np.int64), np.zeros((2, h, c)),
-            np.zeros((8, c), np.int64), np.zeros((10, max(2 * c, 1))), np.zeros((5, n)),
-            np.zeros(12, np.int64)) + contact_lcp.workspace(c)
+            np.zeros((8, c), np.int64), np.zeros((10, max(2 * c, 1))), np.zeros((6, n)),
+            np.zeros(14, np.int64)) + contact_lcp.workspace(c)
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)
 def run(Lfac, Lm, Ms, Cs, Ks, has_damping, rows, Y, Z, CZ, DA, DM, DCZ,
         kind, has_t, kf, ks, gap, wsurf, cgamma, ca, cb, cbeta, fn_grid, load_grid, load_vecs,
         load_sig, load_mode, dt, beta0, beta1, u0, v0, a_free0, st_v0, vslip0, kfe0, tol_v0,
-        rest_from, rest_tol, max_iter, paper_step,
+        rest_from, rest_tol, max_iter, paper_step, events,
         U, V, A, ST, SG, FN, FT, SN, STI, L0, L1, ITERS,
         wn, wr, wc, wci, wcb, wsf, wsi, whi, whf, li, lf, wn2, counts, Mm, T, fv, iv):
     """Integrate from step 0 to the last row of U.
@@ -624,9 +759,15 @@ def run(Lfac, Lm, Ms, Cs, Ks, has_damping, rows, Y, Z, CZ, DA, DM, DCZ,
     ``a_free0`` and the closed pairs ``st_v0``. Returns (status, last_step, info_pair,
     impulse_level_resolutions). ``paper_step``: 0 the loop checked, with the LCP fall-back;
     1 the paper's loop alone (its failures end the run, no checks, no static stick at stops);
-    2 the LCP alone. ``counts`` (int, 8): [0] LCPs of the step, [1] Lemke pivots, [2] impulse-level
+    2 the LCP alone. ``events``: True for the in-step event corrections (an impact's tangential
+    travel before theta*dt, the turning-point and breakaway impulses, static friction tried at a
+    stop inside the step, a loaded pair that opens redone with its release at t_n); False for
+    the step without them (every state change at the end of its step: first order).
+    ``counts`` (int, 13): [0] LCPs of the step, [1] Lemke pivots, [2] impulse-level
     (Painleve) resolutions, [3] loop answers rejected by the checks, [4] loop failures (cycle,
-    cap, contradictory constraints), [5] acceleration-level LCPs.
+    cap, contradictory constraints), [5] acceleration-level LCPs, [6..9] rejections by check,
+    [10] mid-step placements, [11] impulse-only steps, [12] steps redone with a release at t_n,
+    [13] steps whose positions were projected onto the surfaces (:func:`place_on_surfaces`).
 
     Compiled without numba's reference counting (``_nrt=False``), like its helpers: each array
     argument of a call, each view, costs an atomic increment and decrement that numba's pruning
@@ -652,16 +793,21 @@ def run(Lfac, Lm, Ms, Cs, Ks, has_damping, rows, Y, Z, CZ, DA, DM, DCZ,
     frictional, moving, graze = wcb[0], wcb[1], wcb[2]
     hist_st, acc_hist_st, hist_sg, acc_hist_sg = whi[0], whi[1], whf[0], whf[1]
     turned, theta_turn = li[4], lf[6]
-    u_end, v_end, u_fr, v_fr, R_prev = wn2[0], wn2[1], wn2[2], wn2[3], wn2[4]
-    passive = True
+    u_end, v_end, u_fr, v_fr, R_prev, d_end = wn2[0], wn2[1], wn2[2], wn2[3], wn2[4], wn2[5]
+    e_valid = False  # e_last: the energy at t_n, known from the previous step's check
+    e_last = 0.0
+    e_end = 0.0
+    end_known = False
+    # 2: passive, trapezoidal rule; 1: passive, another GN22; 0: not passive
+    passive = 2 if (beta0 == 0.5 and beta1 == 0.5) else 1
     for j in range(c):
         frictional[j] = has_t[j] and kf[j] > 0.0  # by the Coulomb coefficient, not the sliding one
         sg0[j] = sg[j] = sg_acc[j] = 1.0
         kfe[j] = kfe_n[j] = kf[j]  # sliding coefficients with the continuous part (now, at t_n)
         fn0[j] = fn_grid[0, j]
         if wsurf[j] != 0.0 or cgamma[j] > 0.0:
-            passive = False  # a belt or the falling branch of (20) can feed energy in
-    if paper_step == 1:
+            passive = 0  # a belt or the falling branch of (20) can feed energy in
+    if paper_step == 1 or not events:
         for j in range(c):
             turned[j] = 3  # the paper's turning point: the slip reverses, no static stick
     # initial state: the contact forces the initial state needs, and consistent accelerations
@@ -717,7 +863,8 @@ def run(Lfac, Lm, Ms, Cs, Ks, has_damping, rows, Y, Z, CZ, DA, DM, DCZ,
                 R[i] = 0.0
         for j in range(c):
             fn1[j] = fn_grid[k + 1, j]
-        for attempt in range(2):
+        inside_before = counts[10] + counts[11]
+        for attempt in range(c + 1):  # each redo releases one pair or more at t_n
             # predictors and the free acceleration increment: A' dfree = R - M a - C q1 - K q0
             for i in range(n):
                 q0[i] = u[i] + dt * v[i] + 0.5 * dt * dt * a[i]
@@ -763,7 +910,7 @@ def run(Lfac, Lm, Ms, Cs, Ks, has_damping, rows, Y, Z, CZ, DA, DM, DCZ,
             # a pair open at t_n that closes in this step, at theta*dt (free-flight gap linear in
             # time): if it sticks, it keeps the tangential travel of the flight before the impact
             for j in range(c):
-                if kind[j] == NORMAL and st_prev[j] == OPEN and b0 > 0.0:
+                if events and kind[j] == NORMAL and st_prev[j] == OPEN and b0 > 0.0:
                     free = rq0[2 * j] + b0 * rfree[2 * j]
                     gap_n = gap[j] - ru[2 * j]
                     theta = gap_n / (free - ru[2 * j]) if free > ru[2 * j] else 0.0
@@ -791,7 +938,8 @@ def run(Lfac, Lm, Ms, Cs, Ks, has_damping, rows, Y, Z, CZ, DA, DM, DCZ,
             it = 0
             converged = False
             use_lcp = paper_step == 2  # 2: the LCP alone (a check of the fall-back)
-            if paper_step != 1:
+            end_known = False  # the checked state at t+dt (u_end, v_end, d_end) is the step's
+            if paper_step != 1 and events:
                 for jj in range(c):
                     turned[jj] = 0
             while it < max_iter and not use_lcp:
@@ -909,7 +1057,8 @@ def run(Lfac, Lm, Ms, Cs, Ks, has_damping, rows, Y, Z, CZ, DA, DM, DCZ,
                                 fn_end = g0[2 * j] if kind[j] == NORMAL else fn1[j]
                                 h0 = abs(g2_prev[2 * j + 1]) - ks[j] * fn_prev[j]
                                 h1 = abs(g0[2 * j + 1]) - ks[j] * fn_end
-                                if st_prev[j] == STICK and h0 <= 1e-12 * ks[j] * fn_prev[j] and h1 > 0.0:
+                                if (events and st_prev[j] == STICK
+                                        and h0 <= 1e-12 * ks[j] * fn_prev[j] and h1 > 0.0):
                                     # breakaway at theta*dt (holding force linear in time): the
                                     # friction impulse is the holding force's up to theta*dt and the
                                     # kinetic one after it, not the trapezoidal end-point average
@@ -943,7 +1092,8 @@ def run(Lfac, Lm, Ms, Cs, Ks, has_damping, rows, Y, Z, CZ, DA, DM, DCZ,
                                         g1_known[2 * j + 1] = 0.0
                                     else:
                                         g1_known[2 * j + 1] = (kf[j] * fn_prev[j] * dt * 2.0
-                                                               * sg[j] * (theta - (1.0 - gam)))
+                                                               * sg[j] * (theta - (1.0 - gam))
+                                                               if events else 0.0)
                                         sg[j] = -sg[j]
                                 else:
                                     st[j] = STICK
@@ -965,7 +1115,7 @@ def run(Lfac, Lm, Ms, Cs, Ks, has_damping, rows, Y, Z, CZ, DA, DM, DCZ,
             # a loaded pair that opens: the step is redone below with its release at t_n, and
             # the redone step is the one checked
             releasing = False
-            if attempt == 0 and not use_lcp:
+            if events and attempt < c and not use_lcp:
                 for j in range(c):
                     if (kind[j] == NORMAL and st[j] == OPEN and st_prev[j] != OPEN
                             and g2_prev[2 * j] > 0.0):
@@ -976,38 +1126,48 @@ def run(Lfac, Lm, Ms, Cs, Ks, has_damping, rows, Y, Z, CZ, DA, DM, DCZ,
                 # the loop's answer must be physical: a pair it closes is one the free motion
                 # makes penetrate, friction inside the cone, no energy created, no DOF moved
                 # further than its motion over the step allows; else the step's LCP decides
-                failed = step_is_physical(c, n, kind, frictional, st, st_prev, graze, gap, rq0,
-                                          rfree, b0, umax, rnorm, S, ks, kfe, kfe_n, fn_prev, fn1,
-                                          dt, gam, u, v, a, q0, q1, dfree, Y, Z, g0, g1, Ms, Ks,
-                                          R, R_prev, u_end, v_end, u_fr, v_fr, passive, vrow, rv)
+                failed, e_end = step_is_physical(
+                    False, c, n, kind, frictional, st, st_prev, graze, gap, rq0, rfree, b0, umax,
+                    rnorm, S, ks, kfe, kfe_n, fn_prev, fn1, dt, gam, u, v, a, q0, q1, dfree, Y, Z,
+                    g0, g1, Ms, Ks, R, R_prev, u_end, v_end, u_fr, v_fr, d_end, passive, vrow, rv,
+                    e_valid, e_last)
+                end_known = failed == 0
                 if failed != 0:
                     use_lcp = True
                     counts[3] += 1
                     counts[5 + failed] += 1
             lcp_used = use_lcp
             if use_lcp:
+                end_known = False
                 ok = lcp_step(c, kind, frictional, st_prev, sg_prev, st, sg, gap, wsurf, ru, rq0,
                               rq1, rfree, b0, b1, dt, gam, umax, rnorm, ks, kf, kfe_n, fn1,
                               g2_prev, DA, DM, g0, g1, vrow, S, graze, li, lf, Mm, T, fv, iv,
                               counts)
                 releasing = False
                 for j in range(c):
-                    if (ok and attempt == 0 and kind[j] == NORMAL and st[j] == OPEN
+                    if (ok and events and attempt < c and kind[j] == NORMAL and st[j] == OPEN
                             and st_prev[j] != OPEN and g2_prev[2 * j] > 0.0):
                         releasing = True
-                if paper_step == 0 and ok and not releasing and step_is_physical(
-                        c, n, kind, frictional, st, st_prev, graze, gap, rq0, rfree, b0, umax,
-                        rnorm, S, ks, kfe, kfe_n, fn_prev, fn1, dt, gam, u, v, a, q0, q1, dfree, Y,
-                        Z, g0, g1, Ms, Ks, R, R_prev, u_end, v_end, u_fr, v_fr, passive, vrow, rv) == 4:
-                    ok = False
+                if paper_step == 0 and ok and not releasing:
+                    # the energy check alone: the LCP meets the others by construction (and a
+                    # failed earlier check must not hide an energy rise)
+                    failed, e_end = step_is_physical(
+                        True, c, n, kind, frictional, st, st_prev, graze, gap, rq0, rfree, b0,
+                        umax, rnorm, S, ks, kfe, kfe_n, fn_prev, fn1, dt, gam, u, v, a, q0, q1,
+                        dfree, Y, Z, g0, g1, Ms, Ks, R, R_prev, u_end, v_end, u_fr, v_fr, d_end,
+                        passive, vrow, rv, e_valid, e_last)
+                    end_known = failed == 0
+                    if failed == 4:
+                        ok = False
                 if not ok:
                     # the position-level LCP has no solution (even placed at mid-step) or its
                     # answer raises the energy: the step on the impulse level alone
+                    end_known = False
                     counts[11] += 1
-                    if not impulse_step(c, kind, frictional, st_prev, st, sg, gap, wsurf, rq0,
-                                        rq1, rfree, b0, b1, dt, gam, umax, rnorm, ks, kfe_n, fn1,
-                                        g2_prev, DA, DM, g0, g1, vrow, S, graze, li, lf, Mm, T,
-                                        fv, iv, counts):
+                    if not impulse_step(c, kind, frictional, st_prev, sg_prev, st, sg, gap,
+                                        wsurf, rq0, rq1, rfree, b0, b1, dt, gam, umax, rnorm, ks,
+                                        kfe_n, fn1, g2_prev, DA, DM, g0, g1, vrow, S, graze, li,
+                                        lf, Mm, T, fv, iv, counts):
                         for j in range(c):
                             if frictional[j] and not (kfe_n[j] >= 0.0 and kfe[j] >= 0.0):
                                 # the falling branch of (20) below zero: the paper's breakdown
@@ -1017,7 +1177,7 @@ def run(Lfac, Lm, Ms, Cs, Ks, has_damping, rows, Y, Z, CZ, DA, DM, DCZ,
             # would push for half a step after the release and feed energy in.
             # Redo the step with the release at t_n: that force removed from a_n.
             released = False
-            if attempt == 0:
+            if events and attempt < c:
                 for j in range(c):
                     if (kind[j] == NORMAL and st[j] == OPEN and st_prev[j] != OPEN
                             and g2_prev[2 * j] > 0.0):
@@ -1030,6 +1190,7 @@ def run(Lfac, Lm, Ms, Cs, Ks, has_damping, rows, Y, Z, CZ, DA, DM, DCZ,
                         released = True
             if not released:
                 break
+            counts[12] += 1
         ITERS[k + 1] = it
         # new state: U = q0 + b0 d, V = V^- - Z g1, a from the acceleration level
         for j in range(c):
@@ -1072,7 +1233,7 @@ def run(Lfac, Lm, Ms, Cs, Ks, has_damping, rows, Y, Z, CZ, DA, DM, DCZ,
                 for j in range(c):
                     st_acc[j] = st[j]
                     sg_acc[j] = sg[j]
-            if sweep == 1 or lcp_used:
+            if sweep == 1 or lcp_used or not events:
                 break
             # breakaway inside the step: the holding force left the static cone at theta*dt
             # (linear in time); from there the pair slid under kinetic friction. The missing
@@ -1095,6 +1256,7 @@ def run(Lfac, Lm, Ms, Cs, Ks, has_damping, rows, Y, Z, CZ, DA, DM, DCZ,
                     broke = True
             if not broke:
                 break
+            end_known = False
             ok = solve_level(DM, st, sg, kind, kfe, vrow, vtarget, g1_known, g1, wsf, wsi)
             if not ok:
                 return 4, k + 1, -1, counts[2]
@@ -1102,15 +1264,24 @@ def run(Lfac, Lm, Ms, Cs, Ks, has_damping, rows, Y, Z, CZ, DA, DM, DCZ,
                 S[r] = dt * ((1.0 - gam) * g2_prev[r] + gam * g0[r]) + g1[r]
         finite = True
         for i in range(n):
-            dd = dfree[i]
-            for r in range(2 * c):
-                dd -= Y[i, r] * g0[r]
-            unew = q0[i] + b0 * dd
-            vnew = q1[i] + b1 * dd
-            anew = a[i] + dd
-            for r in range(2 * c):
-                vnew -= Z[i, r] * g1[r]
-                anew += Z[i, r] * (g0[r] - g2[r]) + CZ[i, r] * g1[r]
+            if end_known:
+                # the state the check computed (the same operations, so the same numbers)
+                dd = d_end[i]
+                unew = u_end[i]
+                vnew = v_end[i]
+                anew = a[i] + dd
+                for r in range(2 * c):
+                    anew += Z[i, r] * (g0[r] - g2[r]) + CZ[i, r] * g1[r]
+            else:
+                dd = dfree[i]
+                for r in range(2 * c):
+                    dd -= Y[i, r] * g0[r]
+                unew = q0[i] + b0 * dd
+                vnew = q1[i] + b1 * dd
+                anew = a[i] + dd
+                for r in range(2 * c):
+                    vnew -= Z[i, r] * g1[r]
+                    anew += Z[i, r] * (g0[r] - g2[r]) + CZ[i, r] * g1[r]
             u[i] = unew
             v[i] = vnew
             a[i] = anew
@@ -1118,6 +1289,16 @@ def run(Lfac, Lm, Ms, Cs, Ks, has_damping, rows, Y, Z, CZ, DA, DM, DCZ,
                 finite = False
         if not finite:
             return 5, k + 1, -1, counts[2]
+        e_valid = end_known and passive != 0
+        e_last = e_end
+        if counts[10] + counts[11] != inside_before:
+            # pairs placed beyond their gap (mid-step placement, or the impulse level alone):
+            # projected onto it in the step that put them there, the positions alone, as far
+            # as that adds no energy (a later projection would move a body at rest)
+            if place_on_surfaces(c, n, kind, gap, rows, rnorm, Z, DM, Ms, Ks, R, R_prev, U[k],
+                                 V[k], u, v, wsf, wsi, G, q0, q1, passive):
+                counts[13] += 1
+            e_valid = False
         for i in range(n):
             U[k + 1, i] = u[i]
             V[k + 1, i] = v[i]

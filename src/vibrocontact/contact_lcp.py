@@ -184,22 +184,144 @@ def _lemke_from(T, rhs, basis, m, cand, max_pivots, pivots):
     return PIVOT_CAP, pivots
 
 
+#: passes of :func:`_solve_guess` (complementary swaps of the guessed basis) before Lemke
+GUESS_PASSES = 4
+
+
+@njit(cache=True, error_model="numpy", _nrt=False, inline="always")
+def _solve_guess(Mm, q, m, warm, z, A, b, idx, inb, typed, vtype):
+    """The complementary basis of the guess solved directly, with a few block swaps.
+
+    Each pass solves ``z_B = -Mm_BB^-1 q_B`` (B the basic unknowns, LU with partial pivoting
+    of the k x k principal block in the scratch ``A``) and checks ``z_B >= 0`` and ``w_N =
+    q_N + Mm_NB z_B >= 0`` to round-off of the terms of each row; every violating index is
+    swapped (z_i < 0 leaves the basis, w_i < 0 enters it: the block principal pivoting of
+    Judice and Pires) and the next pass solves again, at most :data:`GUESS_PASSES` passes.
+    With the contact LCP's unknowns (``typed``; ``vtype[i]`` 1 and 2 the facets ``beta+-`` of
+    a pair, at ``i`` and ``i + 1``, its slack ``sigma`` after them) a facet that must
+    enter while the pair's other facet is basic replaces it, and the pair's ``sigma`` stays: a
+    reversed slip (an open pair's slip guessed with the wrong sign, a stick whose friction
+    changes sign) is one swap, where two plain swaps would make the block singular.
+    ``warm`` is not changed (``inb``, int scratch, holds the working basis). Writes ``z``
+    (zeros off the basis); returns True for a solution, False (z then meaningless) for a
+    singular block or no solution within the passes: then Lemke decides.
+
+    Why: on a resting or steadily sliding structure the pair states, hence the basis, rarely
+    change from one solve to the next, and one O(k^3 / 3) factorisation replaces pivoting
+    the guess into the tableau (k pivots of O(2 m^2) each) and Lemke's path after it; where a
+    few pairs change state (a node lifts off, a slip stops) the swaps find the new basis.
+    Block pivoting alone has no guarantee for these matrices (not P-matrices); Lemke has.
+    """
+    qmax = 0.0
+    for i in range(m):
+        qmax = max(qmax, abs(q[i]))
+        inb[i] = 1 if warm[i] != 0 else 0
+    for sweep in range(GUESS_PASSES):
+        k = 0
+        for i in range(m):
+            z[i] = 0.0
+            if inb[i] != 0:
+                idx[k] = i
+                k += 1
+        amax = 0.0
+        for r in range(k):
+            b[r] = -q[idx[r]]
+            for c in range(k):
+                A[r, c] = Mm[idx[r], idx[c]]
+                amax = max(amax, abs(A[r, c]))
+        tol = 1e-12 * amax * k
+        for col in range(k):
+            p = col
+            for r in range(col + 1, k):
+                if abs(A[r, col]) > abs(A[p, col]):
+                    p = r
+            if not abs(A[p, col]) > tol:
+                return False  # singular (dependent rows, a zero cone): Lemke decides
+            if p != col:
+                for c in range(k):
+                    A[col, c], A[p, c] = A[p, c], A[col, c]
+                b[col], b[p] = b[p], b[col]
+            piv = A[col, col]
+            for r in range(col + 1, k):
+                f = A[r, col] / piv
+                if f != 0.0:
+                    for c in range(col + 1, k):
+                        A[r, c] -= f * A[col, c]
+                    b[r] -= f * b[col]
+        zmax = 0.0
+        for r in range(k - 1, -1, -1):
+            acc = b[r]
+            for c in range(r + 1, k):
+                acc -= A[r, c] * b[c]
+            b[r] = acc / A[r, r]
+            zmax = max(zmax, abs(b[r]))
+        # round-off of z_B and of w: relative to their own size and to the data's (degenerate
+        # problems, e.g. the velocity jump of resting pairs, have z and q at round-off of zero)
+        ztol = 1e-11 * max(zmax, qmax / amax) if amax > 0.0 else 0.0
+        swaps = 0
+        for r in range(k):
+            z[idx[r]] = b[r]
+        # inb: 1 basic, 0 not; during the pass -1 (basic, leaves) and 2 (not, enters)
+        keep_sigma = -1
+        for i in range(m):
+            if inb[i] == 1 or inb[i] == -1:
+                if inb[i] == 1 and z[i] < -ztol and i != keep_sigma:
+                    inb[i] = -1
+                    swaps += 1
+                continue
+            w = q[i]
+            size = abs(q[i])
+            for r in range(k):
+                t = Mm[i, idx[r]] * b[r]
+                w += t
+                size += abs(t)
+            if w < -1e-11 * size - 1e-13 * qmax:
+                inb[i] = 2
+                swaps += 1
+                if typed and (vtype[i] == 1 or vtype[i] == 2):
+                    other = i + 1 if vtype[i] == 1 else i - 1
+                    if inb[other] == 1 or inb[other] == -1:
+                        inb[other] = -1  # the slip reverses: one facet for the other
+                        keep_sigma = i + 2 if vtype[i] == 1 else i + 1
+                        if inb[keep_sigma] == -1:
+                            inb[keep_sigma] = 1
+        for i in range(m):
+            inb[i] = 1 if inb[i] >= 1 else 0
+        if swaps == 0:
+            for i in range(m):
+                z[i] = max(z[i], 0.0)
+            return True
+    return False
+
+
 @njit(cache=True, error_model="numpy", _nrt=False)
 def lemke(Mm, q, m, warm, z, T, rhs, basis, cand, max_pivots):
     """Solve the LCP ``w = Mm z + q >= 0, z >= 0, w.z = 0`` (the leading ``m x m`` of ``Mm``).
 
-    ``warm[i]`` (int) is 1 where ``z_i`` is guessed basic (positive); the guess is pivoted in
-    first and kept if it is feasible, else Lemke runs from it, and from the cold start (basis
-    ``w``, covering vector 1) if that ends on a ray. Writes ``z``; returns ``(status, pivots)``
-    with status 0 solved, 1 ray (no solution found: for a copositive-plus ``Mm`` the LCP is then
-    infeasible), 2 pivot cap. ``T`` (m, 2m+1), ``rhs``, ``basis``, ``cand`` (int) are scratch.
+    ``warm[i]`` (int) is 1 where ``z_i`` is guessed basic (positive); the guess is solved
+    directly first (:func:`_solve_guess`, with a few block swaps) and kept if that gives a
+    solution; else it is pivoted into the tableau and Lemke runs from it, and from the cold
+    start (basis ``w``, covering vector 1) if that ends on a ray. Writes ``z``; returns
+    ``(status, pivots)`` with status 0 solved, 1 ray (no solution found: for a
+    copositive-plus ``Mm`` the LCP is then infeasible), 2 pivot cap; ``pivots`` counts the
+    tableau pivots, and 1 for a guess solved directly. ``T`` (m, 2m+1), ``rhs``, ``basis``,
+    ``cand`` (int) are scratch.
     """
+    return _lemke(Mm, q, m, warm, z, T, rhs, basis, cand, max_pivots, False, warm)
+
+
+@njit(cache=True, error_model="numpy", _nrt=False, inline="always")
+def _lemke(Mm, q, m, warm, z, T, rhs, basis, cand, max_pivots, typed, vtype):
+    """:func:`lemke`; ``typed``: ``vtype`` gives the contact LCP's unknowns (see
+    :func:`_solve_guess`)."""
     pivots = 0
     status = RAY
     nwarm = 0
     for i in range(m):
         if warm[i] != 0:
             nwarm += 1
+    if nwarm > 0 and _solve_guess(Mm, q, m, warm, z, T, rhs, cand, basis, typed, vtype):
+        return SOLVED, 1
     for attempt in range(2):
         if attempt == 1 and nwarm == 0:
             break
@@ -316,7 +438,13 @@ def solve_contact(W, y0, nmode, tmode, coef, gn_known, sgn, st_guess, sg_guess, 
         # warm start from the guessed pair state
         st = st_guess[ja]
         pos = sg_guess[ja] >= 0.0
-        if ta == 0:
+        if st == OPEN and ta != 0:
+            # an open pair's sliding-speed slack is basic, sigma = |y_t| >= 0 (sigma = 0 would
+            # need y_t = 0), with the facet of the slip's sign at a zero multiplier: the slip
+            # guessed from the row without the unknown forces
+            pos = yfix[2 * ja + 1] >= 0.0
+            warm[a] = 1 if ta == 3 or (ta == 1) == pos else 0
+        elif ta == 0:
             warm[a] = 1 if st != OPEN else 0
         elif ta == 1:
             warm[a] = 1 if (st != OPEN and pos) or nmode[ja] == N_KNOWN and st != OPEN and pos else 0
@@ -324,7 +452,7 @@ def solve_contact(W, y0, nmode, tmode, coef, gn_known, sgn, st_guess, sg_guess, 
             warm[a] = 1 if st != OPEN and not pos else 0
         else:
             warm[a] = 1 if st == SLIP else 0
-    status, pivots = lemke(Mm, q, m, warm, z, T, rhs, basis, cand, max_pivots)
+    status, pivots = _lemke(Mm, q, m, warm, z, T, rhs, basis, cand, max_pivots, True, vtype)
     for r in range(2 * c):
         g[r] = gfix[r]
     for a in range(m):

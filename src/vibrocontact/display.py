@@ -32,6 +32,7 @@ from numbers import Real
 from typing import Any, NamedTuple
 
 import matplotlib
+import numpy as np
 
 __all__ = [
     "BOOK_BUILD_ENV",
@@ -753,3 +754,483 @@ def _decode_first_frame(html: str) -> bytes:
     start = html.index(marker) + len(marker)
     end = html.index('"', start)
     return base64.b64decode(html[start:end].replace("\\n", ""))
+
+
+# ------------------------------------------------------------------ chapter tables and figures
+# Small formatters the chapters call in one line: results in, Markdown text or a figure out.
+
+
+def kernel_compilations() -> dict[str, int]:
+    """How many kernel specialisations this process compiled (``"compiled"``) and loaded
+    from numba's on-disk cache (``"loaded"``) so far, over the compiled functions of
+    :mod:`vibrocontact._kernel` and :mod:`vibrocontact.contact_lcp`."""
+    from . import _kernel, contact_lcp
+
+    out = {"compiled": 0, "loaded": 0}
+    for module in (_kernel, contact_lcp):
+        for obj in vars(module).values():
+            stats = getattr(obj, "stats", None)
+            if stats is not None and hasattr(stats, "cache_misses"):
+                out["compiled"] += sum(stats.cache_misses.values())
+                out["loaded"] += sum(stats.cache_hits.values())
+    return out
+
+
+def first_call_note(seconds: float, counts: Mapping[str, int]) -> str:
+    """The sentence a chapter shows after its first :func:`~vibrocontact.integrate` call:
+    its measured wall time ``seconds`` and what numba did (``counts`` from
+    :func:`kernel_compilations`)."""
+    what = (f"it compiled {counts['compiled']} kernel specialisation(s)"
+            if counts["compiled"] else
+            f"it loaded {counts['loaded']} compiled kernel(s) from numba's cache")
+    return (f"**The first call compiles.** The solver's kernels are compiled by numba the "
+            f"first time a fresh environment runs them (`benchmarks/cold_start.py` measures "
+            f"how long that takes); the compiled code is cached on disk, and the README's "
+            f"set-up (`tools/setup-venv.sh`, which runs `python -m vibrocontact.warmup`) "
+            f"compiles it once, so that later runs start at once. In this build the call "
+            f"above took {seconds:.2f} s: {what}.")
+
+
+def case_label(name: str) -> str:
+    """A verification case's name with its friction coefficients typeset."""
+    return name.replace("k_s = k_f", "$k_s = k_f$").replace("k_s > k_f", "$k_s > k_f$")
+
+
+def impacts_markdown(impacts: Sequence[Mapping], slide: Mapping) -> str:
+    """Table of :func:`vibrocontact.studies.verification_runs.oblique_impacts` and the stop
+    of the sliding case ``slide`` (an ``oblique_impact_case`` with gravity)."""
+    rows = ["| $v_t$ | $v_n$ | $k_f$ | computed $v_t'$ | exact $v_t'$ |",
+            "|---|---|---|---|---|"]
+    rows += [f"| {c['v_t']:+.2f} | {c['v_n']:.2f} | {c['k_f']:.1f} | {c['v_after']:+.15f} "
+             f"| {c['exact_v_after']:+.15f} |" for c in impacts]
+    return ("\n".join(rows) + f"\n\nWith gravity: stop at $x$ = {slide['stop_position']:.6f}"
+            f" (exact {slide['exact_stop_position']:.6f}).")
+
+
+def bars_markdown(bars: Mapping) -> str:
+    """Table of :func:`vibrocontact.studies.verification_runs.bar_impacts`."""
+    rows = ["| elements | contact time ($2L/c = 2$) | rebound speed ($v_0 = 1$) |",
+            "|---|---|---|"]
+    rows += [f"| {n} | {d:.4f} | {r:.4f} |"
+             for n, d, r in zip(bars["sizes"], bars["durations"], bars["rebounds"])]
+    return ("\n".join(rows) + "\n\nThe rebound deficit $1 - v_r$ falls like "
+            f"$h^{{{bars['deficit_order']:.2f}}}$ with the element length $h$.")
+
+
+def event_orders_markdown(events: Mapping) -> str:
+    """Table of :func:`vibrocontact.studies.paper_step.event_correction_orders`: the observed
+    order of each case as printed and with the event corrections, and the ratio of their
+    errors at the finest step."""
+    rows = ["| case | order, as printed | order, with corrections "
+            "| error ratio at the finest $\\Delta t$ |", "|---|---:|---:|---:|"]
+    for name, (_, errors, order) in events["without"].items():
+        _, errors_c, order_c = events["with"][name]
+        rows.append(f"| {case_label(name)} | {order:.2f} | {order_c:.2f} "
+                    f"| {errors[-1] / errors_c[-1]:.3g} |")
+    return "\n".join(rows)
+
+
+def plot_event_convergence(events: Mapping, names: Sequence[str]):
+    """Log-log error against the step for ``names``, as printed (squares, dashed) and with
+    the event corrections (circles), with slopes 1 and 2 for reference."""
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(7, 4.4))
+    for colour, name in zip(("C0", "C1", "C2", "C3", "C4"), names):
+        for key, style, text in (("with", "o-", "corrected"), ("without", "s--", "as printed")):
+            dts, errs, order = events[key][name]
+            ax.loglog(dts, errs, style, color=colour,
+                      label=f"{name}, {text} ({order:.2f})")
+    dts = np.asarray(events["with"][names[0]][0])
+    for slope, scale in ((1, 1.5e-1), (2, 3e-2)):
+        ax.loglog(dts, scale * (dts / dts[0]) ** slope, "k:", lw=1)
+        ax.annotate(f"slope {slope}", (dts[0], scale), xytext=(4, 0),
+                    textcoords="offset points", fontsize=9, va="center")
+    ax.set_xlabel(r"time step $\Delta t$")
+    ax.set_ylabel("error")
+    ax.legend(fontsize=9, loc="upper center", bbox_to_anchor=(0.5, -0.18), ncol=2)
+    return fig
+
+
+def passes_markdown(share: Mapping) -> str:
+    """Table of :func:`vibrocontact.studies.paper_step.iteration_share`: passes of the loop
+    per step, per case, and the share of steps that took more than one."""
+    rows = ["| case | steps | 1 pass | 2 | 3 | ≥ 4 | state changes "
+            "| of which > 1 pass |", "|---|---|---|---|---|---|---|---|"]
+    for name, c in share["per case"].items():
+        steps = sum(c[k] for k in (1, 2, 3, 4))
+        rows.append(f"| {case_label(name)} | {steps} | {c[1]} | {c[2]} | {c[3]} | {c[4]} "
+                    f"| {c['state changes']} | {c['extra at a change']} |")
+    return ("\n".join(rows) + f"\n\nSteps with more than one pass: {share['iterating']} of "
+            f"{share['steps']} ({100 * share['share']:.2f} %), {share['at events']} of them "
+            f"at a change of the pair's state.")
+
+
+def plot_stability_maps(maps: Mapping):
+    """The speed chapter's three stability maps (from :func:`vibrocontact.work_precision.
+    stability_map_data`), each with its theoretical limit dashed: ``dt ~ 1/alpha`` fitted
+    through the measured point nearest ``alpha = 1e3``, ``dt = 2/sqrt(k_N/m)`` and
+    ``dt = 2/omega_max`` of the free bar (consistent mass: ``2 sqrt(3)`` per element)."""
+    import matplotlib.pyplot as plt
+
+    from .plotting import stability_map_axes
+
+    arc, pen, expl = maps["arctan"], maps["penalty"], maps["explicit"]
+    i = np.nanargmin(np.abs(np.log(arc["values"] / 1e3)))
+    c_line = arc["largest_stable_dt"][i] * arc["values"][i]
+    w_per_element = 2 * np.sqrt(3)
+    lines = [(lambda dt: c_line / dt, r"$\Delta t \propto 1/\alpha$",
+              "arctan law (paper, eq. 3'), Coulomb oscillator"),
+             (lambda dt: (2 / dt) ** 2, r"$\Delta t = 2/\sqrt{k_N/m}$",
+              "penalty normal spring, bounce"),
+             (lambda dt: 2 / (w_per_element * dt), r"$\Delta t = 2/\omega_{\max}$",
+              "explicit central difference, free bar")]
+    fig, axes = plt.subplots(3, 1, figsize=(8.5, 16), layout="constrained")
+    for ax, d, (line, label, title) in zip(axes, (arc, pen, expl), lines):
+        stability_map_axes(d["dts"], d["values"], d["works"], ax=ax,
+                           xlabel=r"time step $\Delta t$", ylabel=d["ylabel"], line=line,
+                           line_label=label)
+        ax.set_title(title)
+    return fig
+
+
+def phi_checks_markdown(checks: Sequence[Mapping]) -> str:
+    """Table of the checks behind the vibromotor's default angle
+    (:func:`vibrocontact.scenes.vibromotor.default_phi_deg`)."""
+    rows = ["| $\\varphi$ | opens | first re-closing $t/T$ | impulse at "
+            "$N$ / $2N$ / $4N$ | ratio $4N/2N$ | smooth $S_N$ | impact |",
+            "|---:|---|---:|---:|---:|---:|---|"]
+    for c in checks:
+        imp = " / ".join("–" if not np.isfinite(x) else f"{x:.2e}" for x in c["impulse"])
+        rows.append(f"| {c['phi_deg']:g}° | {'yes' if c['opens'] else 'no'} | "
+                    f"{c['t_close']:.3f} | {imp} | {c['impulse_ratio']:.2f} | "
+                    f"{c['smooth_impulse']:.1e} | {'**yes**' if c['impacts'] else 'no'} |")
+    return "\n".join(rows).replace("nan", "–")
+
+
+def integrator_map_markdown(label: str, m: Mapping) -> str:
+    """Table of one :func:`vibrocontact.scenes.vibromotor.integrator_map`: a row per angle,
+    a column per model size, each cell ``ok``, ``stick xN``, ``energy``, ... ."""
+    from .scenes.vibromotor import map_cell
+
+    rows = [f"| {label}: $\\varphi$ | " + " | ".join(f"{n} el." for n in m["elements"])
+            + " |", "|---:|" + "---|" * len(m["elements"])]
+    for phi, status, forced in zip(m["phis_deg"], m["status"], m["forced"]):
+        rows.append(f"| {phi:g}° | " + " | ".join(map_cell(s, f)
+                                                 for s, f in zip(status, forced)) + " |")
+    return "\n".join(rows)
+
+
+def plot_wedge(study: Mapping):
+    """The wedge: path against the exact one (left) and the convergence of both families
+    (right). Returns ``(figure, {family: observed order})``."""
+    import matplotlib.pyplot as plt
+
+    from . import multi_contact as mc
+
+    fig, (ax0, ax1) = plt.subplots(1, 2, figsize=(9, 3.6))
+    s = np.linspace(-0.6, 0.6, 3)
+    ax0.plot(s, np.abs(s) * math.tan(mc.WEDGE["angle"]), "k-", lw=2)
+    ax0.plot(*study["history"]["exact"]["u"].T, "k--", lw=1, label="exact")
+    ax0.plot(*study["history"]["result"].u[::10].T, "o", ms=3, label="integrate")
+    ax0.set_xlabel("$x$")
+    ax0.set_ylabel("$y$")
+    ax0.set_aspect("equal")
+    ax0.set_ylim(-0.05, 1.05)
+    ax0.legend()
+    orders = mc.convergence_plot(ax1, {f: (study["dts"], [c["error"] for c in study[f]])
+                                       for f in ("constraint", "moreau-jean")},
+                                 reference_order=1)
+    ax1.set_ylabel("max |u - u_exact|")
+    return fig, orders
+
+
+def plot_frame(study: Mapping):
+    """The frame landing: the centre of mass over time (left) and the convergence of ours
+    and Siconos (right). Returns ``(figure, {name: observed order})``."""
+    import matplotlib.pyplot as plt
+
+    from . import multi_contact as mc
+
+    ref, runs, sic = study["reference"], study["runs"], study["siconos"]
+    fig, (ax0, ax1) = plt.subplots(1, 2, figsize=(9, 3.6))
+    ax0.plot(ref["result"].t, 1e3 * (ref["com_y"] + 0.05), "k-", lw=1,
+             label="ours, reference")
+    ax0.plot(runs[0]["result"].t, 1e3 * (runs[0]["com_y"] + 0.05), "--",
+             label=f"ours, dt = {1e3 * study['dts'][0]:g} ms")
+    studies = {"constraint": (study["dts"], study["errors"])}
+    if sic is not None:
+        ax0.plot(sic[0]["t"], 1e3 * (sic[0]["com_y"] + 0.05), ":",
+                 label=f"Siconos, dt = {1e3 * study['dts'][0]:g} ms")
+        studies["Siconos Moreau-Jean"] = (study["siconos_dts"], study["siconos_errors"])
+    ax0.set_ylim(-1, 12)
+    ax0.set_xlabel("time (s)")
+    ax0.set_ylabel("centre of mass above rest (mm)")
+    ax0.legend()
+    orders = mc.convergence_plot(ax1, studies, reference_order=2)
+    ax1.set_ylabel("error of rebound and final position")
+    return fig, orders
+
+
+def frame_markdown(study: Mapping, orders: Mapping) -> str:
+    """Table of the frame study's references and orders, and a note on Siconos."""
+    from . import multi_contact as mc
+
+    ref, sic_ref = study["reference"], study["siconos_reference"]
+    lines = ["| | rebound (mm) | final position (mm) | observed order |",
+             "|---|---|---|---|",
+             f"| ours, reference | {1e3 * ref['rebound']:.4f} | "
+             f"{1e3 * ref['final_position']:.3f} | {orders['constraint']:.2f} |"]
+    if sic_ref is None:
+        note = ("Siconos is not installed on this machine (Debian's `python3-siconos` under "
+                "`/usr/bin/python3`), so its curve is missing here.")
+    else:
+        lines.append(f"| Siconos, reference | {1e3 * sic_ref['rebound']:.4f} | "
+                     f"{1e3 * sic_ref['final_position']:.3f} | "
+                     f"{orders['Siconos Moreau-Jean']:.2f} |")
+        note = (f"The two references differ by {mc.frame_error(sic_ref, ref):.1e} "
+                f"(relative); the errors at the finest step measured are "
+                f"{study['errors'][-1]:.1e} (ours, {1e3 * study['dts'][-1]:g} ms) and "
+                f"{study['siconos_errors'][-1]:.1e} (Siconos, "
+                f"{1e3 * study['siconos_dts'][-1]:g} ms).")
+    return "\n".join(lines) + "\n\n" + note
+
+
+def plot_friction_sets(kf_fn: float = 1.0, alphas=(20.0, 100.0, 1000.0)):
+    """Coulomb's set-valued law (thick) and its arctan regularisations (paper, eq. (3')),
+    ``F_T/(k_f F_N)`` against the slip velocity."""
+    import matplotlib.pyplot as plt
+
+    from . import friction_laws as fl
+
+    v = np.linspace(-0.2, 0.2, 2001)
+    lower, upper = fl.coulomb_friction_set(v, kf_fn)
+    fig, ax = plt.subplots(figsize=(6.0, 3.6))
+    ax.plot(v[v < 0], upper[v < 0], "k", lw=2.5, label="Coulomb, set-valued")
+    ax.plot(v[v > 0], lower[v > 0], "k", lw=2.5)
+    ax.plot([0, 0], [-kf_fn, kf_fn], "k", lw=2.5)
+    for alpha_T, style in zip(alphas, ("C0--", "C1-.", "C2:")):
+        ax.plot(v, fl.arctan_friction(v, kf_fn, alpha_T), style,
+                label=rf"arctan, $\alpha_T = {alpha_T:g}$")
+    ax.set_xlabel(r"slip velocity $v = P_T\dot U$")
+    ax.set_ylabel(r"$F_T / (k_f F_N)$")
+    ax.legend(fontsize=9)
+    return fig
+
+
+def creep_markdown(study: Mapping) -> str:
+    """Table of the friction chapter's explicit/implicit creep study (final slip velocity
+    over the creep velocity, Newton iterations), with the explicit step limit."""
+    creep, dt_limit = study["creep"], study["dt_limit"]
+    rows = ["| run | $\\Delta t/\\Delta t_\\mathrm{explicit}$ | final $v/v_\\mathrm{creep}$ "
+            "| Newton iterations per step |", "|---|---|---|---|"]
+    for factor, velocity in study["explicit"].items():
+        rows.append(f"| explicit | {factor:g} | {velocity[-1] / creep:+.4f} | – |")
+    rows.append(f"| implicit + Newton | {study['implicit_factor']:g} "
+                f"| {study['implicit'][-1] / creep:+.4f} "
+                f"| ≤ {study['newton_iterations'].max()} |")
+    return (f"Explicit limit {{eq}}`fl-explicit-limit`: $2m/c$ = {dt_limit:.5f}; creep "
+            f"velocity $\\tan(\\pi f/2k_fF_N)/\\alpha_T$ = {creep:.5f} ($m = k_fF_N = 1$, "
+            f"$\\alpha_T = 200$).\n\n" + "\n".join(rows))
+
+
+def plot_creep(study: Mapping):
+    """Slip velocity over the creep velocity against time for the explicit and implicit runs
+    of the creep study."""
+    import matplotlib.pyplot as plt
+
+    creep, dt_limit = study["creep"], study["dt_limit"]
+    fig, ax = plt.subplots(figsize=(6.4, 3.8))
+    curves = [(rf"explicit, $\Delta t = {f:g}\,\Delta t_\mathrm{{explicit}}$", vel, f)
+              for f, vel in study["explicit"].items()]
+    curves.append((rf"implicit + Newton, $\Delta t = {study['implicit_factor']:g}\,"
+                   r"\Delta t_\mathrm{explicit}$", study["implicit"], study["implicit_factor"]))
+    for (label, velocity, factor), style in zip(curves, ("C0o-", "C3s-", "C2^-")):
+        ax.plot(np.arange(velocity.size) * factor * dt_limit, velocity / creep, style,
+                ms=3, lw=0.8, label=label)
+    ax.axhline(1.0, color="0.4", lw=0.8, ls=":")
+    ax.set_xlabel(r"time $t$ (units of $m = k_fF_N = 1$)")
+    ax.set_ylabel(r"$v\,/\,v_\mathrm{creep}$")
+    ax.set_xlim(0, 60 * 1.2 * dt_limit)
+    ax.legend(fontsize=9, loc="upper center", bbox_to_anchor=(0.5, -0.2), ncol=1)
+    return fig
+
+
+def plot_family20(v_reversal: Mapping, v_star: float, v_zero: float,
+                  gammas=(0, 20, 40, 60, 80)):
+    """The paper's friction family (its eq. (20)) for ``gammas``, ``-F_T/(k_f F_N)`` against
+    the slip velocity, with the bracket's peak ``v_star`` and second zero ``v_zero``."""
+    import matplotlib.pyplot as plt
+
+    from . import friction_laws as fl
+
+    v = np.linspace(0.0, 1.3 * max(v_reversal.values()), 1500)[1:]
+    fig, ax = plt.subplots(figsize=(6.4, 4.0))
+    for number, (g, style) in enumerate(zip(gammas, ("k-", "C0-", "C1-", "C2-", "C3-")),
+                                        start=1):
+        ax.plot(v, -fl.family20(v, 1.0, g), style, label=rf"{number}: $\gamma_V = {g}$")
+    ax.axvline(v_star, color="0.4", lw=0.8, ls="--")
+    ax.axvline(v_zero, color="0.4", lw=0.8, ls=":")
+    ax.annotate(r"$v^*$", (v_star, 0.1), xytext=(3, 0), textcoords="offset points")
+    ax.annotate(r"$\ln(b/a)/\beta_V$", (v_zero, 0.1), xytext=(3, 0),
+                textcoords="offset points")
+    ax.axhline(0, color="k", lw=0.5)
+    ax.set_ylim(-0.5, 2.0)
+    ax.set_xlabel(r"slip velocity $v$ (units in which $\beta_V = 10$)")
+    ax.set_ylabel(r"$-F_T\,/\,(k_f F_N)$, $v > 0$")
+    ax.legend(fontsize=9)
+    return fig
+
+
+def plot_stability_region(settings: Mapping):
+    """GN22's stability region in the ``(beta1, beta0)`` plane: the conditional limit
+    ``Omega_crit`` (contours), the unconditionally stable and the unstable regions, and the
+    named ``settings`` (``{name: (beta0, beta1)}``) as markers."""
+    import matplotlib.pyplot as plt
+
+    from . import newmark
+
+    grid1, grid0 = np.meshgrid(np.linspace(0.0, 1.2, 241), np.linspace(0.0, 1.2, 241))
+    limit = np.vectorize(newmark.stability_limit)(grid0, grid1)
+    fig, ax = plt.subplots(figsize=(6.4, 4.8))
+    finite = np.where(np.isfinite(limit) & (limit > 0), limit, np.nan)
+    contours = ax.contourf(grid1, grid0, finite, levels=[0, 2, 3, 4, 6, 10, 20],
+                           cmap="Blues_r")
+    fig.colorbar(contours, ax=ax, label=r"conditional limit $\Omega_\mathrm{crit}$")
+    ax.fill_between([0.5, 1.2], [0.5, 1.2], 1.2, color="C2", alpha=0.35,
+                    label=r"unconditionally stable")
+    ax.fill_betweenx([0, 1.2], 0, 0.5, color="C3", alpha=0.25,
+                     label=r"unstable, $\beta_1 < 1/2$")
+    for (name, (beta0, beta1)), marker in zip(settings.items(), "osD^"):
+        ax.plot(beta1, beta0, marker, color="k", label=name)
+    ax.set_xlabel(r"$\beta_1 = \gamma$")
+    ax.set_ylabel(r"$\beta_0 = 2\beta$")
+    ax.set_xlim(0, 1.2)
+    ax.set_ylim(0, 1.2)
+    ax.legend(fontsize=9, loc="upper left")
+    return fig
+
+
+def plot_spectral_radius(settings: Mapping, omega_dt, rho_infinity: float):
+    """Spectral radius of GN22's one-step map against ``omega dt`` for the named
+    ``settings``, with each conditional limit (dotted) and ``rho_infinity`` of the last."""
+    import matplotlib.pyplot as plt
+
+    from . import newmark
+    from .studies.gn22_claims import spectral_radius
+
+    fig, ax = plt.subplots(figsize=(6.4, 3.8))
+    for (name, (beta0, beta1)), style in zip(settings.items(), ("C0-", "C1--", "C3-.", "C2-")):
+        ax.semilogx(omega_dt, [spectral_radius(w, beta0, beta1) for w in omega_dt], style,
+                    label=name)
+        if np.isfinite(newmark.stability_limit(beta0, beta1)):
+            ax.axvline(newmark.stability_limit(beta0, beta1), color=style[:2], lw=0.7,
+                       ls=":")
+    ax.axhline(rho_infinity, color="C2", lw=0.7, ls=":")
+    ax.set_ylim(0.0, 1.6)
+    ax.set_xlabel(r"$\Omega = \omega\,\Delta t$")
+    ax.set_ylabel(r"spectral radius $\rho(\mathbf{A})$")
+    ax.legend(fontsize=9)
+    return fig
+
+
+def wall_step_markdown(step: Mapping) -> str:
+    """Table of :func:`vibrocontact.derived.wall_impact_step`."""
+    return (
+        "| quantity | value |\n|---|---|\n"
+        f"| end position $U_3$ (wall at 0.01) | {step['U'][2]:.6f} |\n"
+        f"| $\\lambda_0$ (force) | {step['lambda0']:.4f} |\n"
+        f"| $\\lambda_1$ (impulse of the jump) | {step['lambda1']:+.4f} |\n"
+        f"| $S_N$ by {{eq}}`gn22-impulse` | {step['impulse']:.4f} |\n"
+        f"| arrival momentum $m\\dot u_3$ | {step['arrival_momentum']:.4f} |\n"
+        f"| $(F_N(t) + F_N(t+\\Delta t))\\Delta t/2 + \\lambda_1$ "
+        f"| {step['end_force_reading']:+.4f} |\n"
+        f"| largest difference from a direct KKT solve | {step['kkt_error']:.1e} |\n"
+        f"| momentum balance residual with $S_N$ | {step['momentum_error']:.1e} |")
+
+
+def plot_lamination_loss(tube_ratio: float, x_check, F_fd, x_one_percent: float,
+                         f_one_percent: Mapping):
+    """Eddy loss of a sheet over the classical formula against ``x = b/delta``: the exact
+    factor, the two low-frequency formulas (the tube model at ``tube_ratio``), the
+    high-frequency limit and the finite-difference check points; the 1 % point marked with
+    each material's frequency (``{name: Hz}``)."""
+    import matplotlib.pyplot as plt
+
+    from . import eddy
+
+    fig, ax = plt.subplots(figsize=(6.4, 4.0))
+    x = np.geomspace(0.05, 100.0, 400)
+    ax.loglog(x, eddy.lamination_loss_factor(x), "k", label="exact sheet, $F(x)$")
+    ax.loglog(x, np.ones_like(x), "C0--", label="classical sheet, eq. (15)")
+    ax.loglog(x, np.full_like(x, tube_ratio), "C1--", label="tube model, eq. (18)")
+    ax.loglog(x, 3 / x, "C2:", label="high-frequency limit $3/x$")
+    ax.loglog(x_check, F_fd, "ko", mfc="none", label="finite differences (phasor)")
+    ax.axvline(x_one_percent, color="0.5", lw=0.8)
+    note = "\n".join(f"{name}: {eddy.format_frequency(f1)}" for name, f1 in f_one_percent.items())
+    ax.annotate("eq. (15) 1 % high\n" + note, (x_one_percent, 2.4), xytext=(4, 0),
+                textcoords="offset points", fontsize=9, va="bottom")
+    ax.set_xlabel(r"$x = b/\delta$ (sheet thickness over skin depth)")
+    ax.set_ylabel(r"loss / eq. (15) at equal mean $\hat B$")
+    ax.set_ylim(0.02, 8)
+    ax.legend(fontsize=9, loc="lower left")
+    return fig
+
+
+def plot_biased_losses(results: Mapping, B_dc: float, shown=(0.5, 1.6)):
+    """A biased sine flux (top) and its instantaneous loss (bottom): the low-frequency law
+    and the diffusion solution at the ``shown`` values of ``x = b/delta`` (``results`` from
+    :func:`vibrocontact.eddy.biased_sine_sheet_losses` keyed by ``x``; the thinnest sheet's
+    flux and law are drawn)."""
+    import matplotlib.pyplot as plt
+
+    fig, (ax_b, ax_p) = plt.subplots(2, 1, figsize=(6.4, 5.0), sharex=True)
+    phase, flux, law, _ = results[min(results)]
+    ax_b.plot(phase, flux, "k")
+    ax_b.axhline(B_dc, color="0.5", lw=0.8, ls="--")
+    ax_b.set_ylabel(r"$B(t)$ (T)")
+    ax_p.plot(phase, law, "k", lw=2, label=r"low-frequency law $b^2\dot B^2V/(12\rho)$")
+    for x_value, style in zip(shown, ("C0--", "C1-.")):
+        ax_p.plot(phase, results[x_value][3], style,
+                  label=f"diffusion in the sheet, $x = {x_value}$")
+    ax_p.set_xlabel(r"time $t/T$ (last computed period)")
+    ax_p.set_ylabel(r"$p(t)\,/\,P_{(15)}(B_a)$")
+    ax_p.legend(fontsize=9)
+    return fig
+
+
+def resolution_markdown(study: Mapping, spp_default: int, spp_map: int) -> str:
+    """The UKP's coarsest converged steps per period per model and quantity (from
+    :func:`vibrocontact.scenes.ukp.time_convergence`), and the defaults chosen from them."""
+    names = {"psi_max": "$\\psi_{max}$", "t_max": "$T_{max}$",
+             "mean_velocity_min": "min mean velocity"}
+    finest = int(study["ladder"][-1])
+    rows = ["| model | " + " | ".join(names.values()) + " |", "|---|---:|---:|---:|"]
+    for i, e in enumerate(study["elements"]):
+        rows.append(f"| {e} elements | " + " | ".join(
+            str(study["converged"][q][i]) if study["converged"][q][i] else f"> {finest}"
+            for q in names) + " |")
+    return ("Coarsest converged steps per period (0.2 %):\n\n" + "\n".join(rows)
+            + f"\n\nDefault: **{spp_default}** steps per period; the maps of "
+            f"$\\psi_{{max}}$ alone: **{spp_map}**.")
+
+
+def element_markdown(ec: Mapping) -> str:
+    """The UKP's element convergence (from :func:`vibrocontact.scenes.ukp.
+    element_convergence`): error and envelope per model size, the reference, the choice."""
+    sizes = list(ec["elements"])
+    return ("| elements | " + " | ".join(str(e) for e in sizes) + " |\n"
+            "|---|" + "---:|" * len(sizes) + "\n"
+            "| error [%] | " + " | ".join(f"{100 * x:.2f}" for x in ec["relative_error"][:, -1])
+            + " |\n| envelope [%] | " + " | ".join(f"{100 * x:.2f}" for x in ec["envelope"])
+            + f" |\n\nReference $\\psi_{{max}}$ = {ec['reference_psi_max']:.4f} (spread of "
+            f"the three reference models {100 * ec['reference_spread']:.2f} %); smallest "
+            f"model within {100 * ec['tolerance']:g} %: **{ec['smallest']} elements**.")
+
+
+def mode_markdown(first_mode: Mapping, continuum: float) -> str:
+    """Table of the first elastic frequency per model size and the continuum's."""
+    return ("| elements | " + " | ".join(str(e) for e in first_mode) + " | continuum |\n"
+            "|---|" + "---:|" * (len(first_mode) + 1) + "\n"
+            "| first elastic $\\tilde\\omega$ | "
+            + " | ".join(f"{w:.4f}" for w in first_mode.values()) + f" | {continuum:.4f} |")

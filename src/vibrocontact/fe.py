@@ -1,9 +1,10 @@
 """Finite elements for rods and planar frames: element matrices, assembly, clamping, damping.
 
-Plain functions returning dense ``numpy`` arrays (the models of this project have at most a
-few hundred DOF; the integrator accepts dense or sparse). Units are whatever consistent set
-the caller uses: lengths in m, ``EA`` in N, ``EI`` in N m^2, ``rhoA`` in kg/m give K in N/m,
-M in kg, frequencies in rad/s. Displacements are positive along the element's axis (``u``)
+Plain functions returning dense ``numpy`` arrays, or ``scipy.sparse.csr_array`` with
+``sparse=True`` (assembled entry by entry, never densified: the form for models of thousands
+to millions of DOF, which :class:`vibrocontact.Model` keeps sparse). Units are whatever
+consistent set the caller uses: lengths in m, ``EA`` in N, ``EI`` in N m^2, ``rhoA`` in kg/m
+give K in N/m, M in kg, frequencies in rad/s. Displacements are positive along the element's axis (``u``)
 and to its left (``v``, the axis turned +90 degrees); rotations ``theta`` are counter-clockwise.
 
 The paper's units (Barauskas 1992, text after eq. 19) for the one-element free-free rod are
@@ -32,6 +33,7 @@ import math
 
 import numpy as np
 import scipy.linalg
+import scipy.sparse as sp
 
 from .model import _flag, _integer, _real, _real_array
 
@@ -109,13 +111,14 @@ def frame_element(length: float, EA: float, EI: float, rhoA: float) -> tuple[np.
     return k, m
 
 
-def assemble_chain(k_e: np.ndarray, m_e: np.ndarray, n_elements: int) -> tuple[np.ndarray, np.ndarray]:
+def assemble_chain(k_e: np.ndarray, m_e: np.ndarray, n_elements: int,
+                   sparse: bool = False) -> tuple[np.ndarray, np.ndarray]:
     """Assemble ``n_elements`` equal two-node elements joined end to end.
 
     The DOFs per node are ``k_e.shape[0] // 2``; global DOFs are numbered node by node,
-    left to right (node ``i`` owns ``i*d .. i*d + d-1``), so K and M are banded.
-    Returns dense ``(K, M)`` of size ``(n_elements + 1) * d`` (dense is deliberate: the
-    models here are small; wrap in ``scipy.sparse.csr_array`` if needed).
+    left to right (node ``i`` owns ``i*d .. i*d + d-1``), so K and M are banded (half-bandwidth
+    ``2 d - 1``). Returns ``(K, M)`` of size ``(n_elements + 1) * d``: dense arrays, or
+    ``scipy.sparse.csr_array`` with ``sparse=True`` (memory and time linear in the size).
 
     Examples
     --------
@@ -136,6 +139,13 @@ def assemble_chain(k_e: np.ndarray, m_e: np.ndarray, n_elements: int) -> tuple[n
     n_elements = _integer("n_elements", n_elements, low=1)
     d = k_e.shape[0] // 2
     n = (n_elements + 1) * d
+    if _flag("sparse", sparse):
+        local = np.arange(2 * d)
+        dofs = np.arange(n_elements)[:, None] * d + local[None, :]  # (elements, 2d)
+        i = np.broadcast_to(dofs[:, :, None], (n_elements, 2 * d, 2 * d)).ravel()
+        j = np.broadcast_to(dofs[:, None, :], (n_elements, 2 * d, 2 * d)).ravel()
+        return tuple(sp.csr_array((np.broadcast_to(a, (n_elements, 2 * d, 2 * d)).ravel(),
+                                   (i, j)), shape=(n, n)) for a in (k_e, m_e))
     K = np.zeros((n, n))
     M = np.zeros((n, n))
     for e in range(n_elements):
@@ -149,7 +159,8 @@ def clamp(K: np.ndarray, M: np.ndarray, dofs) -> tuple[np.ndarray, np.ndarray, n
     """Remove clamped (zero-displacement) DOFs.
 
     ``dofs``: indices of the clamped DOFs. Returns ``(K_reduced, M_reduced, kept)`` where
-    ``kept`` holds the original index of each remaining DOF, in increasing order.
+    ``kept`` holds the original index of each remaining DOF, in increasing order. Sparse
+    ``K`` and ``M`` give sparse results (``csr_array``).
 
     Examples
     --------
@@ -162,7 +173,7 @@ def clamp(K: np.ndarray, M: np.ndarray, dofs) -> tuple[np.ndarray, np.ndarray, n
     array([[ 2., -1.],
            [-1.,  1.]])
     """
-    K, M = _finite_matrix("K", K), _finite_matrix("M", M)
+    K, M = _finite_matrix("K", K, keep_sparse=True), _finite_matrix("M", M, keep_sparse=True)
     if K.shape != M.shape:
         raise ValueError(f"K and M must have the same shape, got {K.shape} and {M.shape}")
     n = K.shape[0]
@@ -170,12 +181,14 @@ def clamp(K: np.ndarray, M: np.ndarray, dofs) -> tuple[np.ndarray, np.ndarray, n
     if clamped.size and (clamped.min() < 0 or clamped.max() >= n):
         raise ValueError(f"clamped dofs must lie in 0..{n - 1}, got {clamped.tolist()}")
     kept = np.setdiff1d(np.arange(n), clamped)
-    return K[np.ix_(kept, kept)], M[np.ix_(kept, kept)], kept
+    return (*(sp.csr_array(A[kept][:, kept]) if sp.issparse(A) else A[np.ix_(kept, kept)]
+              for A in (K, M)), kept)
 
 
 def bar_model(n_elements: int, length: float = 1.0, EA: float = 1.0, rhoA: float = 1.0,
-              clamped_left: bool = False) -> tuple[np.ndarray, np.ndarray]:
-    """Uniform rod of ``n_elements`` equal bar elements; returns ``(M, K)`` (dense).
+              clamped_left: bool = False, sparse: bool = False) -> tuple[np.ndarray, np.ndarray]:
+    """Uniform rod of ``n_elements`` equal bar elements; returns ``(M, K)``, dense, or
+    ``scipy.sparse.csr_array`` (tridiagonal) with ``sparse=True``.
 
     DOFs are the axial node displacements [m], left to right, positive to the right.
     With ``clamped_left`` the left node is removed, so DOF 0 is the second node.
@@ -188,20 +201,25 @@ def bar_model(n_elements: int, length: float = 1.0, EA: float = 1.0, rhoA: float
     ((5, 5), 1.0)
     >>> fe.bar_model(4, clamped_left=True)[0].shape
     (4, 4)
+    >>> M, K = fe.bar_model(100_000, sparse=True)  # 100,001 DOF in a few MB
+    >>> type(K).__name__, K.nnz
+    ('csr_array', 300001)
     """
     n_elements = _integer("n_elements", n_elements, low=1)
     clamped_left = _flag("clamped_left", clamped_left)
     length, EA, rhoA = _check_positive(length=length, EA=EA, rhoA=rhoA)
     k_e, m_e = bar_element(length / n_elements, EA, rhoA)
-    K, M = assemble_chain(k_e, m_e, n_elements)
+    K, M = assemble_chain(k_e, m_e, n_elements, sparse=sparse)
     if clamped_left:
         K, M, _ = clamp(K, M, [0])
     return M, K
 
 
 def frame_model(n_elements: int, length: float, EA: float, EI: float, rhoA: float,
-                clamped_left: bool = True) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Straight uniform planar frame (rod + Euler-Bernoulli beam) along x; returns ``(M, K, dofs)``.
+                clamped_left: bool = True, sparse: bool = False
+                ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Straight uniform planar frame (rod + Euler-Bernoulli beam) along x; returns ``(M, K, dofs)``
+    (``M``, ``K`` dense, or ``scipy.sparse.csr_array`` with ``sparse=True``).
 
     ``dofs[i] = (iu, iv, itheta)`` are the indices of node ``i``'s ``u``, ``v``, ``theta``
     in the returned matrices (node 0 at the left end), ``-1`` for a clamped DOF; so the
@@ -222,7 +240,7 @@ def frame_model(n_elements: int, length: float, EA: float, EI: float, rhoA: floa
     clamped_left = _flag("clamped_left", clamped_left)
     length, EA, EI, rhoA = _check_positive(length=length, EA=EA, EI=EI, rhoA=rhoA)
     k_e, m_e = frame_element(length / n_elements, EA, EI, rhoA)
-    K, M = assemble_chain(k_e, m_e, n_elements)
+    K, M = assemble_chain(k_e, m_e, n_elements, sparse=sparse)
     index = np.arange(K.shape[0])
     if clamped_left:
         K, M, kept = clamp(K, M, [0, 1, 2])
@@ -267,7 +285,7 @@ def mass_damping(M, mu_over_m: float):
     array([[0.1, 0. ],
            [0. , 0.2]])
     """
-    _finite_matrix("M", M)
+    M = _finite_matrix("M", M, keep_sparse=True)
     return _real("mu_over_m", mu_over_m, low=0.0) * M
 
 
@@ -284,7 +302,7 @@ def stiffness_damping(K, c: float):
     array([[ 0.01, -0.01],
            [-0.01,  0.01]])
     """
-    _finite_matrix("K", K)
+    K = _finite_matrix("K", K, keep_sparse=True)
     return _real("c", c, low=0.0) * K
 
 
@@ -323,9 +341,9 @@ def rayleigh_damping(M, K, mode1: tuple[float, float], mode2: tuple[float, float
     >>> fe.modal_damping_ratios(M, K, C, 2).round(12)
     array([0.02, 0.02])
     """
-    _same_square(M=M, K=K)
+    mats = _same_square(keep_sparse=True, M=M, K=K)
     alpha, beta = rayleigh_coefficients(mode1, mode2)
-    return alpha * M + beta * K
+    return alpha * mats["M"] + beta * mats["K"]
 
 
 def modal_damping_ratios(M, K, C, count: int | None = None) -> np.ndarray:
@@ -395,8 +413,18 @@ def natural_frequencies(M, K, count: int | None = None) -> np.ndarray:
     return natural_modes(M, K, count)[0]
 
 
-def _finite_matrix(name: str, A) -> np.ndarray:
-    """Dense float copy of a square matrix of finite real numbers (dense or scipy.sparse)."""
+def _finite_matrix(name: str, A, keep_sparse: bool = False) -> np.ndarray:
+    """Float copy of a square matrix of finite real numbers: dense, or with ``keep_sparse`` a
+    scipy.sparse input stays sparse (``csr_array``, checked without densifying)."""
+    if keep_sparse and sp.issparse(A):
+        if A.dtype.kind not in "iuf":
+            raise TypeError(f"{name} must hold real numbers, got dtype {A.dtype}")
+        A = sp.csr_array(A, dtype=float, copy=True)
+        if A.ndim != 2 or A.shape[0] != A.shape[1] or A.shape[0] == 0:
+            raise ValueError(f"{name} must be a non-empty square matrix, got shape {A.shape}")
+        if not np.all(np.isfinite(A.data)):
+            raise ValueError(f"{name} has non-finite entries")
+        return A
     A = _real_array(name, A)
     if A.ndim != 2 or A.shape[0] != A.shape[1] or A.shape[0] == 0:
         raise ValueError(f"{name} must be a non-empty square matrix, got shape {A.shape}")
@@ -405,8 +433,8 @@ def _finite_matrix(name: str, A) -> np.ndarray:
     return A
 
 
-def _same_square(**mats) -> dict:
-    out = {name: _finite_matrix(name, A) for name, A in mats.items()}
+def _same_square(keep_sparse: bool = False, **mats) -> dict:
+    out = {name: _finite_matrix(name, A, keep_sparse) for name, A in mats.items()}
     shapes = {A.shape for A in out.values()}
     if len(shapes) > 1:
         raise ValueError(f"{', '.join(out)} must have the same shape, got "

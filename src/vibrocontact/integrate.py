@@ -3,6 +3,8 @@ from __future__ import annotations
 
 import inspect
 
+import numpy as np
+
 from .methods import METHODS
 from .model import _integer, _is_number, _real, _real_array, _type_name
 from .problem import prepare
@@ -55,6 +57,12 @@ def integrate(model, contacts, u0, v0, t_end, dt, *, method: str = "constraint",
             counting the exhaustive search over the pair states (at most 4**pairs candidates)
             that takes over when the iteration cycles; past it a :class:`ContactSolverError`
             names the step.
+        contact_solve : ``"checked"`` (default), ``"paper"`` or ``"lcp"``: how each step's
+            contact problem is solved (see :func:`vibrocontact.methods.constraint.run`).
+        event_corrections : ``True`` (default) locates impacts, stops, slip reversals and
+            breakaways inside a step and corrects the step's impulses (second order at state
+            changes); ``False`` runs the step without them (first order there), with
+            ``contact_solve="paper"`` the paper's step as printed.
         energy_tolerance : an :class:`EnergyGrowthWarning` is raised when the energy of a passive
             system (minus the work of the loads) grows by more than this fraction of its scale
             (finite, >= 0; default 0.01).
@@ -108,7 +116,7 @@ def integrate(model, contacts, u0, v0, t_end, dt, *, method: str = "constraint",
     runner = METHODS[method]
     options = check_options(method, runner, options)
     problem = prepare(model, contacts, u0, v0, t_end, dt, penetration_tolerance)
-    return runner(problem, **options)
+    return problem.restore_order(runner(problem, **options))
 
 
 # ---- the methods' options: names from each runner's signature, values checked here ------------
@@ -147,6 +155,12 @@ def _choice(*allowed):
     return check
 
 
+def _flag(name, x):
+    if not isinstance(x, (bool, np.bool_)):
+        raise TypeError(f"{name} must be True or False, got {x!r} ({_type_name(x)})")
+    return bool(x)
+
+
 def _positive(name, x):
     return _real(name, x, low=0.0, low_open=True)
 
@@ -167,6 +181,7 @@ OPTION_CHECKS = {
     "energy_tolerance": _non_negative,
     "stop_at_rest": _optional(_non_negative),
     "rest_velocity": _optional(_positive),
+    "event_corrections": _flag,
     # families 2 and 3 (force laws solved by Newton)
     "alpha": _positive,
     "normal_stiffness": _optional(_per_pair_value),

@@ -26,6 +26,7 @@ from dataclasses import dataclass, field
 from typing import Callable
 
 import numpy as np
+import scipy.linalg as sla
 import scipy.sparse as sp
 
 
@@ -131,11 +132,116 @@ def _as_matrix(name: str, a, n: int | None = None) -> np.ndarray:
     return a
 
 
-def _check_symmetric(name: str, a: np.ndarray) -> None:
-    scale = max(np.abs(a).max(initial=0.0), np.finfo(float).tiny)
-    if np.abs(a - a.T).max(initial=0.0) > 1e-10 * scale:
-        raise ValueError(f"{name} must be symmetric (max |{name} - {name}.T| = "
-                         f"{np.abs(a - a.T).max():.3g})")
+def _check_symmetric(name: str, a) -> None:
+    """ValueError unless ``a`` (dense or scipy.sparse) equals its transpose to 1e-10 of its
+    largest entry; a sparse matrix is checked in its sparse form."""
+    if sp.issparse(a):
+        scale = abs(a).max() if a.nnz else 0.0
+        diff = abs(a - a.T)
+        asym = diff.max() if diff.nnz else 0.0
+    else:
+        scale = np.abs(a).max(initial=0.0)
+        asym = np.abs(a - a.T).max(initial=0.0)
+    if asym > 1e-10 * max(float(scale), np.finfo(float).tiny):
+        raise ValueError(f"{name} must be symmetric (max |{name} - {name}.T| = {float(asym):.3g})")
+
+
+def _as_sparse_matrix(name: str, a, n: int | None = None) -> sp.csr_array:
+    """``a`` (dense or scipy.sparse) as a float CSR array without duplicate or explicit zero
+    entries, checked square and finite; never densified."""
+    if sp.issparse(a):
+        if a.dtype.kind not in "iuf":
+            raise TypeError(f"{name} must hold real numbers, got dtype {a.dtype}")
+        a = sp.csr_array(a, dtype=float, copy=True)
+    else:
+        a = sp.csr_array(_as_matrix(name, a, n))
+    if a.ndim != 2 or a.shape[0] != a.shape[1]:
+        raise ValueError(f"{name} must be a square matrix, got shape {a.shape}")
+    if n is not None and a.shape[0] != n:
+        raise ValueError(f"{name} must be {n}x{n} like M, got shape {a.shape}")
+    a.sum_duplicates()
+    if not np.all(np.isfinite(a.data)):
+        raise ValueError(f"{name} has non-finite entries")
+    a.eliminate_zeros()
+    return a
+
+
+def _frozen_sparse(a: sp.csr_array) -> sp.csr_array:
+    """Make the arrays behind a CSR matrix read-only (writing an entry raises ValueError)."""
+    for arr in (a.data, a.indices, a.indptr):
+        arr.setflags(write=False)
+    return a
+
+
+BAND_MEMORY_FRACTION = 0.25
+"""Share of :func:`vibrocontact.problem.memory_limit` the band forms of a model may take (the
+band storage of M, K, C, the factor of M and, at run time, the step matrix and its factor)."""
+
+
+def _pattern_bandwidth(rows: np.ndarray, cols: np.ndarray) -> int:
+    return int(np.abs(rows - cols).max()) if rows.size else 0
+
+
+def _coordinates(mats) -> tuple[np.ndarray, np.ndarray]:
+    """Row and column indices of the union of the matrices' nonzero entries."""
+    rows, cols = [], []
+    for a in mats:
+        if sp.issparse(a):
+            coo = a.tocoo()
+            rows.append(coo.row)
+            cols.append(coo.col)
+        else:
+            i, j = np.nonzero(a)
+            rows.append(i)
+            cols.append(j)
+    return np.concatenate(rows).astype(np.int64), np.concatenate(cols).astype(np.int64)
+
+
+def band_order(mats, n: int) -> tuple[np.ndarray | None, int]:
+    """DOF order for the band form of the matrices (dense or sparse) and its half-bandwidth.
+
+    The natural order is kept unless its half-bandwidth ``p`` exceeds twice the most entries of
+    a row (a sign of a numbering that is not along the structure): then the reverse
+    Cuthill-McKee order of the union pattern is taken if it narrows the band. Returns
+    ``(order, p)``: ``order`` the permutation (new DOF ``i`` is old DOF ``order[i]``) or
+    ``None`` for the natural order."""
+    rows, cols = _coordinates(mats)
+    p = _pattern_bandwidth(rows, cols)
+    if p == 0:
+        return None, 0
+    pattern = sp.csr_array((np.ones(rows.size), (rows, cols)), shape=(n, n))  # duplicates summed
+    if p <= 2 * int(np.diff(pattern.indptr).max()):
+        return None, p
+    from scipy.sparse.csgraph import reverse_cuthill_mckee
+    order = np.asarray(reverse_cuthill_mckee(pattern, symmetric_mode=True), dtype=np.int64)
+    position = np.empty(n, np.int64)
+    position[order] = np.arange(n)
+    p_rcm = _pattern_bandwidth(position[rows], position[cols])
+    return (order, p_rcm) if p_rcm < p else (None, p)
+
+
+def band_storage(a, p: int, order: np.ndarray | None = None) -> np.ndarray:
+    """Lower band storage ``S[d, j] = A[j + d, j]`` (C order, ``(p + 1, n)``) of the symmetric
+    matrix ``a`` (dense or scipy.sparse), after the DOF permutation ``order`` if given; a sparse
+    matrix is read entry by entry (never densified). Entries outside the band raise ValueError."""
+    n = a.shape[0]
+    S = np.zeros((p + 1, n))
+    if sp.issparse(a) or order is not None:
+        coo = sp.coo_array(a)
+        i, j, x = coo.row.astype(np.int64), coo.col.astype(np.int64), coo.data
+        if order is not None:
+            position = np.empty(n, np.int64)
+            position[order] = np.arange(n)
+            i, j = position[i], position[j]
+        lower = i >= j
+        i, j, x = i[lower], j[lower], x[lower]
+        if i.size and int((i - j).max()) > p:
+            raise ValueError(f"the matrix has entries outside the half-bandwidth {p}")
+        np.add.at(S, (i - j, j), x)  # duplicates (if any) add up, as in the sparse matrix
+        return S
+    for d in range(p + 1):
+        S[d, : n - d] = np.diagonal(a, -d)
+    return S
 
 
 @dataclass(frozen=True, eq=False)
@@ -230,7 +336,24 @@ class Model:
     Attributes
     ----------
     n : int
-        Number of DOFs. ``M``, ``K``, ``C`` are stored as read-only dense float copies.
+        Number of DOFs.
+    M, K, C
+        Read-only float copies: dense arrays when every given matrix is dense, else
+        ``scipy.sparse.csr_array`` (a dense one given beside a sparse one is made sparse). A
+        sparse model stays sparse: its checks and its band form are computed from the sparse
+        entries, so memory and set-up time grow with ``n`` times the bandwidth, not ``n**2``.
+    bandwidth : int
+        Half-bandwidth ``p`` of the union of the patterns of M, C and K in ``dof_order``.
+    dof_order : (n,) int array or None
+        ``None`` when the band form uses the given DOF numbering. When that numbering gives a
+        band wider than twice the longest row of the pattern, the reverse Cuthill-McKee order
+        is used if it is narrower: DOF ``i`` of the band form is given DOF ``dof_order[i]``
+        (:func:`vibrocontact.integrate` takes and returns everything in the given numbering).
+
+    The band form, lower band storage ``S[d, j] = A[j + d, j]`` of shape ``(p + 1, n)`` in C
+    order, is built once here, with the banded Cholesky factor of M that proves M positive
+    definite. A model whose band forms would need more than ``BAND_MEMORY_FRACTION`` of the
+    memory a run may use is refused (ValueError naming the bandwidth).
 
     The model is frozen: ``model.K = ...`` raises ``dataclasses.FrozenInstanceError`` and
     ``model.K[0, 0] = ...`` raises ``ValueError`` (read-only array). Build a changed copy with
@@ -252,6 +375,14 @@ class Model:
     >>> stiffer = dataclasses.replace(model, K=[[5.0]])
     >>> float(stiffer.K[0, 0])
     5.0
+
+    A sparse model stays sparse (a tridiagonal one has half-bandwidth 1):
+
+    >>> import scipy.sparse as sp
+    >>> bar = vc.Model(M=sp.eye_array(3), K=sp.diags_array([-1.0, 2.0, -1.0], offsets=[-1, 0, 1],
+    ...                                                     shape=(3, 3)))
+    >>> type(bar.K).__name__, bar.bandwidth, bar.dof_order is None
+    ('csr_array', 1, True)
     """
 
     M: np.ndarray
@@ -259,22 +390,37 @@ class Model:
     C: np.ndarray | None = None
     load: Callable | SeparableLoad | np.ndarray | None = None
     n: int = field(init=False)
+    bandwidth: int = field(init=False, repr=False)
+    dof_order: np.ndarray | None = field(init=False, repr=False)
+    _band: tuple = field(init=False, repr=False)  # (Ms, Cs, Ks, Lm) in dof_order
 
     def __post_init__(self):
-        M = _as_matrix("M", self.M)
+        sparse = any(sp.issparse(x) for x in (self.M, self.K, self.C))
+        if sparse:
+            M = _as_sparse_matrix("M", self.M)
+        else:
+            M = _as_matrix("M", self.M)
         n = M.shape[0]
         if n == 0:
             raise ValueError("M is empty")
         _check_symmetric("M", M)
+        if sparse:
+            K = _as_sparse_matrix("K", self.K, n)
+            C = (sp.csr_array((n, n)) if self.C is None else _as_sparse_matrix("C", self.C, n))
+        else:
+            K = _as_matrix("K", self.K, n)
+            C = np.zeros((n, n)) if self.C is None else _as_matrix("C", self.C, n)
+        _check_symmetric("K", K)
+        _check_symmetric("C", C)
+        order, p = band_order((M, C, K), n)
+        _check_band_size(n, p)
+        Ms, Cs, Ks = (band_storage(a, p, order) for a in (M, C, K))
         try:
-            np.linalg.cholesky(M)
+            Lm = sla.cholesky_banded(Ms, lower=True)
         except np.linalg.LinAlgError:
             raise ValueError("M must be positive definite (a DOF with zero or negative mass? "
                              "eliminate massless DOFs by static condensation first)") from None
-        K = _as_matrix("K", self.K, n)
-        _check_symmetric("K", K)
-        C = np.zeros((n, n)) if self.C is None else _as_matrix("C", self.C, n)
-        _check_symmetric("C", C)
+        Lm = np.ascontiguousarray(Lm)  # LAPACK returns F order; the kernels take C order
         load = self.load
         if load is not None and not (callable(load) or isinstance(load, SeparableLoad)):
             vec = _real_array("load", load)
@@ -286,9 +432,27 @@ class Model:
         if isinstance(load, SeparableLoad) and load.vectors.shape[0] != n:
             raise ValueError(f"load: SeparableLoad vectors must have {n} rows like M, "
                              f"got {load.vectors.shape[0]}")
-        for name, value in (("M", _frozen(M)), ("K", _frozen(K)), ("C", _frozen(C)),
-                            ("load", load), ("n", n)):
+        freeze = _frozen_sparse if sparse else _frozen
+        band = tuple(_frozen(x) for x in (Ms, Cs, Ks, Lm))
+        for name, value in (("M", freeze(M)), ("K", freeze(K)), ("C", freeze(C)),
+                            ("load", load), ("n", n), ("bandwidth", p),
+                            ("dof_order", None if order is None else _frozen(order)),
+                            ("_band", band)):
             object.__setattr__(self, name, value)
+
+
+def _check_band_size(n: int, p: int) -> None:
+    """ValueError when the band forms of an ``n``-DOF model of half-bandwidth ``p`` (six arrays
+    of ``(p + 1) n`` floats) exceed ``BAND_MEMORY_FRACTION`` of the run memory limit."""
+    from .problem import memory_limit
+    need = 6 * 8 * (p + 1) * n
+    limit = BAND_MEMORY_FRACTION * memory_limit()
+    if need > limit:
+        raise ValueError(
+            f"M, C, K have half-bandwidth {p} for {n} DOFs (after reordering): their band "
+            f"forms would need {need / 1e9:.3g} GB, more than the {limit / 1e9:.3g} GB allowed "
+            "(a quarter of the run memory limit); number the DOFs along the structure or "
+            "reduce the model (e.g. by substructuring)")
 
 
 def _row(name: str, row) -> np.ndarray | None:

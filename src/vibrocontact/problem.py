@@ -11,29 +11,33 @@ from dataclasses import dataclass
 
 import numpy as np
 import scipy.linalg as sla
+import scipy.sparse as sp
 
-from .model import Contact, Model, SeparableLoad, _real, _real_array, _type_name
+from .model import (Contact, Model, SeparableLoad, _coordinates, _pattern_bandwidth, _real,
+                    _real_array, _type_name, band_storage)
 
 NORMAL, PRESCRIBED = 0, 1  # pair kinds (same codes as the compiled kernels)
+DENSE_EIG_LIMIT = 500  # DOFs up to which the largest frequency comes from a dense eigh
+LANCZOS_STEPS = 2000  # cap of the Lanczos iterations for it above
 
 
-def band(a: np.ndarray, p: int) -> np.ndarray:
-    """Lower band storage S[d, j] = a[j + d, j] of a symmetric matrix with half-bandwidth p."""
-    n = a.shape[0]
-    S = np.zeros((p + 1, n))
-    for d in range(p + 1):
-        S[d, : n - d] = np.diagonal(a, -d)
-    return S
+def band(a, p: int) -> np.ndarray:
+    """Lower band storage ``S[d, j] = a[j + d, j]`` (float64, C order, ``(p + 1, n)``) of a
+    symmetric matrix with half-bandwidth ``p``, dense or scipy.sparse (read without densifying).
+    A problem's matrices are already in its DOF order (see :func:`prepare`)."""
+    return band_storage(a, p)
 
 
 def bandwidth(*mats) -> int:
-    """Half-bandwidth of the union of the matrices' sparsity patterns."""
-    p = 0
-    for a in mats:
-        i, j = np.nonzero(a)
-        if i.size:
-            p = max(p, int(np.abs(i - j).max()))
-    return p
+    """Half-bandwidth of the union of the matrices' sparsity patterns (dense or sparse)."""
+    return _pattern_bandwidth(*_coordinates(mats))
+
+
+def kernel_array(x: np.ndarray, dtype=np.float64) -> np.ndarray:
+    """``x`` as a writeable, aligned, C-contiguous array of ``dtype`` (copied only if needed):
+    the one memory layout the compiled kernels are specialised for (a factor in Fortran order
+    from LAPACK, or a read-only array, would compile a second specialisation)."""
+    return np.require(x, dtype=dtype, requirements=("C", "W", "A"))
 
 
 def check_vector(name: str, x, n: int) -> np.ndarray:
@@ -127,7 +131,7 @@ def row_scales(rows: np.ndarray, model: Model, solve_mass) -> np.ndarray:
         return np.zeros(0)
     Z = solve_mass(rows.T)
     w = np.einsum("ij,ji->i", rows, Z)
-    return np.sqrt(np.clip(w, 0.0, None) * float(np.mean(np.diag(model.M))))
+    return np.sqrt(np.clip(w, 0.0, None) * float(np.mean(model.M.diagonal())))
 
 
 @dataclass
@@ -164,6 +168,7 @@ class Problem:
     Lm: np.ndarray  # banded Cholesky factor of M
     has_damping: bool
     penetration_tolerance: float
+    order: np.ndarray | None = None  # model.dof_order: problem DOF i is model DOF order[i]
 
     @property
     def n(self) -> int:
@@ -188,6 +193,61 @@ class Problem:
     def solve_mass(self, b: np.ndarray) -> np.ndarray:
         return sla.cho_solve_banded((self.Lm, True), b)
 
+    def step_factor(self, b0: float, b1: float) -> np.ndarray:
+        """Banded Cholesky factor (C order) of the step matrix ``M + b1 C + b0 K``, from the
+        band forms (no matrix of size ``n x n`` is formed); ValueError if not positive definite."""
+        try:
+            L = sla.cholesky_banded(self.Ms + b1 * self.Cs + b0 * self.Ks, lower=True)
+        except np.linalg.LinAlgError:
+            raise ValueError("the step matrix M + b1 C + b0 K is not positive definite "
+                             "(K strongly indefinite for this dt?)") from None
+        return kernel_array(L)
+
+    def largest_frequency(self) -> float:
+        """Largest undamped natural frequency ``omega_max`` of the model (rad per time unit),
+        for the stability limit of conditionally stable schemes. Dense ``eigh`` up to
+        ``DENSE_EIG_LIMIT`` DOF; above, the largest Ritz value of Lanczos on ``M^-1 K`` in the
+        M inner product (a K product and a banded M solve per iteration, no ``n x n`` matrix),
+        which approaches ``omega_max**2`` from below: iterated until it changes by less than
+        1e-6 relative over ten iterations (at most ``LANCZOS_STEPS``; on a bar of 10^5 DOF
+        that is 6e-6 below the exact value)."""
+        model, n = self.model, self.n
+        if n <= DENSE_EIG_LIMIT:
+            K, M = (a.toarray() if sp.issparse(a) else a for a in (model.K, model.M))
+            return float(np.sqrt(max(sla.eigh(K, M, eigvals_only=True)[-1], 0.0)))
+        q = np.random.default_rng(0).standard_normal(n)
+        q /= math.sqrt(q @ (model.M @ q))
+        q_prev, beta = np.zeros(n), 0.0
+        alphas, betas, top = [], [], -math.inf
+        for k in range(1, min(n, LANCZOS_STEPS) + 1):
+            Kq = model.K @ q
+            alpha = float(q @ Kq)
+            w = self.solve_mass(Kq) - alpha * q - beta * q_prev
+            alphas.append(alpha)
+            beta = math.sqrt(max(float(w @ (model.M @ w)), 0.0))
+            if k % 10 == 0 or beta <= 1e-14 * abs(alpha):
+                new = float(sla.eigvalsh_tridiagonal(np.array(alphas), np.array(betas),
+                                                     select="i", select_range=(k - 1, k - 1))[0])
+                if beta <= 1e-14 * abs(alpha) or abs(new - top) <= 1e-6 * abs(new):
+                    top = new
+                    break
+                top = new
+            betas.append(beta)
+            q_prev, q = q, w / beta
+        return float(np.sqrt(max(top, 0.0)))
+
+    def restore_order(self, result):
+        """Give a result of this problem's runner the model's DOF numbering back: the columns
+        of ``u``, ``v``, ``a`` follow the band form's order when the model was reordered
+        (``model.dof_order``); unchanged otherwise."""
+        if self.order is None:
+            return result
+        position = np.empty(self.n, np.int64)
+        position[self.order] = np.arange(self.n)
+        for name in ("u", "v", "a"):
+            setattr(result, name, getattr(result, name)[:, position])
+        return result
+
     def initially_closed(self) -> np.ndarray:
         """Per pair: True where a constraint pair starts touching and not approaching
         (prescribed-force pairs: True). Raises on initial penetration."""
@@ -196,13 +256,14 @@ class Problem:
         for j, pair in enumerate(self.contacts):
             if pair.normal is None:
                 continue
-            pen = pair.normal @ self.u0 - pair.gap
+            normal = self.rows[2 * j]
+            pen = normal @ self.u0 - pair.gap
             if pen > self.penetration_tolerance:
                 raise ValueError(f"contacts[{j}] starts penetrated by {pen:.3g} "
                                  f"(> penetration_tolerance = {self.penetration_tolerance:g})")
             # touching and neither approaching nor separating; an approaching pair closes in the
             # first step, a separating one is free
-            closed[j] = pen >= -self.penetration_tolerance and abs(pair.normal @ self.v0) <= 1e-12 * vscale
+            closed[j] = pen >= -self.penetration_tolerance and abs(normal @ self.v0) <= 1e-12 * vscale
         return closed
 
 
@@ -237,10 +298,12 @@ def prepare(model, contacts, u0, v0, t_end, dt, penetration_tolerance=1e-9) -> P
                     else load.vectors.shape[1] if isinstance(load, SeparableLoad) else 0)
     nsteps = check_run_size(n, len(contacts), t_end, dt, load_columns)
 
-    M, C, K = model.M, model.C, model.K
-    p = bandwidth(M, C, K)
-    Ms, Cs, Ks = band(M, p), band(C, p), band(K, p)
-    Lm = sla.cholesky_banded(Ms, lower=True)
+    # the band forms and the factor of M were built (and checked) with the model
+    order = model.dof_order
+    p = model.bandwidth
+    Ms, Cs, Ks, Lm = (kernel_array(x) for x in model._band)
+    if order is not None:
+        model = _reordered(model)
 
     c = len(contacts)
     rows = np.zeros((2 * c, n))
@@ -254,7 +317,7 @@ def prepare(model, contacts, u0, v0, t_end, dt, penetration_tolerance=1e-9) -> P
                 if r.size != n:
                     raise ValueError(f"contacts[{j}].{name} has length {r.size}, "
                                      f"the model has {n} DOFs")
-                rows[2 * j + k] = r
+                rows[2 * j + k] = r if order is None else r[order]
         kind[j] = NORMAL if pair.normal is not None else PRESCRIBED
         has_t[j] = pair.tangent is not None
         kf[j], ks[j] = pair.friction, pair.static_friction
@@ -285,9 +348,39 @@ def prepare(model, contacts, u0, v0, t_end, dt, penetration_tolerance=1e-9) -> P
         for k, tk in enumerate(t):
             load_grid[k] = check_vector(f"load({tk:g})", load(tk), n)
         load_mode = 1
+    if order is not None:
+        u0, v0 = u0[order], v0[order]
+        load_vecs = load_vecs[order] if load_mode == 2 else load_vecs
+        load_grid = load_grid[:, order] if load_mode == 1 else load_grid
 
-    problem = Problem(model, contacts, u0, v0, dt, t, rows, kind, has_t, kf, ks, gap, wsurf,
-                      cgamma, ca, cb, cbeta, fn_grid, load_mode, load_grid, load_vecs, load_sig,
-                      p, Ms, Cs, Ks, Lm, bool(np.any(C)), penetration_tolerance)
+    has_damping = bool(np.any(Cs))
+    problem = Problem(model, contacts, *(kernel_array(x) for x in (u0, v0)), dt, t,
+                      kernel_array(rows), kernel_array(kind, np.int64),
+                      kernel_array(has_t, np.bool_), *(kernel_array(x) for x in (
+                          kf, ks, gap, wsurf, cgamma, ca, cb, cbeta, fn_grid)),
+                      load_mode, *(kernel_array(x) for x in (load_grid, load_vecs, load_sig)),
+                      p, Ms, Cs, Ks, Lm, has_damping, penetration_tolerance, order)
     problem.initially_closed()  # raises on initial penetration
     return problem
+
+
+def _reordered(model: Model) -> Model:
+    """The model in its ``dof_order`` (band form shared, nothing re-checked): what the runners
+    work with; :meth:`Problem.restore_order` maps their results back."""
+    order = model.dof_order
+    out = object.__new__(Model)
+    for name in ("M", "K", "C"):
+        a = getattr(model, name)
+        a = a[order][:, order] if sp.issparse(a) else np.ascontiguousarray(a[np.ix_(order, order)])
+        if sp.issparse(a):
+            a = sp.csr_array(a)
+        object.__setattr__(out, name, a)
+    load = model.load
+    if isinstance(load, SeparableLoad):
+        load = SeparableLoad(load.vectors[order], load.functions)
+    elif callable(load):
+        load = (lambda f: (lambda t: np.asarray(f(t), dtype=float)[order]))(load)
+    for name, value in (("load", load), ("n", model.n), ("bandwidth", model.bandwidth),
+                        ("dof_order", None), ("_band", model._band)):
+        object.__setattr__(out, name, value)
+    return out

@@ -375,7 +375,7 @@ def _frame_setup(a):
     ry[1::3] = 1.0
     rx[0::3] = 1.0
     q0, v0 = np.zeros(n), np.zeros(n)
-    q0[1::3] = x * math.tan(a.tilt)
+    q0[1::3] = x * a.tilt  # the linear model's rigid rotation: unstrained at t = 0
     q0[2::3] = a.tilt
     v0[0::3] = a.speed
     # stiffness-proportional damping, ratio a.damping on the first free-free bending mode

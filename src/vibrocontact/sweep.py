@@ -48,6 +48,20 @@ deterministic part).
 ``n_jobs > 1`` runs the misses in parallel through joblib (processes); the function must then
 be importable (a module-level function) or picklable by cloudpickle. joblib's pickling happens
 in memory between this process and its own workers, never through the cache folder.
+
+Studies too large for one machine: ``backend=`` names any joblib backend, e.g. ``"dask"``
+(a ``dask.distributed`` cluster; a ``Client`` must be open in this process) or ``"ray"`` (after
+``ray.util.joblib.register_ray()``). The workers then only compute ``fn(**point)``; this
+process reads and writes the cache, so the workers need neither see the cache folder nor be
+able to write to it, and the results are those of a serial run. Dask and Ray send the
+function and its results between processes as pickles (over their own connections, never
+through the cache folder): run them only on a cluster of your own, bound to addresses you
+control (127.0.0.1 for a local one)::
+
+    from dask.distributed import Client, LocalCluster
+    with LocalCluster(n_workers=2, host="127.0.0.1", dashboard_address="127.0.0.1:0") as cluster, \
+            Client(cluster):
+        out = sweep(fn, grid, backend="dask")   # n_jobs defaults to every worker
 """
 from __future__ import annotations
 
@@ -484,6 +498,15 @@ def _cacheable(value) -> bool:
     return not (type(value) is dict and value.get("cache") is False)
 
 
+def _store_value(fn, params, path: Path, key: str, value) -> None:
+    """Store one computed value (unless it refuses the cache); the caller holds the key's lock."""
+    if _cacheable(value):
+        # an unsupported value raises TypeError (before anything is written)
+        where = f"value of {function_name(fn)}({', '.join(map(str, params))})"
+        with contextlib.suppress(OSError):  # a full or read-only disk: just not stored
+            _store(path, key, value, where)
+
+
 def _compute(fn, params, path, key, refresh=False):
     """``(value, read_from_cache)`` of one point; with a path, under the key's lock."""
     if path is None:
@@ -495,11 +518,34 @@ def _compute(fn, params, path, key, refresh=False):
             if value is not _MISSING:
                 return value, True
         value = fn(**params)  # an exception propagates: nothing is written
-        if _cacheable(value):
-            # an unsupported value raises TypeError (before anything is written)
-            where = f"value of {function_name(fn)}({', '.join(map(str, params))})"
-            with contextlib.suppress(OSError):  # a full or read-only disk: just not stored
-                _store(path, key, value, where)
+        _store_value(fn, params, path, key, value)
+    return value, False
+
+
+def _check_backend(backend):
+    """``backend`` as joblib takes it: None, a registered backend name or a backend object."""
+    if backend is None:
+        return None
+    from joblib import parallel
+    if isinstance(backend, str):
+        known = sorted(set(parallel.BACKENDS) | set(parallel.EXTERNAL_BACKENDS))
+        if backend not in known:
+            raise ValueError(f"backend must be a joblib backend, one of {', '.join(known)} "
+                             f"(or one registered with joblib.register_parallel_backend), "
+                             f"got {backend!r}")
+        return backend
+    if isinstance(backend, parallel.ParallelBackendBase):
+        return backend
+    raise TypeError(f"backend must be None, a joblib backend name or a joblib backend object, "
+                    f"got {backend!r:.80} ({type(backend).__name__})")
+
+
+def _stored_here(fn, params, path, key, value):
+    """``(value, False)`` after storing a value computed by a backend's worker."""
+    if path is not None:
+        path = Path(path)
+        with _key_lock(path):
+            _store_value(fn, params, path, key, value)
     return value, False
 
 
@@ -523,9 +569,9 @@ class SweepResult:
 
 
 def sweep(fn: Callable[..., Any], grid, *, cache_dir: str | os.PathLike | None = None,
-          use_cache: bool = True, refresh: bool = False, n_jobs: int = 1,
-          progress: bool = True, desc: str | None = None, version: str | None = None,
-          salt: str = "") -> SweepResult:
+          use_cache: bool = True, refresh: bool = False, n_jobs: int | None = None,
+          backend=None, progress: bool = True, desc: str | None = None,
+          version: str | None = None, salt: str = "") -> SweepResult:
     """Evaluate ``fn(**point)`` for every point of ``grid`` (see :func:`grid_points`).
 
     Parameters
@@ -533,7 +579,16 @@ def sweep(fn: Callable[..., Any], grid, *, cache_dir: str | os.PathLike | None =
     cache_dir : where results are stored (default :func:`default_cache_dir`); ``use_cache=False``
         neither reads nor writes (and accepts any parameters and values).
     refresh : recompute every point (and overwrite the cache).
-    n_jobs : processes for the misses (joblib; ``-1`` all cores). Results are the same as serial.
+    n_jobs : workers for the misses (joblib; ``-1`` all cores, or all of the backend's workers).
+        Default: 1 (serial, in this process) without ``backend``, -1 with it. Results are the
+        same as serial.
+    backend : None (default: serial, or joblib's ``loky`` processes for ``n_jobs > 1``, whose
+        workers use the cache themselves), or any joblib backend, by name (``"loky"``,
+        ``"threading"``, ``"multiprocessing"``, ``"dask"``, ``"ray"``, or one registered with
+        ``joblib.register_parallel_backend``) or as a backend object. With a backend the
+        workers only compute and this process reads and stores the cache (so remote workers
+        need no access to it). ``"dask"`` needs an open ``dask.distributed.Client``; ``"ray"``
+        needs ``ray.util.joblib.register_ray()`` first.
     progress : tqdm bar (``tqdm.auto``: a widget in Jupyter, text elsewhere).
     version, salt : extra parts of the cache key (default version ``vibrocontact.__version__``).
         The function's source and the package's source are part of the key already.
@@ -557,6 +612,14 @@ def sweep(fn: Callable[..., Any], grid, *, cache_dir: str | os.PathLike | None =
     """
     from tqdm.auto import tqdm
 
+    from .model import _integer
+    backend = _check_backend(backend)
+    if n_jobs is None:
+        n_jobs = 1 if backend is None else -1
+    n_jobs = _integer("n_jobs", n_jobs)
+    if n_jobs == 0:  # joblib's own meaning of negative values: -1 all, -2 all but one, ...
+        raise ValueError("n_jobs must be a number of workers (>= 1) or negative as in joblib "
+                         "(-1: all), got 0")
     points = grid_points(grid)
     root = Path(cache_dir) if cache_dir is not None else default_cache_dir()
     paths: list = [None] * len(points)
@@ -582,19 +645,28 @@ def sweep(fn: Callable[..., Any], grid, *, cache_dir: str | os.PathLike | None =
     label = desc or f"sweep {getattr(getattr(fn, 'func', fn), '__name__', 'fn')}"
     bar = tqdm(total=len(points), initial=hits, desc=label, disable=not progress, leave=False)
     misses = 0
+    context = contextlib.ExitStack()
     try:
-        if n_jobs == 1 or len(todo) <= 1:
+        if not todo or backend is None and (n_jobs == 1 or len(todo) <= 1):
             results = (_compute(fn, points[i], paths[i], keys[i], refresh) for i in todo)
-        else:
+        elif backend is None:  # loky's workers share this machine's cache folder
             from joblib import Parallel, delayed
             results = Parallel(n_jobs=n_jobs, return_as="generator")(
                 delayed(_compute)(fn, points[i], paths[i], keys[i], refresh) for i in todo)
+        else:  # the workers may be other machines: they compute, this process stores
+            from joblib import Parallel, delayed, parallel_config
+            # through parallel_config: joblib builds "dask" and "ray" only that way
+            context.enter_context(parallel_config(backend=backend, n_jobs=n_jobs))
+            computed = Parallel(return_as="generator")(delayed(fn)(**points[i]) for i in todo)
+            results = (_stored_here(fn, points[i], paths[i], keys[i], value)
+                       for i, value in zip(todo, computed))
         for i, (value, was_read) in zip(todo, results):
             values[i] = value
             hits += was_read
             misses += not was_read
             bar.update(1)
     finally:
+        context.close()
         bar.close()
     return SweepResult(params=points, values=values, hits=hits, misses=misses, paths=paths)
 

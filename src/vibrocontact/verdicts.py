@@ -389,10 +389,181 @@ def vibromotor_records(studies: dict | None = None) -> list[dict]:
     return records
 
 
-def all_records(ukp_study=None, vibromotor_study=None) -> list[dict]:
-    """Every record: the UKP, the magnetic circuit, the eddy-current loss, the vibromotor."""
-    return (ukp_records(ukp_study) + transducer_records() + eddy_records()
-            + vibromotor_records(vibromotor_study))
+# ------------------------------------------------------------------ the integrator
+
+
+#: (beta0, beta1) settings of the order study: trapezoidal (the default), Fox-Goodwin, and
+#: two with beta1 > 1/2 (unconditionally stable, dissipative).
+ORDER_SETTINGS = ((0.5, 0.5), (1 / 6, 0.5), (0.6, 0.6), (0.5, 0.6))
+#: An observed order at least this counts as "second order".
+SECOND_ORDER = 1.8
+#: The step as printed is "less accurate" when its error at the finest step is this many
+#: times that of the corrected step (an order from 4 points misses an erratic error).
+WORSE = 5.0
+
+
+def integrator_studies() -> dict:
+    """The runs behind the integrator's records (:mod:`vibrocontact.studies.gn22_claims` and
+    :mod:`vibrocontact.studies.paper_step`): a few seconds once the kernels are compiled."""
+    from .studies import gn22_claims as G, paper_step as PS
+
+    return dict(
+        order={s: G.order_study(*s) for s in ORDER_SETTINGS},
+        stability=G.stability_study(),
+        energy={(b0, b1, n): G.energy_drift(b0, b1, n)
+                for b0, b1 in ((0.5, 0.5), (0.6, 0.6)) for n in (32, 64)},
+        impact={k: G.impact_energy(10, k) for k in (4, 8)},
+        events=PS.event_correction_orders(),
+        passes=PS.iteration_share(PS.single_pair_runs(**PS.PAPER)))
+
+
+def _setting(b0, b1):
+    return f"(beta0, beta1) = ({b0:.3g}, {b1:.3g})"
+
+
+def _settings(rows):
+    return "(beta0, beta1) = " + ", ".join(f"({r['beta0']:.3g}, {r['beta1']:.3g})"
+                                           for r in rows)
+
+
+def integrator_records(studies: dict | None = None) -> list[dict]:
+    """The records of the paper's claims about its step: order, stability, energy of the
+    base scheme (the GN22 chapter), the order of the step as printed and the "no iteration
+    with one pair" remark (the verification chapter)."""
+    from .studies import gn22_claims as G
+
+    st = integrator_studies() if studies is None else studies
+    records = []
+
+    # order of the base scheme
+    order = st["order"]
+    second = [s for s, o in order.items() if o["order"] >= SECOND_ORDER]
+    first = [s for s in order if s not in second]
+    numbers = {f"observed order, {_setting(*s)}": o["order"] for s, o in order.items()}
+    numbers["every order converged (last two halvings agree)"] = \
+        "yes" if all(o["converged"] for o in order.values()) else "no"
+    b1_second = sorted({b1 for _, b1 in second})
+    b1_first = sorted({b1 for _, b1 in first})
+    records.append(_record(
+        "gn22-order", "The base scheme, generalised Newmark with m = 2, is second order.",
+        "paper, text after eq. (2)",
+        ("reproduced" if not first else
+         f"reproduced for beta1 = {_join(b1_second)}, not for beta1 = {_join(b1_first)} "
+         f"(first order)"),
+        "unit oscillator x'' + x = 0 over 4 periods, 32 to 1024 steps per period; "
+        f"error: largest |x - cos t|; 'second order' read as an observed order >= "
+        f"{SECOND_ORDER:g}; the paper's beta0, beta1 are not printed (default 1/2, 1/2)",
+        numbers, (0.5, 0.5) in second))
+
+    # stability
+    rows = st["stability"]
+    unconditional = [r for r in rows if math.isinf(r["limit"])]
+    conditional = [r for r in rows if 0 < r["limit"] < math.inf]
+    unstable = [r for r in rows if r["limit"] == 0]
+    agree = all(r["limit"] == r["closed_form"] or
+                math.isclose(r["limit"], r["closed_form"], rel_tol=1e-8) for r in rows)
+    parts = []
+    if unconditional:
+        parts.append("at any step for " + _settings(unconditional))
+    if conditional:
+        parts.append("up to omega dt = sqrt(2/(beta1 - beta0)) for " + _settings(conditional))
+    verdict = "reproduced " + "; ".join(parts)
+    if unstable:
+        verdict += "; not for " + _settings(unstable) + " (beta1 < 1/2)"
+    numbers = {f"limit of omega dt, {_setting(r['beta0'], r['beta1'])}": r["limit"]
+               for r in rows}
+    numbers["numerical limits equal the closed form"] = "yes" if agree else "no"
+    for r in conditional:
+        numbers[f"max x/x0 at 1.02 x the limit, {_setting(r['beta0'], r['beta1'])}"] = \
+            r["growth_above"]
+    default = next(r for r in rows if (r["beta0"], r["beta1"]) == (0.5, 0.5))
+    records.append(_record(
+        "gn22-stability", "The base scheme integrates the structure stably.",
+        "paper, text after eq. (2)", verdict,
+        f"undamped modes; stable: spectral radius of the one-step map <= 1 + 1e-9 up to "
+        f"omega dt = {G.OMEGA_SEARCH:g}, bisected to 1e-10; the paper's beta0, beta1 are not "
+        f"printed (default 1/2, 1/2)",
+        numbers, math.isinf(default["limit"])))
+
+    # energy
+    en, imp = st["energy"], st["impact"]
+    conserved = all(abs(en[(0.5, 0.5, n)]) < 1e-12 for n in (32, 64))
+    no_rise = all(v["largest_rise"] < 1e-12 for v in imp.values())
+    lost = {k: v["lost"] for k, v in imp.items()}
+    verdict = ("reproduced: " if conserved and no_rise else "not reproduced: ") + (
+        "beta1 = 1/2 conserves the energy between impacts, an impact removes "
+        f"{100 * lost[4]:.2f} % of it and no step adds any; beta1 = 0.6 also "
+        f"dissipates {100 * -en[(0.6, 0.6, 64)]:.3g} % over 100 periods at 64 steps each")
+    records.append(_record(
+        "gn22-energy", "The step adds no energy: impacts are perfectly plastic (zero "
+        "right-hand sides in the constraints).", "paper, text after eq. (2)", verdict,
+        "undamped unit oscillator over 100 periods; a 10-element free bar hitting a wall "
+        "at 4 and 8 steps per element transit; 'adds no energy': no rise above 1e-12 of "
+        "E(0)",
+        {**{f"energy change, {_setting(b0, b1)}, {n} steps/period": v
+            for (b0, b1, n), v in en.items()},
+         **{f"largest one-step rise, bar, {k} steps/element": v["largest_rise"]
+            for k, v in imp.items()},
+         **{f"energy lost at the impact, {k} steps/element": v for k, v in lost.items()}},
+        conserved and no_rise))
+
+    # the step as printed: order with and without the event corrections
+    ev = st["events"]
+    without = {n: o for n, (_, _, o) in ev["without"].items()}
+    with_ = {n: o for n, (_, _, o) in ev["with"].items()}
+    ratio = {n: float(ev["without"][n][1][-1] / ev["with"][n][1][-1]) for n in without}
+    first = [n for n in without if without[n] < SECOND_ORDER]
+    larger = [n for n in without if n not in first and ratio[n] > WORSE]
+    same = [n for n in without if n not in first and n not in larger]
+    parts = []
+    if first:
+        parts.append("first order in " + ", ".join(first))
+    if larger:
+        parts.append("errors " + ", ".join(f"{ratio[n]:.0f}x" for n in larger)
+                     + " larger at the finest step in " + ", ".join(larger))
+    verdict = ("reproduced" if not (first or larger) else
+               "not as printed: " + "; ".join(parts)
+               + "; fitted orders with the event corrections: "
+               + ", ".join(f"{o:.2f} ({n})" for n, o in with_.items()))
+    if same and (first or larger):
+        verdict += "; no loss of accuracy as printed in " + ", ".join(same)
+    records.append(_record(
+        "paper-step-order", "The step keeps the order of its base scheme with friction "
+        "pairs.", "paper, algorithm (table)", verdict,
+        "the step as printed: contact_solve = 'paper', event_corrections = False; the "
+        f"verification chapter's exact solutions; 4 time steps; 'larger': more than "
+        f"{WORSE:g} times the error with the corrections",
+        {**{f"order as printed, {n}": o for n, o in without.items()},
+         **{f"order with event corrections, {n}": o for n, o in with_.items()},
+         **{f"error as printed / with corrections, finest dt, {n}": r
+            for n, r in ratio.items()}},
+        not (first or larger)))
+
+    # one pair needs no iteration
+    ps = st["passes"]
+    records.append(_record(
+        "paper-one-pair", "With one Coulomb pair the contact forces of each step are found "
+        "without iteration.", "paper, conclusions",
+        ("reproduced" if ps["iterating"] == 0 else
+         f"not literally: {100 * ps['share']:.2f} % of the steps take a second pass, "
+         f"{ps['at events']} of {ps['iterating']} at a change of the pair's state; every "
+         f"other step takes one"),
+        "the step as printed (contact_solve = 'paper', event_corrections = False) on the "
+        "verification chapter's single-pair friction cases; one pass = one solve of the "
+        "step's multipliers",
+        {"steps": ps["steps"], "steps with more than one pass": ps["iterating"],
+         "of which at a state change": ps["at events"],
+         "largest passes in a step": max((k for c in ps["per case"].values()
+                                          for k in (1, 2, 3, 4) if c[k]), default=0)},
+        ps["iterating"] == 0))
+    return records
+
+
+def all_records(ukp_study=None, vibromotor_study=None, integrator_study=None) -> list[dict]:
+    """Every record: the integrator, the UKP, the magnetic circuit, the eddy-current loss,
+    the vibromotor."""
+    return (integrator_records(integrator_study) + ukp_records(ukp_study)
+            + transducer_records() + eddy_records() + vibromotor_records(vibromotor_study))
 
 
 def _cell(text: str) -> str:
@@ -400,7 +571,11 @@ def _cell(text: str) -> str:
 
 
 #: Plain-text names in the records and their math for the rendered tables (longest first).
-_MATH = (("C = mu~ M", r"$C = \tilde\mu M$"), ("1/mu0", r"$1/\mu_0$"),
+_MATH = (("sqrt(2/(beta1 - beta0))", r"$\sqrt{2/(\beta_1-\beta_0)}$"),
+         ("(beta0, beta1)", r"$(\beta_0, \beta_1)$"), ("omega dt", r"$\omega\Delta t$"),
+         ("beta0", r"$\beta_0$"), ("beta1", r"$\beta_1$"),
+         ("x'' + x = 0", r"$\ddot x + x = 0$"), ("|x - cos t|", r"$\lvert x - \cos t\rvert$"),
+         ("C = mu~ M", r"$C = \tilde\mu M$"), ("1/mu0", r"$1/\mu_0$"),
          ("mu~", r"$\tilde\mu$"), ("omega~", r"$\tilde\omega$"), ("k_f F_N", r"$k_fF_N$"),
          ("psi_max", r"$\psi_{max}$"), ("mu0", r"$\mu_0$"), ("F_N", r"$F_N$"),
          ("F_y", r"$F_y$"), ("alpha", r"$\alpha$"), ("gamma", r"$\gamma$"),
@@ -459,6 +634,24 @@ def time_table_markdown(study: dict, elements: int) -> str:
             cells.append(_fmt(float(study["values"][q][i, j]), spec))
             order = study["order"][q][i, j] if j < len(ladder) - 2 else math.nan
             cells.append(_fmt(float(order), ".2f"))
+        lines.append("| " + " | ".join(cells) + " |")
+    return "\n".join(lines)
+
+
+def order_table_markdown(order: dict) -> str:
+    """Markdown table of the base scheme's order studies (:func:`integrator_studies`'s
+    ``"order"``): the error at each rung and the observed order between rungs, per setting."""
+    settings = list(order)
+    steps = order[settings[0]]["steps"]
+    head = "| steps/period | " + " | ".join(
+        f"$(\\beta_0, \\beta_1) = ({b0:.3g}, {b1:.3g})$: error | order" for b0, b1 in settings)
+    lines = [head + " |", "|---:|" + "---:|---:|" * len(settings)]
+    for j, n in enumerate(steps):
+        cells = [str(int(n))]
+        for s in settings:
+            o = order[s]
+            cells.append(f"{o['errors'][j]:.3e}")
+            cells.append(_fmt(float(o["local_orders"][j - 1]), ".2f") if j else "–")
         lines.append("| " + " | ".join(cells) + " |")
     return "\n".join(lines)
 

@@ -1008,7 +1008,7 @@ def plot_stability_map(x, y, works, ax=None, xlabel="dt", ylabel="", line=None,
 
 # ------------------------------------------------------------------ stability maps
 
-#: The three maps of the chapter: (case in vibrocontact.methods.stability, x = dt values,
+#: The three maps of the chapter: (case in vibrocontact.studies.stability_maps, x = dt values,
 #: y = the other parameter's values, its keyword, theory line).
 STABILITY_MAPS = {
     "arctan": dict(case="arctan_oscillator_case", key="alpha",
@@ -1025,7 +1025,7 @@ STABILITY_MAPS = {
 
 def _map_point(kind: str, dt: float, value: float) -> dict:
     """``{"works": bool}`` of one cell of a stability map (a plain dict: cacheable)."""
-    from .methods import stability
+    from .studies import stability_maps as stability
     spec = STABILITY_MAPS[kind]
     case = getattr(stability, spec["case"])
     value = int(value) if spec["key"] == "n_elements" else float(value)
@@ -1041,7 +1041,7 @@ def stability_map_data(kind: str, cache_dir=None, use_cache: bool = True,
     "slope"}``: ``slope`` is the log-log slope of the largest stable dt against the parameter
     (theory: -1 for alpha, -1/2 for k_N, -1 for the number of elements).
     """
-    from .methods import stability
+    from .studies import stability_maps as stability
     from .sweep import sweep
     spec = STABILITY_MAPS[kind]
     grid = [dict(kind=kind, dt=float(dt), value=float(v)) for v in spec["values"]

@@ -45,7 +45,7 @@ def run(problem: Problem, *, alpha: float = 1e3, beta0: float = 0.5, beta1: floa
     stick_velocity : the regularised law has no true stick; a pair is *reported* sticking
         (state 1) while its slip speed is below this (default ``1/alpha``, where (3') gives half
         the Coulomb force). It does not change the dynamics.
-    energy_tolerance : see :func:`vibrocontact.methods.stability.check_energy`.
+    energy_tolerance : see :func:`vibrocontact.energy.check_energy`.
     stop_at_rest, rest_velocity : as for ``"constraint"`` (a creeping pair counts as slipping
         while its speed exceeds ``stick_velocity``).
 

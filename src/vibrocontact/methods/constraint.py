@@ -11,7 +11,7 @@ import scipy.linalg as sla
 from .. import _kernel
 from ..newmark import is_unconditionally_stable, stability_limit
 from ..problem import Problem, band, check_scalar
-from .stability import check_energy
+from ..energy import check_energy
 from ..result import STATUS_MESSAGES, ContactSolverError, ContactWarning, Result, StabilityWarning
 
 
@@ -25,7 +25,7 @@ def check_newmark(problem: Problem, beta0, beta1, stacklevel: int = 4) -> tuple[
     if not is_unconditionally_stable(beta0, beta1):
         model, dt = problem.model, problem.dt
         limit = stability_limit(beta0, beta1)
-        w_max = float(np.sqrt(max(sla.eigh(model.K, model.M, eigvals_only=True)[-1], 0.0)))
+        w_max = problem.largest_frequency()  # dense eigh when small, else Lanczos on the band
         where = "within" if w_max * dt <= limit else "BEYOND"
         warnings.warn(
             f"GN22 with beta0={beta0:g}, beta1={beta1:g} is only conditionally stable: "
@@ -38,7 +38,7 @@ def check_newmark(problem: Problem, beta0, beta1, stacklevel: int = 4) -> tuple[
 def run(problem: Problem, *, beta0: float = 0.5, beta1: float = 0.5,
         stop_at_rest: float | None = None, rest_velocity: float | None = None,
         max_iterations: int = 100, energy_tolerance: float = 1e-2,
-        contact_solve: str = "checked") -> Result:
+        contact_solve: str = "checked", event_corrections: bool = True) -> Result:
     """Run the constraint method on a prepared problem (see :func:`vibrocontact.integrate`).
 
     The contact problem of each step
@@ -61,12 +61,32 @@ def run(problem: Problem, *, beta0: float = 0.5, beta1: float = 0.5,
     a pair stuck at t_n holds with ``k_s``; a slip that stops inside a step sticks while the
     friction impulse stays within ``k_f`` before the stop and ``k_s`` after it.
 
-    ``contact_solve="paper"``: the paper's step literally, the loop alone (with its event
-    corrections): no checks, no LCP, no static stick at a stop; where the loop fails the run
-    stops with ContactSolverError. ``contact_solve="lcp"``: the LCPs alone at every step (no event
-    corrections: first order at state changes).
+    ``contact_solve="paper"``: the paper's loop alone: no checks, no LCP, no static stick at a
+    stop; where the loop fails the run stops with ContactSolverError. ``contact_solve="lcp"``: the
+    LCPs alone at every step (they locate no event inside a step: first order at state changes).
 
-    ``stats``: ``contact_solver_iterations`` (loop iterations + Lemke pivots), ``lemke_pivots``,
+    Event corrections
+    -----------------
+    ``event_corrections=True`` (default): state changes inside a step are located (at theta*dt,
+    the free-flight gap, the slip speed or the holding force linear in time) and the step's
+    impulses are corrected to first order in theta: an impact keeps the tangential travel of the
+    flight before it; a slip that reverses gets the friction impulse of the old direction up to
+    the stop and of the new one after it (with ``k_s > k_f`` static friction is tried first); a
+    breakaway gets the holding force's impulse up to theta*dt and the kinetic one after; a pair
+    loaded at t_n that opens is redone with its release at t_n. These keep impacts, stops and
+    breakaways second order. ``event_corrections=False``: none of them; every state change takes
+    effect at the end of its step and the end-point impulses are used as they are (first order
+    at state changes). With ``contact_solve="paper"`` this is the paper's step as printed: its
+    active-set loop (release pulled pairs, slide pairs that leave the cone, repeat), warm-started
+    from the state at t_n, with a grazing pair (placed, yet pulled over the step) let go with a
+    zero impulse so the loop can end.
+
+    ``stats``: ``loop_passes`` (list: ``loop_passes[m]`` steps whose last loop took m passes; a
+    pass solves both levels for one active set, so m = 1 is a step whose warm start was kept and
+    m - 1 is the number of active-set changes; 0 for steps the LCP alone solved),
+    ``event_redos`` (steps redone with a release at t_n), ``placement_projections`` (steps
+    whose positions were projected onto the surfaces of penetrating pairs after an LCP step),
+    ``contact_solver_iterations`` (loop iterations + Lemke pivots), ``lemke_pivots``,
     ``lcp_steps`` (steps solved by the LCP), ``loop_failures``, ``loop_rejections`` (loop answers
     that failed a check), ``impulse_level_resolutions``, ``acceleration_lcps``.
     """
@@ -77,6 +97,8 @@ def run(problem: Problem, *, beta0: float = 0.5, beta1: float = 0.5,
     modes = {"checked": 0, "paper": 1, "lcp": 2}
     if contact_solve not in modes:
         raise ValueError(f"contact_solve must be one of {sorted(modes)}, got {contact_solve!r}")
+    if not isinstance(event_corrections, (bool, np.bool_)):
+        raise TypeError(f"event_corrections must be True or False, got {event_corrections!r}")
     if beta0 == 0 and np.any(problem.kind == _kernel.NORMAL):
         raise ValueError("beta0 = 0 (explicit) cannot place closed normal pairs at t + dt; "
                          "use beta0 > 0")
@@ -127,7 +149,7 @@ def run(problem: Problem, *, beta0: float = 0.5, beta1: float = 0.5,
         P.kind, P.has_t, P.kf, P.ks, P.gap, P.wsurf, P.cgamma, P.ca, P.cb, P.cbeta, P.fn_grid,
         P.load_grid, P.load_vecs, P.load_sig, P.load_mode, dt, beta0, beta1, u0, v0, a_free,
         st_v, vslip, kfe0, tol_v, rest_from, rest_tol, int(max_iterations),
-        modes[contact_solve]))
+        modes[contact_solve], bool(event_corrections)))
     args = args + (U, V, A, ST, SG, FN, FT, SN, STI, L0, L1, ITERS, *scratch)
     kernel = _kernel.ready(_kernel.run, *args)  # numba's cache loaded before the timer starts
     setup_time = time.perf_counter() - t_setup
@@ -173,6 +195,9 @@ def run(problem: Problem, *, beta0: float = 0.5, beta1: float = 0.5,
                      active_set_iterations=int(ITERS[sl].sum()), wall_time=wall,
                      setup_time=setup_time, us_per_step=1e6 * wall / max(last, 1),
                      bandwidth=P.p, contact_solve=contact_solve,
+                     event_corrections=bool(event_corrections),
+                     loop_passes=np.bincount(ITERS[1:last + 1]).tolist(),
+                     event_redos=int(counts[12]), placement_projections=int(counts[13]),
                      contact_solver_iterations=int(ITERS[sl].sum() + counts[1]),
                      lemke_pivots=int(counts[1]), lcp_solves=int(counts[0] + counts[5]),
                      lcp_steps=int(counts[3] + counts[4]) if contact_solve != "lcp" else int(last),

@@ -42,7 +42,7 @@ from .._kernel import band_cho_solve, band_matvec_add, ready
 from ..contact_lcp import solve_contact, workspace as lcp_workspace
 from ..problem import NORMAL, Problem, band, check_scalar, reject_continuous_part
 from ..result import ContactSolverError, Result, STATUS_MESSAGES
-from .stability import check_energy
+from ..energy import check_energy
 
 OPEN, STICK, SLIP = 0, 1, 2
 
@@ -231,7 +231,7 @@ def run(problem: Problem, *, theta: float = 0.5, restitution: float = 0.0,
         Lemke's method now; ``tolerance`` is checked and unused). ``max_sweeps`` caps the Lemke
         pivots per step at ``max(max_sweeps, 50 (4 pairs + 1))``; the cap, or a problem Lemke
         cannot solve, raises ContactSolverError naming the step.
-    energy_tolerance : see :func:`vibrocontact.methods.stability.check_energy`.
+    energy_tolerance : see :func:`vibrocontact.energy.check_energy`.
     stop_at_rest, rest_velocity : as for ``"constraint"``.
 
     Result: ``normal_impulse``/``tangent_impulse`` are the step impulses ``P_N``, ``P_T`` (the

@@ -41,7 +41,7 @@ from .._kernel import band_cho_solve, band_matvec_add
 from ..problem import NORMAL, Problem, band, check_scalar, reject_continuous_part
 from ..result import ContactSolverError, Result, STATUS_MESSAGES
 from .constraint import check_newmark
-from .stability import check_energy
+from ..energy import check_energy
 
 OPEN, STICK, SLIP = 0, 1, 2
 LAW_SPRING, LAW_ARCTAN = 0, 1  # tangential law codes of the compiled loop

@@ -117,7 +117,9 @@ def frame_landing(pairs: int = 16, *, friction: float | None = None,
         contacts.append(Contact(normal=normal, tangent=tangent, gap=p["drop"],
                                 friction=p["friction"], static_friction=p["static_friction"]))
     u0, v0 = np.zeros(n), np.zeros(n)
-    u0[dofs[:, 1]] = x * math.tan(p["tilt"])
+    # the rigid rotation of the linear model (v = x theta, not x tan theta): the frame starts
+    # unstrained, so the landing, not the initial state, excites its bending modes
+    u0[dofs[:, 1]] = x * p["tilt"]
     u0[dofs[:, 2]] = p["tilt"]
     v0[dofs[:, 0]] = p["speed"]
     return FrameLanding(Model(M, K, C, load=load), contacts, u0, v0, p["t_end"], dofs, mass_x,
@@ -149,11 +151,27 @@ def landing_outputs(scene: FrameLanding, t, u) -> dict:
                 com_x=com_x, com_y=com_y)
 
 
+def energy_rise(scene: FrameLanding, u, v) -> float:
+    """The largest rise of the mechanical energy (kinetic + strain + gravity's potential, J)
+    over its running minimum, relative to the energy the run dissipates (initial minus
+    smallest). The scene is passive (plastic impacts, friction, damping): a physical run has
+    round-off here; a larger value means a step created energy.
+    ``u``, ``v`` (N, n): displacements (m) and velocities (m/s)."""
+    u, v = np.asarray(u, float), np.asarray(v, float)
+    M, K = scene.model.M, scene.model.K
+    e = (0.5 * np.einsum("ki,ij,kj->k", v, M, v) + 0.5 * np.einsum("ki,ij,kj->k", u, K, u)
+         + scene.params["g"] * (u @ scene.mass_y))
+    rise = e - np.minimum.accumulate(e)
+    lost = e[0] - e.min()
+    return float(rise.max() / lost) if lost > 0 else float(rise.max())
+
+
 def run(scene: FrameLanding, dt: float, method: str = "constraint", **options) -> dict:
     """Integrate the scene with step ``dt`` (s); :func:`landing_outputs` plus the cost.
 
     Returns the outputs with ``us_per_step`` (the compiled loop only), ``wall_time`` (s),
-    ``stats`` (the result's, whatever keys the method reports) and ``result``.
+    ``stats`` (the result's, whatever keys the method reports), ``energy_rise``
+    (:func:`energy_rise`) and ``result``.
     """
     res = integrate(scene.model, scene.contacts, scene.u0, scene.v0, scene.t_end, dt,
                     method=method, **options)
@@ -161,7 +179,8 @@ def run(scene: FrameLanding, dt: float, method: str = "constraint", **options) -
     steps = max(int(res.stats.get("steps", res.t.size - 1)), 1)
     wall = float(res.stats.get("wall_time", math.nan))
     out.update(us_per_step=float(res.stats.get("us_per_step", 1e6 * wall / steps)),
-               wall_time=wall, steps=steps, stats=dict(res.stats), result=res)
+               wall_time=wall, steps=steps, stats=dict(res.stats), result=res,
+               energy_rise=energy_rise(scene, res.u, res.v))
     return out
 
 

@@ -11,9 +11,11 @@ import inspect
 import math
 
 import numpy as np
+from matplotlib.ticker import MaxNLocator
 
 from .. import ContactSolverError, friction_laws
-from ..display import Choice, Slider, relayout_if_needed
+from ..display import Choice, Slider
+from .live_canvas import TICK_BINS, LiveCanvas, axis_label, fit_layout
 from .ukp import (
     DEFAULT_DAMPING,
     DEFAULT_ELEMENTS,
@@ -90,10 +92,13 @@ def _state_bars(run: UKPRun, states, code, y: float):
 
 
 _TIMELINE_ROWS = ((1.0, "left"), (0.0, "right"))
+TIME_LABEL = r"time $\tilde t$"
 
 
-def _timeline_axes(ax):
-    """Empty stick/slip bars on ``ax`` with the timeline's ticks and legend; returns the bars."""
+def _timeline_axes(ax, xlabel: bool = True):
+    """Empty stick/slip bars on ``ax`` with the timeline's ticks and legend; returns the bars.
+
+    ``xlabel=False`` leaves the time label to the caller (a live view places its own)."""
     from matplotlib.collections import PolyCollection
     from matplotlib.patches import Patch
 
@@ -103,7 +108,8 @@ def _timeline_axes(ax):
             bars[end, code] = ax.add_collection(
                 PolyCollection([], facecolors=colour, edgecolors="none"), autolim=False)
     ax.set_yticks([0, 1], ["right end", "left end"])
-    ax.set_xlabel(r"time $\tilde t$")
+    if xlabel:
+        ax.set_xlabel(TIME_LABEL)
     ax.set_ylim(-0.5, 1.5)
     ax.grid(False)
     ax.legend(handles=[Patch(color=STICK_COLOUR, label="stick"),
@@ -384,6 +390,19 @@ def _simulate_replay(elements, kf_fn, force_ratio, omega, periods, alpha, gamma,
         return f"no result for these values: {error}"
 
 
+def time_range(t_end: float) -> tuple[float, float]:
+    """``(0, T)``: the replay's time axis, ``T >= t_end`` the next multiple of a round step
+    (1, 2 or 5 times a power of ten, at most a tenth of ``t_end``); e.g. 105 -> 120."""
+    if not (math.isfinite(t_end) and t_end > 0):
+        raise ValueError(f"t_end must be a positive finite time, got {t_end!r}")
+    step = 10.0 ** math.floor(math.log10(t_end / 10))
+    for factor in (1, 2, 5, 10):
+        if t_end / (factor * step) <= 10:
+            break
+    step *= factor
+    return 0.0, float(f"{math.ceil(t_end / step - 1e-9) * step:.12g}")
+
+
 class ReplayView:
     """The replay's figure, drawn once and updated in place: the chapter's live widget.
 
@@ -395,17 +414,20 @@ class ReplayView:
 
         interact(ReplayView(), **REPLAY_CONTROLS)
 
-    ``simulate`` and ``draw`` are the two halves of a call (for timing them apart).
+    Its canvas is a :class:`~vibrocontact.scenes.live_canvas.LiveCanvas`: the layout, the
+    legends, the axis labels and the timeline's row labels are drawn once, and a move redraws
+    the curves, bars, ticks and grid only. Given a ``figure`` (e.g. a pyplot one, as
+    :func:`replay` does), the view draws into it with the same layout and leaves its canvas
+    alone. ``simulate`` and ``draw`` are the two halves of a call (for timing them apart).
     """
 
     def __init__(self, figure=None):
-        if figure is None:
+        live = figure is None
+        if live:
             from matplotlib.figure import Figure
 
             figure = Figure(figsize=(8.0, 4.6))
-        figure.set_layout_engine("constrained")
         self.figure = figure
-        self._layout = None  # see vibrocontact.display.relayout_if_needed
         ax, ax2 = figure.subplots(2, 1, sharex=True, gridspec_kw={"height_ratios": [2.2, 1]})
         self.axes = (ax, ax2)
         self.burst = ax.axvspan(0.0, 1.0, color="0.92", zorder=0, lw=0)
@@ -415,9 +437,21 @@ class ReplayView:
         (self.stop,) = ax.plot([], [], "ko", ms=4)
         self.message = ax.text(0.5, 0.5, "", transform=ax.transAxes, ha="center", va="center",
                                wrap=True)
-        ax.set_ylabel("right end")
-        ax.legend(fontsize=8, ncol=3, loc="upper left")
-        self.bars = _timeline_axes(ax2)
+        # above the axes, where no curve runs under it
+        ax.legend(fontsize=8, ncol=3, loc="lower left", bbox_to_anchor=(0.0, 1.0),
+                  borderaxespad=0.5)
+        self.bars = _timeline_axes(ax2, xlabel=False)
+        self.labels = [axis_label(ax, "y", "right end"), axis_label(ax2, "x", TIME_LABEL)]
+        ax.yaxis.set_major_locator(MaxNLocator(TICK_BINS))
+        # the time axis runs from 0 to a round time after the run's end (time_range), the
+        # same for most moves: set by draw only when it changes, so that both time axes stay
+        # in the canvas' background
+        for axes in self.axes:
+            axes.set_autoscalex_on(False)
+        # the timeline's rows ("right end", "left end") never move: part of the background
+        self.canvas = LiveCanvas(figure, static=[self.burst, ax.xaxis, ax2.xaxis, ax2.yaxis],
+                                 labels=self.labels) if live \
+            else None
 
     def simulate(self, **values):
         """The scene's run at ``values`` (those of :func:`replay`), or a message string."""
@@ -430,30 +464,38 @@ class ReplayView:
         if isinstance(run, str):
             for line in lines:
                 line.set_data([], [])
-            self.burst.set_visible(False)
+            if self.burst.get_visible():
+                self.burst.set_visible(False)
             for bar in self.bars.values():
                 bar.set_verts([])
             self.message.set_text(run)
-            self._layout = relayout_if_needed(self.figure, self._layout)
-            return
-        self.message.set_text("")
-        self.burst.set_visible(run.burst_duration > 0)
-        self.burst.set_x(0.0)
-        self.burst.set_width(run.burst_duration)
-        # a breakdown runs away to huge speeds: draw only the part before it
-        shown = np.abs(run.right_velocity) < 1e3
-        t = run.t[shown]
-        self.end_displacement.set_data(t, run.right_displacement[shown])
-        self.end_velocity.set_data(t, run.right_velocity[shown])
-        self.mean_velocity.set_data(t, 10 * run.mean_velocity[shown])
-        if run.started and np.isfinite(run.t_max):
-            self.stop.set_data([run.t_max], [run.psi_max])
         else:
-            self.stop.set_data([], [])
-        _set_timeline(self.bars, run)
-        ax.relim()
-        ax.autoscale_view()
-        self._layout = relayout_if_needed(self.figure, self._layout)
+            self.message.set_text("")
+            # the shading lies under the grid: part of the background, touched only when
+            # the burst changes
+            if not self.burst.get_visible() or self.burst.get_width() != run.burst_duration:
+                self.burst.set_visible(run.burst_duration > 0)
+                self.burst.set_width(run.burst_duration)
+            # a breakdown runs away to huge speeds: draw only the part before it
+            shown = np.abs(run.right_velocity) < 1e3
+            t = run.t[shown]
+            self.end_displacement.set_data(t, run.right_displacement[shown])
+            self.end_velocity.set_data(t, run.right_velocity[shown])
+            self.mean_velocity.set_data(t, 10 * run.mean_velocity[shown])
+            if run.started and np.isfinite(run.t_max):
+                self.stop.set_data([run.t_max], [run.psi_max])
+            else:
+                self.stop.set_data([], [])
+            _set_timeline(self.bars, run)
+            span = time_range(float(run.t[-1]))
+            if ax.get_xlim() != span:
+                ax.set_xlim(span)  # shared by the timeline
+            ax.relim()
+            ax.autoscale_view()
+        if self.canvas is None:  # a figure of the caller's: lay it out for its next draw
+            renderer = getattr(self.figure.canvas, "get_renderer", None)
+            if renderer is not None:
+                fit_layout(self.figure, self.labels, renderer())
 
     def __call__(self, elements: int = DEFAULT_ELEMENTS, kf_fn: float = PAPER_KF_FN,
                  force_ratio: float = 0.5, omega: float = 1.0, periods: int = 5,

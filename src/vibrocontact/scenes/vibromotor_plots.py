@@ -14,9 +14,11 @@ import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.animation import FuncAnimation
 from matplotlib.patches import Polygon
+from matplotlib.ticker import MaxNLocator
 
-from ..display import Slider, relayout_if_needed
+from ..display import Slider
 from ..integrate import ContactSolverError
+from .live_canvas import TICK_BINS, LiveCanvas, axis_label, fit_layout
 from .vibromotor import ENERGY_TOLERANCE, LENGTH, quiet_run, run_checks, vibromotor
 
 STATE_NAMES = {0: "open", 1: "stick", 2: "slip"}
@@ -190,17 +192,20 @@ class SceneView:
 
         interact(SceneView(), **VIEW_CONTROLS)
 
-    ``simulate`` and ``draw`` are the two halves of a call (for timing them apart).
+    Its canvas is a :class:`~vibrocontact.scenes.live_canvas.LiveCanvas`: the layout, the
+    legends (above the panels; the top one is titled with the model) and the axis labels are
+    drawn once, and a move redraws the curves, ticks and grid only. Given a ``figure``, the
+    view draws into it with the same layout and leaves its canvas alone. ``simulate`` and
+    ``draw`` are the two halves of a call (for timing them apart).
     """
 
     def __init__(self, figure=None):
-        if figure is None:
+        live = figure is None
+        if live:
             from matplotlib.figure import Figure
 
             figure = Figure(figsize=(5.2, 6.0))
-        figure.set_layout_engine("constrained")
         self.figure = figure
-        self._layout = None  # see vibrocontact.display.relayout_if_needed
         top, bottom = figure.subplots(2, 1, sharex=True)
         self.axes = (top, bottom)
         self.lines = dict(
@@ -212,11 +217,21 @@ class SceneView:
         (self.stop,) = top.plot([], [], "o", color="k", mfc="w", label="first stop of the link")
         self.message = top.text(0.5, 0.5, "", transform=top.transAxes, ha="center",
                                 va="center", wrap=True)
-        top.set_ylabel(r"displacement $/u_p$")
-        bottom.set_ylabel(r"impulse per step $/(k_l u_p)$")
-        bottom.set_xlabel(r"$\bar t = t/T$")
-        top.legend(loc="upper right", fontsize=8)
-        bottom.legend(loc="upper right", fontsize=8)
+        # above the panels, where no curve runs under them
+        above = dict(fontsize=8, loc="lower left", bbox_to_anchor=(0.0, 1.0), ncol=2,
+                     borderaxespad=0.5, alignment="left", title_fontsize=9)
+        self.legend = top.legend(title=" ", **above)
+        bottom.legend(**above)
+        self.labels = [axis_label(top, "y", r"displacement $/u_p$"),
+                       axis_label(bottom, "y", r"impulse per step $/(k_l u_p)$"),
+                       axis_label(bottom, "x", r"$\bar t = t/T$")]
+        for ax in self.axes:
+            ax.yaxis.set_major_locator(MaxNLocator(TICK_BINS))
+            # the time axis spans the run, the same at (almost) every move: set by draw only
+            # when it changes, so that it stays in the canvas' background
+            ax.set_autoscalex_on(False)
+        self.canvas = LiveCanvas(figure, static=[top.xaxis, bottom.xaxis],
+                                 labels=self.labels) if live else None
 
     def simulate(self, **values):
         """``(run, summary)`` at ``values`` (those of :func:`scene_view`)."""
@@ -224,26 +239,35 @@ class SceneView:
 
     def draw(self, run, message: str = "") -> None:
         """Show ``run`` (or, for ``None``, empty axes with ``message``)."""
-        top, bottom = self.axes
         if run is None:
             for line in (*self.lines.values(), self.stop):
                 line.set_data([], [])
-            top.set_title("")
+            self._set_title(" ")
             self.message.set_text(message)
-            self._layout = relayout_if_needed(self.figure, self._layout)
-            return
-        self.message.set_text("")
-        for name, line in self.lines.items():
-            line.set_data(run.t, getattr(run, name))
-        if run.first_stop is not None:
-            self.stop.set_data([run.first_stop_time], [run.link_step])
         else:
-            self.stop.set_data([], [])
-        top.set_title(_label(run))
-        for ax in self.axes:
-            ax.relim()
-            ax.autoscale_view()
-        self._layout = relayout_if_needed(self.figure, self._layout)
+            self.message.set_text("")
+            for name, line in self.lines.items():
+                line.set_data(run.t, getattr(run, name))
+            if run.first_stop is not None:
+                self.stop.set_data([run.first_stop_time], [run.link_step])
+            else:
+                self.stop.set_data([], [])
+            self._set_title(_label(run))
+            span = (float(run.t[0]), float(run.t[-1]))
+            if self.axes[0].get_xlim() != span:
+                self.axes[0].set_xlim(span)  # shared by both panels
+            for ax in self.axes:
+                ax.relim()
+                ax.autoscale_view()
+        if self.canvas is None:  # a figure of the caller's: lay it out for its next draw
+            renderer = getattr(self.figure.canvas, "get_renderer", None)
+            if renderer is not None:
+                fit_layout(self.figure, self.labels, renderer())
+
+    def _set_title(self, text: str) -> None:
+        # the legend is part of the kept background: touch it only when the model changes
+        if self.legend.get_title().get_text() != text:
+            self.legend.set_title(text)
 
     def __call__(self, fy_ratio=_SCENE_DEFAULTS["fy_ratio"], phi_deg=DEFAULT_PHI_DEG,
                  kf=_SCENE_DEFAULTS["kf"], elements=_SCENE_DEFAULTS["elements"],

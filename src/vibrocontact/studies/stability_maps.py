@@ -1,14 +1,12 @@
-"""Failure detection and stability maps for the method families.
+"""Stability maps: where each method family stops working as the step grows.
 
-* :class:`EnergyGrowthWarning` and :func:`check_energy`: a passive system (no belt) must not gain
-  mechanical energy beyond the work of its loads; every method's runner calls the check, which
-  watches the whole run (the rise of the energy balance above its running minimum).
-* :func:`largest_stable_dt`, :func:`stability_map`, :func:`power_law_slope`: the helpers the
-  speed/accuracy chapter calls to draw stability maps. A *case* is any callable ``case(dt, ...)``
-  returning True (works) / False (fails); a case that raises :class:`ContactSolverError`,
-  ``FloatingPointError`` or warns :class:`EnergyGrowthWarning` counts as failed.
-* :func:`sign_law_oscillator`: the plain ``sign()`` Coulomb law (3) used as a force in an
-  explicit scheme, to show the chattering of the tangential force.
+A *case* is any callable ``case(dt, ...)`` returning True (works) / False (fails); a case that
+raises :class:`~vibrocontact.ContactSolverError`, ``FloatingPointError`` or warns
+:class:`~vibrocontact.EnergyGrowthWarning` counts as failed. :func:`largest_stable_dt`,
+:func:`stability_map` and :func:`power_law_slope` are what the speed chapter draws;
+:func:`sign_law_oscillator` is the plain ``sign()`` Coulomb law used as a force in an explicit
+scheme, to show the chattering of the tangential force. The ``*_case`` functions are the
+chapter's test problems.
 """
 from __future__ import annotations
 
@@ -16,144 +14,16 @@ import math
 import warnings
 
 import numpy as np
+import scipy.linalg as sla
 
-from ..result import ContactSolverError, EnergyGrowthWarning
+from .. import exact
+from ..energy import quarter_growth
+from ..fe import bar_model
+from ..integrate import integrate
+from ..methods.arctan import creep_speed
+from ..model import Contact, Model, SeparableLoad
+from ..result import ContactSolverError, EnergyGrowthWarning, StabilityWarning
 
-
-
-
-def band_quadratic(S: np.ndarray, X: np.ndarray) -> np.ndarray:
-    """``x^T A x`` for every row ``x`` of ``X`` with ``A`` symmetric in lower band storage ``S``."""
-    out = (S[0] * X * X).sum(axis=1)
-    for d in range(1, S.shape[0]):
-        out += 2.0 * (S[d, : X.shape[1] - d] * X[:, :-d] * X[:, d:]).sum(axis=1)
-    return out
-
-
-def mechanical_energy(problem, u: np.ndarray, v: np.ndarray) -> np.ndarray:
-    """Kinetic plus strain energy ``v M v / 2 + u K u / 2`` at each saved time (energy units)."""
-    return 0.5 * band_quadratic(problem.Ms, v) + 0.5 * band_quadratic(problem.Ks, u)
-
-
-def load_work(problem, u: np.ndarray) -> np.ndarray:
-    """Work of the external load from t = 0, trapezoidal in time: ``sum (R_n + R_n+1)/2 . du``.
-
-    For the trapezoidal rule this is the exact discrete energy input of a linear system.
-    """
-    k = u.shape[0]
-    if problem.load_mode == 0 or k < 2:
-        return np.zeros(k)
-    if problem.load_mode == 1:
-        R = problem.load_grid[:k]
-    else:
-        R = problem.load_sig[:k] @ problem.load_vecs.T
-    dw = (0.5 * (R[1:] + R[:-1]) * np.diff(u, axis=0)).sum(axis=1)
-    return np.concatenate(([0.0], np.cumsum(dw)))
-
-
-def balance_growth(balance: np.ndarray, scale: float) -> float:
-    """Growth of an energy balance history ``E - W`` (which a passive scheme keeps from rising):
-    the largest rise of its envelope (maximum over trailing windows of ``k/4``
-    samples) above the running minimum of that envelope, ``max_k (B_k - min_{i<=k} B_i)``,
-    relative to ``scale``.
-
-    The whole run is watched: energy created at any step, early or late, counts, and a rise is
-    measured from the lowest value reached before it (energy lost to friction or impacts is not
-    credited against energy created later). Negative values (no rise at all) are the largest
-    fall per step, ``max_k (B_k - B_{k-1})`` when every step falls.
-    """
-    k = balance.size
-    if k < 2:
-        return 0.0
-    if not np.isfinite(balance).all():
-        return math.inf
-    if scale <= 0.0:
-        return 0.0
-    # the envelope (maximum over full trailing windows of w = k/4 samples) keeps the
-    # bounded oscillation of the measured energy of GN22 near its stability limit or with
-    # beta0 != 1/2 (it conserves a modified energy) from counting; a trend or a jump after the
-    # first window shows in it, measured from the lowest envelope before it
-    w = max(1, k // 4)
-    if w > 1:
-        from numpy.lib.stride_tricks import sliding_window_view
-        env = sliding_window_view(balance, w).max(axis=1)
-    else:
-        env = balance
-    rise = float((env - np.minimum.accumulate(env)).max())
-    if rise > 0.0:
-        return rise / scale
-    return float(np.diff(env).max() / scale) if env.size > 1 else 0.0
-
-
-def quarter_growth(balance: np.ndarray, scale: float) -> float:
-    """The largest value of ``balance`` over the last quarter of the run minus its largest value
-    over the first quarter, relative to ``scale``: a measure of unbounded growth (an unstable
-    step) that ignores any bounded oscillation, e.g. of the measured energy of the explicit
-    central difference near its limit. Not a watch of energy created at some step (that is
-    :func:`balance_growth`)."""
-    k = balance.size
-    if k < 2:
-        return 0.0
-    if not np.isfinite(balance).all():
-        return math.inf
-    if scale <= 0.0:
-        return 0.0
-    w = max(1, k // 4)
-    return float((balance[-w:].max() - balance[:w].max()) / scale)
-
-
-def energy_growth(problem, u, v, stored=None) -> float:
-    """:func:`balance_growth` of ``E - W``, ``E`` = kinetic + strain + ``stored`` (contact-spring
-    energy per saved time), ``W`` the load work; relative to the run's energy scale.
-
-    Positive values are energy created by the scheme. Returns NaN for an active system (a moving
-    belt can feed energy through friction).
-    """
-    if np.any(problem.wsurf != 0.0) or np.any(problem.cgamma > 0.0):
-        return math.nan  # a belt, or the falling branch of (20), can feed energy in
-    with np.errstate(over="ignore", invalid="ignore"):
-        E = mechanical_energy(problem, u, v)
-        if stored is not None:
-            E = E + stored[: E.size]
-        W = load_work(problem, u)
-    if not (np.isfinite(E).all() and np.isfinite(W).all()):
-        return math.inf
-    scale = max(abs(E[0]), np.abs(E).max(), np.abs(W).max(), 1e-9 * natural_energy(problem))
-    return balance_growth(E - W, scale)
-
-
-def natural_energy(problem) -> float:
-    """An energy scale of the problem independent of its motion: the strain energy the largest load
-    or prescribed normal force would store in the stiffest DOF, or give a free mass in the run's
-    duration. Keeps the growth check from judging round-off of a structure at rest."""
-    if problem.load_mode == 1:
-        force = float(np.abs(problem.load_grid).max(initial=0.0))
-    elif problem.load_mode == 2:
-        force = float((np.abs(problem.load_sig).max(axis=0, initial=0.0)
-                       * np.abs(problem.load_vecs).max(axis=0, initial=0.0)).max(initial=0.0))
-    else:
-        force = 0.0
-    force = max(force, float(np.abs(problem.fn_grid).max(initial=0.0) * problem.kf.max(initial=0.0)))
-    k = float(problem.Ks[0].max(initial=0.0))
-    m = float(problem.Ms[0].min(initial=1.0))
-    duration = float(problem.t[-1]) if problem.t.size else 0.0
-    return (force * force / k if k > 0 else 0.0) + (force * duration) ** 2 / m
-
-
-def check_energy(problem, result, tolerance: float, stored=None, method: str = "",
-                 stacklevel: int = 4) -> float:
-    """Warn :class:`EnergyGrowthWarning` when :func:`energy_growth` exceeds ``tolerance``."""
-    growth = energy_growth(problem, result.u, result.v, stored)
-    if growth > tolerance:
-        warnings.warn(f"{method}: the mechanical energy of this passive system grew by "
-                      f"{100 * growth:.3g} % of its scale over the run (tolerance "
-                      f"{100 * tolerance:.3g} %): the step dt = {problem.dt:g} is beyond the "
-                      "stable range of the scheme or of the contact law", EnergyGrowthWarning,
-                      stacklevel=stacklevel)
-    return growth
-
-
-# ------------------------------------------------------------------ stability maps
 
 
 def works(case, *args, **kwargs) -> bool:
@@ -270,9 +140,6 @@ def arctan_oscillator_case(dt: float, alpha: float, x0: float = 1.0, f_over_k: f
     than ``zigzag_tolerance * k_f F_N`` (:func:`alternations`). Also: ``error`` (max |x - exact|
     over x0), ``stop_error`` (final position minus the exact stop), Newton iterations.
     """
-    from .. import exact
-    from ..integrate import integrate
-    from ..model import Contact, Model
     _, t_stop, x_stop = exact.coulomb_oscillator(x0, 1.0, f_over_k)
     beta0 = max(1.0, beta1)
     try:
@@ -301,9 +168,6 @@ def arctan_creep_case(alpha: float, push_ratio: float = 0.5, kf_fn: float = 0.5,
     and ``predicted``. Default step and duration: 20 relaxation times
     ``m / (2 k_f F_N alpha / pi)``, 20 steps each.
     """
-    from ..integrate import integrate
-    from ..model import Contact, Model, SeparableLoad
-    from .arctan import creep_speed
     relax = mass * math.pi / (2.0 * kf_fn * alpha)
     dt = relax / 20.0 if dt is None else dt
     t_end = 400.0 * relax if t_end is None else t_end
@@ -326,8 +190,6 @@ def penalty_bounce_case(dt: float, stiffness: float, beta0: float = 0.5, beta1: 
     leaves after one). ``works``: no :class:`EnergyGrowthWarning` and a finite rebound within
     ``energy_tolerance`` in energy. ``energy_ratio`` = final / initial kinetic energy.
     """
-    from ..integrate import integrate
-    from ..model import Contact, Model
     contact_time = math.pi * math.sqrt(mass / stiffness)
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always", EnergyGrowthWarning)
@@ -353,11 +215,6 @@ def explicit_bar_case(dt: float, n_elements: int, periods: float = 200.0, seed: 
     bounded oscillation of the measured energy) over ``periods`` steps.
     ``limit_dt`` = ``2 / omega_max`` of the model (the theory).
     """
-    from ..fe import bar_model
-    from ..integrate import integrate
-    from ..model import Model
-    from ..result import StabilityWarning
-    import scipy.linalg as sla
     M, K = bar_model(n_elements)
     n = M.shape[0]
     w_max = math.sqrt(max(sla.eigh(K, M, eigvals_only=True)[-1], 0.0))
@@ -386,9 +243,6 @@ def bar_wall_case(n_elements: int, dt: float, method: str = "constraint", speed:
     threshold 5 % of the continuum force ``EA speed / c`` = ``speed``), the contact duration,
     the rebound speed and ``energy_ratio`` (final / initial mechanical energy).
     """
-    from ..fe import bar_model
-    from ..integrate import integrate
-    from ..model import Contact, Model
     M, K = bar_model(n_elements)
     n = M.shape[0]
     wall = np.zeros(n)
@@ -418,9 +272,6 @@ def penalty_resting_case(dt: float, stiffness: float, beta0: float = 0.0, beta1:
     ``works``: no :class:`EnergyGrowthWarning` (energy incl. penalty and load work). For the
     explicit ``beta0 = 0`` the theory is ``omega dt <= 2``; ``limit_dt = 2/omega``.
     """
-    from ..integrate import integrate
-    from ..model import Contact, Model
-    from ..result import StabilityWarning
     omega = math.sqrt(stiffness / mass)
     static = weight / stiffness
     with warnings.catch_warnings(record=True) as caught:

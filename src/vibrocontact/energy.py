@@ -1,0 +1,145 @@
+"""The energy ledger of a run and the growth check every method family applies.
+
+A passive system (no moving belt, no falling branch of the continuous friction law) must not
+gain mechanical energy beyond the work of its loads. :func:`energy_growth` measures the rise of
+the balance ``E - W`` above its running minimum over the whole run, and :func:`check_energy`
+warns :class:`~vibrocontact.EnergyGrowthWarning` when it exceeds a tolerance. Energies are in the
+model's units (mass x length^2 / time^2).
+"""
+from __future__ import annotations
+
+import math
+import warnings
+
+import numpy as np
+
+from .result import EnergyGrowthWarning
+def band_quadratic(S: np.ndarray, X: np.ndarray) -> np.ndarray:
+    """``x^T A x`` for every row ``x`` of ``X`` with ``A`` symmetric in lower band storage ``S``."""
+    out = (S[0] * X * X).sum(axis=1)
+    for d in range(1, S.shape[0]):
+        out += 2.0 * (S[d, : X.shape[1] - d] * X[:, :-d] * X[:, d:]).sum(axis=1)
+    return out
+
+
+def mechanical_energy(problem, u: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """Kinetic plus strain energy ``v M v / 2 + u K u / 2`` at each saved time (energy units)."""
+    return 0.5 * band_quadratic(problem.Ms, v) + 0.5 * band_quadratic(problem.Ks, u)
+
+
+def load_work(problem, u: np.ndarray) -> np.ndarray:
+    """Work of the external load from t = 0, trapezoidal in time: ``sum (R_n + R_n+1)/2 . du``.
+
+    For the trapezoidal rule this is the exact discrete energy input of a linear system.
+    """
+    k = u.shape[0]
+    if problem.load_mode == 0 or k < 2:
+        return np.zeros(k)
+    if problem.load_mode == 1:
+        R = problem.load_grid[:k]
+    else:
+        R = problem.load_sig[:k] @ problem.load_vecs.T
+    dw = (0.5 * (R[1:] + R[:-1]) * np.diff(u, axis=0)).sum(axis=1)
+    return np.concatenate(([0.0], np.cumsum(dw)))
+
+
+def balance_growth(balance: np.ndarray, scale: float) -> float:
+    """Growth of an energy balance history ``E - W`` (which a passive scheme keeps from rising):
+    the largest rise of its envelope (maximum over trailing windows of ``k/4``
+    samples) above the running minimum of that envelope, ``max_k (B_k - min_{i<=k} B_i)``,
+    relative to ``scale``.
+
+    The whole run is watched: energy created at any step, early or late, counts, and a rise is
+    measured from the lowest value reached before it (energy lost to friction or impacts is not
+    credited against energy created later). Negative values (no rise at all) are the largest
+    fall per step, ``max_k (B_k - B_{k-1})`` when every step falls.
+    """
+    k = balance.size
+    if k < 2:
+        return 0.0
+    if not np.isfinite(balance).all():
+        return math.inf
+    if scale <= 0.0:
+        return 0.0
+    # the envelope (maximum over full trailing windows of w = k/4 samples) keeps the
+    # bounded oscillation of the measured energy of GN22 near its stability limit or with
+    # beta0 != 1/2 (it conserves a modified energy) from counting; a trend or a jump after the
+    # first window shows in it, measured from the lowest envelope before it
+    w = max(1, k // 4)
+    if w > 1:
+        from numpy.lib.stride_tricks import sliding_window_view
+        env = sliding_window_view(balance, w).max(axis=1)
+    else:
+        env = balance
+    rise = float((env - np.minimum.accumulate(env)).max())
+    if rise > 0.0:
+        return rise / scale
+    return float(np.diff(env).max() / scale) if env.size > 1 else 0.0
+
+
+def quarter_growth(balance: np.ndarray, scale: float) -> float:
+    """The largest value of ``balance`` over the last quarter of the run minus its largest value
+    over the first quarter, relative to ``scale``: a measure of unbounded growth (an unstable
+    step) that ignores any bounded oscillation, e.g. of the measured energy of the explicit
+    central difference near its limit. Not a watch of energy created at some step (that is
+    :func:`balance_growth`)."""
+    k = balance.size
+    if k < 2:
+        return 0.0
+    if not np.isfinite(balance).all():
+        return math.inf
+    if scale <= 0.0:
+        return 0.0
+    w = max(1, k // 4)
+    return float((balance[-w:].max() - balance[:w].max()) / scale)
+
+
+def energy_growth(problem, u, v, stored=None) -> float:
+    """:func:`balance_growth` of ``E - W``, ``E`` = kinetic + strain + ``stored`` (contact-spring
+    energy per saved time), ``W`` the load work; relative to the run's energy scale.
+
+    Positive values are energy created by the scheme. Returns NaN for an active system (a moving
+    belt can feed energy through friction).
+    """
+    if np.any(problem.wsurf != 0.0) or np.any(problem.cgamma > 0.0):
+        return math.nan  # a belt, or the falling branch of (20), can feed energy in
+    with np.errstate(over="ignore", invalid="ignore"):
+        E = mechanical_energy(problem, u, v)
+        if stored is not None:
+            E = E + stored[: E.size]
+        W = load_work(problem, u)
+    if not (np.isfinite(E).all() and np.isfinite(W).all()):
+        return math.inf
+    scale = max(abs(E[0]), np.abs(E).max(), np.abs(W).max(), 1e-9 * natural_energy(problem))
+    return balance_growth(E - W, scale)
+
+
+def natural_energy(problem) -> float:
+    """An energy scale of the problem independent of its motion: the strain energy the largest load
+    or prescribed normal force would store in the stiffest DOF, or give a free mass in the run's
+    duration. Keeps the growth check from judging round-off of a structure at rest."""
+    if problem.load_mode == 1:
+        force = float(np.abs(problem.load_grid).max(initial=0.0))
+    elif problem.load_mode == 2:
+        force = float((np.abs(problem.load_sig).max(axis=0, initial=0.0)
+                       * np.abs(problem.load_vecs).max(axis=0, initial=0.0)).max(initial=0.0))
+    else:
+        force = 0.0
+    force = max(force, float(np.abs(problem.fn_grid).max(initial=0.0) * problem.kf.max(initial=0.0)))
+    k = float(problem.Ks[0].max(initial=0.0))
+    m = float(problem.Ms[0].min(initial=1.0))
+    duration = float(problem.t[-1]) if problem.t.size else 0.0
+    return (force * force / k if k > 0 else 0.0) + (force * duration) ** 2 / m
+
+
+def check_energy(problem, result, tolerance: float, stored=None, method: str = "",
+                 stacklevel: int = 4) -> float:
+    """Warn :class:`EnergyGrowthWarning` when :func:`energy_growth` exceeds ``tolerance``."""
+    growth = energy_growth(problem, result.u, result.v, stored)
+    if growth > tolerance:
+        warnings.warn(f"{method}: the mechanical energy of this passive system grew by "
+                      f"{100 * growth:.3g} % of its scale over the run (tolerance "
+                      f"{100 * tolerance:.3g} %): the step dt = {problem.dt:g} is beyond the "
+                      "stable range of the scheme or of the contact law", EnergyGrowthWarning,
+                      stacklevel=stacklevel)
+    return growth

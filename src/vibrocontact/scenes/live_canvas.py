@@ -1,0 +1,265 @@
+"""The canvas of the scenes' live views: laid out once, and only what a slider moves is redrawn.
+
+A live view (:class:`~vibrocontact.scenes.ukp_plots.ReplayView`,
+:class:`~vibrocontact.scenes.vibromotor_plots.SceneView`) keeps one figure and moves the data of
+its artists at every slider move; :mod:`vibrocontact.display` then renders it with
+``figure.canvas.draw()``. A full Agg draw of such a figure costs several times the data update:
+matplotlib renders every glyph of every text again, measures the tick labels of every axis to
+place the axis labels, and solves the constrained layout again. :class:`LiveCanvas` splits the
+figure in two layers:
+
+* the *background*: what a data update leaves alone (figure and axes faces, legends, titles,
+  axis labels, and artists the view names, such as an axis with fixed ticks). It is drawn into
+  a pixel buffer after the layout is solved, and then kept;
+* the *moving* artists: every other child of each axes (lines, collections, patches, ticks with
+  their labels and grid lines, spines, texts), marked ``animated`` so that the background
+  leaves them out, and drawn over a copy of the background in the order ``Axes.draw`` uses.
+
+Background artists are drawn first, so none may lie over a moving artist (the views put their
+legends above the axes, clear of the spines). The background, and with it the layout, is
+drawn again only when it is out of date: a
+background artist changed (matplotlib marks it ``stale``), the figure's size or dpi changed, or
+the tick labels reach out of the axes further than the layout made room for (or, at the y
+axis, a digit less far, which would leave a gap before the axis label). A saved figure
+(``savefig``) is always drawn in full. The image equals a full draw of the same figure
+(tests/test_scene_plots.py compares the pixels).
+
+Axis labels are texts of the background, not matplotlib's axis labels (whose position is
+measured from the tick labels at every draw): :func:`axis_label` makes one, and
+:func:`fit_layout` places it beside the tick labels when the layout is solved.
+"""
+from __future__ import annotations
+
+import matplotlib as mpl
+import numpy as np
+from matplotlib import cbook
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.layout_engine import ConstrainedLayoutEngine
+
+__all__ = ["LiveCanvas", "axis_label", "fit_layout", "tick_label_reach", "TICK_BINS"]
+
+#: Intervals at most between the y ticks of a live view (``MaxNLocator(nbins)``): each tick
+#: label is rendered again at every move, so the views keep them few.
+TICK_BINS = 5
+
+#: Passes of label placement and layout solve at most (the tick count follows the axes' size,
+#: so the tick labels can change once more after the axes are placed).
+LAYOUT_PASSES = 3
+
+
+def axis_label(ax, which: str, text: str):
+    """A label of ``ax``'s x (below) or y (left) axis, placed by :func:`fit_layout`.
+
+    It is an annotation in the axes' frame, offset in points from the axes' edge, with the
+    style of matplotlib's axis labels; it belongs to the background of a :class:`LiveCanvas`.
+    """
+    if which not in ("x", "y"):
+        raise ValueError(f"which must be 'x' or 'y', got {which!r}")
+    style = dict(fontsize=mpl.rcParams["axes.labelsize"], color=mpl.rcParams["axes.labelcolor"],
+                 fontweight=mpl.rcParams["axes.labelweight"], textcoords="offset points",
+                 xycoords="axes fraction", annotation_clip=False)
+    if which == "y":
+        label = ax.annotate(text, xy=(0.0, 0.5), xytext=(-30.0, 0.0), rotation=90,
+                            ha="right", va="center", **style)
+    else:
+        label = ax.annotate(text, xy=(0.5, 0.0), xytext=(0.0, -20.0), ha="center", va="top",
+                            **style)
+    label.axis_name = which
+    return label
+
+
+def _tick_labels(axis):
+    """In-view tick locations and label strings of ``axis``, as ``Axis.draw`` makes them."""
+    locs = np.asarray(axis.get_majorticklocs(), dtype=float)
+    labels = axis.get_major_formatter().format_ticks(locs)
+    lo, hi = sorted(axis.get_view_interval())
+    tol = 1e-10 * max(abs(hi - lo), 1e-300)
+    keep = (locs >= lo - tol) & (locs <= hi + tol)
+    return locs[keep], [s for s, k in zip(labels, keep) if k]
+
+
+def _labels_shown(axis) -> bool:
+    return axis.get_visible() and axis.get_major_ticks(1)[0].label1.get_visible()
+
+
+def _text_size(renderer, text: str, prop, cache: dict | None):
+    """Width and height (pixels) of ``text`` in font ``prop``, as the renderer measures it."""
+    key = (text, prop, renderer.dpi)
+    if cache is not None and key in cache:
+        return cache[key]
+    size = renderer.get_text_width_height_descent(text, prop, ismath=cbook.is_math_text(text))[:2]
+    if cache is not None:
+        if len(cache) > 4096:  # tick strings of a long session: bounded
+            cache.clear()
+        cache[key] = size
+    return size
+
+
+def tick_label_reach(fig, renderer, cache: dict | None = None) -> dict:
+    """How far the tick labels of each axis reach out of its axes, in pixels.
+
+    ``{(axes index, "x" | "y"): (left, right, bottom, top)}``, each the distance from the axes'
+    edge on that side to the farthest tick label (negative: inside). Only axes whose tick
+    labels are shown count. Computed from the formatter's strings and the font's metrics, as
+    :meth:`LiveCanvas.draw` does before every redraw (no text is rendered; ``cache``, a dict,
+    keeps the metrics of strings measured before).
+    """
+    reach = {}
+    points = fig.dpi / 72.0
+    for index, ax in enumerate(fig.axes):
+        box = ax.get_window_extent()
+        for name, axis in (("x", ax.xaxis), ("y", ax.yaxis)):
+            if not _labels_shown(axis):
+                continue
+            tick = axis.get_major_ticks(1)[0]
+            prop = tick.label1.get_fontproperties()
+            locs, labels = _tick_labels(axis)
+            sizes = np.array([_text_size(renderer, s, prop, cache) for s in labels]
+                             or [[0.0, 0.0]])
+            w, h = sizes[:, 0], sizes[:, 1]
+            pad = (tick.get_tick_padding() + tick.get_pad()) * points
+            if name == "x":
+                x = ax.transData.transform(np.column_stack([locs, np.zeros_like(locs)]))[:, 0] \
+                    if locs.size else np.array([box.x0])
+                reach[index, name] = (float(np.max(box.x0 - (x - w / 2))),
+                                      float(np.max(x + w / 2 - box.x1)),
+                                      float(pad + h.max()), float(-box.height))
+            else:
+                y = ax.transData.transform(np.column_stack([np.zeros_like(locs), locs]))[:, 1] \
+                    if locs.size else np.array([box.y0])
+                reach[index, name] = (float(pad + w.max()), float(-box.width),
+                                      float(np.max(box.y0 - (y - h / 2))),
+                                      float(np.max(y + h / 2 - box.y1)))
+    return reach
+
+
+def _place_labels(fig, labels, reach) -> None:
+    """Put each axis label beside the tick labels of its axis (one distance for all y labels,
+    so that they line up)."""
+    to_points = 72.0 / fig.dpi
+    ys = [r[0] for (i, name), r in reach.items() if name == "y"]
+    y_offset = (max(ys, default=0.0)) * to_points
+    for label in labels:
+        index = fig.axes.index(label.axes)
+        axis = label.axes.xaxis if label.axis_name == "x" else label.axes.yaxis
+        gap = axis.labelpad
+        if label.axis_name == "y":
+            label.xyann = (-(y_offset + gap), 0.0)
+        else:
+            down = reach.get((index, "x"), (0.0, 0.0, 0.0, 0.0))[2] * to_points
+            label.xyann = (0.0, -(down + gap))
+
+
+def fit_layout(fig, labels=(), renderer=None) -> dict:
+    """Solve ``fig``'s constrained layout once, with the axis labels (:func:`axis_label`)
+    beside the tick labels; then leave the layout fixed (no layout engine). Returns the tick
+    labels' reach (:func:`tick_label_reach`) at that layout."""
+    renderer = fig.canvas.get_renderer() if renderer is None else renderer
+    engine = ConstrainedLayoutEngine()
+    fig.set_layout_engine("none")
+    reach = tick_label_reach(fig, renderer)
+    for _ in range(LAYOUT_PASSES):
+        _place_labels(fig, labels, reach)
+        engine.execute(fig)
+        new = tick_label_reach(fig, renderer)
+        if new == reach:
+            break
+        reach = new
+    return reach
+
+
+def _needs_new_layout(room: dict, reach: dict, slack: float) -> bool:
+    if room.keys() != reach.keys():
+        return True
+    for key, now in reach.items():
+        # a label may move freely inside the axes' extent, and out of it as far as the
+        # layout made room
+        if any(n > max(r, 0.0) + 0.5 for n, r in zip(now, room[key])):
+            return True
+        if key[1] == "y" and now[0] < room[key][0] - slack:
+            return True
+    return False
+
+
+class LiveCanvas(FigureCanvasAgg):
+    """Agg canvas of a live view's figure: background drawn once, moving artists redrawn.
+
+    ``static`` are artists of the background besides the figure and axes faces, legends and
+    titles (e.g. the axis labels of :func:`axis_label`, or an axis whose ticks never change);
+    ``labels`` are the axis labels that :func:`fit_layout` places. ``background_draws`` and
+    ``moving_draws`` count the two kinds of draw (for tests and the benchmark).
+    """
+
+    def __init__(self, figure, static=(), labels=()):
+        super().__init__(figure)
+        self.labels = list(labels)
+        self.static = list(static) + self.labels
+        self._background = None
+        self._key = None
+        self._room = None
+        self._metrics = {}
+        self.background_draws = 0
+        self.moving_draws = 0
+
+    def _background_artists(self):
+        fig = self.figure
+        out = [fig.patch, *fig.texts, *fig.legends, *self.static]
+        for ax in fig.axes:
+            out += [ax.patch, ax.title]
+            if ax.get_legend() is not None:
+                out.append(ax.get_legend())
+        return out
+
+    def _mark_moving(self) -> None:
+        background = {id(a) for a in self._background_artists()}
+        for ax in self.figure.axes:
+            for child in ax.get_children():
+                child.set_animated(id(child) not in background)
+
+    def _out_of_date(self, renderer) -> bool:
+        if self._background is None or self._key != (renderer.width, renderer.height,
+                                                     self.figure.dpi):
+            return True
+        if any(a.stale for a in self._background_artists()):
+            return True
+        digit = _text_size(renderer, "0", mpl.font_manager.FontProperties(
+            size=mpl.rcParams["ytick.labelsize"]), self._metrics)[0]
+        return _needs_new_layout(self._room, tick_label_reach(self.figure, renderer,
+                                                              self._metrics), digit)
+
+    def draw_background(self) -> None:
+        """Solve the layout and draw the background again (the next :meth:`draw` uses it)."""
+        fig = self.figure
+        renderer = self.get_renderer()
+        self._mark_moving()
+        self._room = fit_layout(fig, self.labels, renderer)
+        renderer.clear()
+        fig.draw(renderer)  # the animated (moving) artists are left out
+        for artist in self._background_artists():
+            # drawn into the kept buffer (an empty text is skipped by its draw and would
+            # otherwise stay stale): a change from now on marks it stale again
+            artist.stale = False
+        self._background = self.copy_from_bbox(fig.bbox)
+        self._key = (renderer.width, renderer.height, fig.dpi)
+        self.background_draws += 1
+
+    def draw(self) -> None:
+        """Render the figure: the kept background, then the moving artists over it."""
+        fig = self.figure
+        renderer = self.renderer = self.get_renderer()
+        for ax in fig.axes:
+            ax.get_xlim(), ax.get_ylim()  # apply pending autoscaling before measuring ticks
+        if self._out_of_date(renderer):
+            self.draw_background()
+        else:
+            self._mark_moving()  # children added since the last background are moving
+        self.restore_region(self._background)
+        for ax in fig.axes:
+            if not ax.get_visible():
+                continue
+            moving = [a for a in ax.get_children() if a.get_animated()]
+            for artist in sorted(moving, key=lambda a: a.get_zorder()):
+                artist.draw(renderer)
+            ax.stale = False
+        fig.stale = False
+        self.moving_draws += 1

@@ -1,0 +1,114 @@
+"""Execute the book's notebooks in parallel, into an empty jupyter-cache folder that the
+Sphinx build then reads (myst-nb's "cache" execution mode).
+
+    usage: .venv/bin/python tools/execute_book.py CACHE_DIR [--jobs N]
+
+Every notebook of ``_toc.yml`` runs afresh, each in its own kernel in its own folder (as
+myst-nb runs it), on ``--jobs`` processes (default: the machine's cores, or
+``$VIBROCONTACT_BOOK_JOBS``); CACHE_DIR is emptied first, so no output of an earlier build is
+ever reused. The notebooks that took longest at the previous build start first (their
+durations, kept in ``CACHE_DIR/../execution-times.json``, only order the queue). Prints the
+time of each notebook; exits 1, with the error, if any notebook fails.
+"""
+from __future__ import annotations
+
+import argparse
+import concurrent.futures
+import json
+import os
+import shutil
+import sys
+import time
+from pathlib import Path
+
+import nbformat
+import yaml
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def toc_notebooks(root: Path = ROOT) -> list[Path]:
+    """The ``.ipynb`` files of ``_toc.yml``, in reading order."""
+    toc = yaml.safe_load((root / "_toc.yml").read_text())
+    files = [toc["root"]]
+
+    def walk(entry):
+        if isinstance(entry, dict):
+            if "file" in entry and entry is not toc:
+                files.append(entry["file"])
+            for value in entry.values():
+                walk(value)
+        elif isinstance(entry, list):
+            for item in entry:
+                walk(item)
+
+    walk(toc)
+    return [root / f"{f}.ipynb" for f in files if (root / f"{f}.ipynb").exists()]
+
+
+def execute(path: str, timeout: int) -> tuple[str, dict | None, float, str | None]:
+    """Run one notebook in its folder: (path, executed notebook or None, seconds, error)."""
+    from jupyter_cache.executors.utils import single_nb_execution
+    nb = nbformat.read(path, as_version=4)
+    result = single_nb_execution(nb, cwd=str(Path(path).parent), timeout=timeout,
+                                 allow_errors=False, meta_override=True)
+    if result.err is not None:
+        return path, None, result.time, result.exc_string or repr(result.err)
+    return path, nb, result.time, None
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("cache_dir", type=Path)
+    parser.add_argument("--jobs", type=int,
+                        default=int(os.environ.get("VIBROCONTACT_BOOK_JOBS", os.cpu_count() or 1)))
+    args = parser.parse_args(argv)
+    if args.jobs < 1:
+        parser.error(f"--jobs must be >= 1, got {args.jobs}")
+    config = yaml.safe_load((ROOT / "_config.yml").read_text())
+    timeout = int(config.get("execute", {}).get("timeout", 600))
+
+    from jupyter_cache import get_cache
+    from jupyter_cache.cache.main import CacheBundleIn
+
+    shutil.rmtree(args.cache_dir, ignore_errors=True)  # never reuse an earlier build's outputs
+    cache = get_cache(args.cache_dir)
+    notebooks = toc_notebooks()
+    times_file = args.cache_dir.parent / "execution-times.json"
+    try:
+        previous = json.loads(times_file.read_text())
+    except (OSError, ValueError):
+        previous = {}
+    queue = sorted(notebooks, key=lambda p: -float(previous.get(p.name, 0.0)))
+    print(f"== executing {len(queue)} notebooks on {args.jobs} process(es)", flush=True)
+    start = time.perf_counter()
+    times, failures = {}, []
+    with concurrent.futures.ProcessPoolExecutor(max_workers=args.jobs) as pool:
+        futures = [pool.submit(execute, str(p), timeout) for p in queue]
+        for future in concurrent.futures.as_completed(futures):
+            path, nb, seconds, error = future.result()
+            rel = Path(path).relative_to(ROOT)
+            times[Path(path).name] = round(seconds, 1)
+            if error is not None:
+                failures.append(rel)
+                print(f"   FAILED {rel} after {seconds:.1f} s:\n{error[-3000:]}", flush=True)
+                continue
+            cache.cache_notebook_bundle(
+                CacheBundleIn(nb, str(Path(path).resolve()),
+                              data={"execution_seconds": seconds}),
+                check_validity=False, overwrite=True)
+            print(f"   {seconds:7.1f} s  {rel}", flush=True)
+    wall = time.perf_counter() - start
+    print(f"== notebooks executed in {wall:.1f} s wall "
+          f"({sum(times.values()):.1f} s summed over notebooks)", flush=True)
+    if not failures:
+        times_file.write_text(json.dumps(times, indent=1, sort_keys=True) + "\n")
+    if failures:
+        print(f"error: {len(failures)} notebook(s) failed: {', '.join(map(str, failures))}",
+              file=sys.stderr)
+        return 1
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
