@@ -169,7 +169,7 @@ def test_a_band_too_wide_to_factor_is_refused(monkeypatch):
     star[0, 1:] = -1.0
     star[1:, 0] = -1.0
     star.setdiag(np.r_[n - 1.0, np.ones(n - 1)])
-    monkeypatch.setattr("vibrocontact.problem.memory_limit", lambda: 10**8)
+    monkeypatch.setattr("vibrocontact.model.memory_limit", lambda: 10**8)
     with pytest.raises(ValueError, match="half-bandwidth") as info:
         vc.Model(sp.eye_array(n) * 10.0, sp.csr_array(star))
     assert "GB" in str(info.value)

@@ -157,7 +157,6 @@ def run_or_reject(system, **options):
 
 @CI
 @given(systems(sparse_rows=True))
-@pytest.mark.xfail(reason=KNOWN_DEFECT, strict=False)
 def test_contact_laws_local_contacts(system):
     """Pairs on distinct DOFs (well-posed), loads, belts, prescribed F_N(t)."""
     res = run_or_reject(system)
@@ -166,7 +165,6 @@ def test_contact_laws_local_contacts(system):
 
 @CI
 @given(systems(sparse_rows=False, max_n=4))
-@pytest.mark.xfail(reason=KNOWN_DEFECT, strict=False)
 def test_contact_laws_dense_rows(system):
     """Random dense (coupled, possibly oblique) rows."""
     res = run_or_reject(system)
@@ -175,13 +173,11 @@ def test_contact_laws_dense_rows(system):
 
 @CI
 @given(systems(sparse_rows=True, gamma=True))
-@pytest.mark.xfail(reason=KNOWN_DEFECT, strict=False)
 def test_contact_laws_with_the_continuous_friction_part(system):
     res = run_or_reject(system)
     assert check_invariants(system, res) == [], system.repro()
 
 
-@pytest.mark.xfail(reason=KNOWN_DEFECT, strict=False)
 @CI
 @given(systems(sparse_rows=True), st.sampled_from([(0.5, 0.5), (1.2, 0.6)]))
 def test_contact_laws_other_newmark_parameters(system, betas):

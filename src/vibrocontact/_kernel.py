@@ -85,7 +85,7 @@ def sliding_coefficient(kf, gamma, ca, cb, cbeta, v):
     return kf * (1.0 + gamma * (1.0 - ca * np.exp(x) - cb * np.exp(-x)))
 
 
-@njit(cache=True, error_model="numpy", _nrt=False, inline="always")
+@njit(cache=True, error_model="numpy", _nrt=False)
 def small_solve(A, b, m, x, perm, y):
     """Solve the m x m system A x = b in place by Gaussian elimination with complete pivoting.
 
@@ -143,7 +143,7 @@ def small_solve(A, b, m, x, perm, y):
     return True
 
 
-@njit(cache=True, error_model="numpy", _nrt=False, inline="always")
+@njit(cache=True, error_model="numpy", _nrt=False)
 def solve_level(D, st, sg, kind, kf, base, target, g_known, g, wsf, wsi):
     """Multipliers of one level for a given active set.
 
@@ -216,7 +216,7 @@ def same_state(a_st, a_sg, b_st, b_sg):
     return True
 
 
-@njit(cache=True, error_model="numpy", _nrt=False, inline="always")
+@njit(cache=True, error_model="numpy", _nrt=False)
 def acceleration_level(DM, st_v, vslip, kind, kf, ks, frictional, fn, acc_free_rows, tol_v,
                        max_iter, st, sg, g2, wsf, wsi, moving, g_known, target, hist_st, hist_sg,
                        li, lf, Mm, T, fv, iv, counts):
@@ -334,7 +334,7 @@ def acceleration_level(DM, st_v, vslip, kind, kf, ks, frictional, fn, acc_free_r
 
 
 
-@njit(cache=True, error_model="numpy", _nrt=False, inline="always")
+@njit(cache=True, error_model="numpy", _nrt=False)
 def band_energy(Ms, Ks, u, v):
     """Mechanical energy ``v M v / 2 + u K u / 2`` from the lower band storage of M and K."""
     n = u.shape[0]

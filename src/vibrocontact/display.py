@@ -25,7 +25,6 @@ import base64
 import inspect
 import io
 import math
-import os
 import re
 from collections.abc import Callable, Mapping, Sequence
 from numbers import Real
@@ -33,6 +32,8 @@ from typing import Any, NamedTuple
 
 import matplotlib
 import numpy as np
+
+from ._paths import BOOK_BUILD_ENV, building_book
 
 __all__ = [
     "BOOK_BUILD_ENV",
@@ -50,7 +51,6 @@ __all__ = [
 ]
 
 #: Environment variable that marks a static book build.
-BOOK_BUILD_ENV = "VIBROCONTACT_BOOK_BUILD"
 
 #: matplotlib rcParams applied by :func:`use_book_style`.
 BOOK_STYLE: dict[str, Any] = {
@@ -74,15 +74,6 @@ BOOK_STYLE: dict[str, Any] = {
     "image.cmap": "viridis",
     "animation.html": "jshtml",
 }
-
-
-def building_book() -> bool:
-    """True when rendering for the static HTML book (``VIBROCONTACT_BOOK_BUILD``).
-
-    Any value other than empty, ``0``, ``false``, ``no`` or ``off`` counts as set.
-    """
-    value = os.environ.get(BOOK_BUILD_ENV, "").strip().lower()
-    return value not in ("", "0", "false", "no", "off")
 
 
 def use_book_style() -> None:

@@ -22,6 +22,7 @@ raises :class:`ValueError`; both name the argument.
 from __future__ import annotations
 
 import numbers
+import os
 from dataclasses import dataclass, field
 from typing import Callable
 
@@ -173,8 +174,21 @@ def _frozen_sparse(a: sp.csr_array) -> sp.csr_array:
     return a
 
 
+MEMORY_FRACTION = 0.5  # of the machine's physical memory that one run's arrays may take
+
+
+def memory_limit() -> int:
+    """Largest number of bytes :func:`prepare` lets a run allocate: ``MEMORY_FRACTION`` (one
+    half) of the machine's physical memory (8 GiB where the platform does not tell)."""
+    try:
+        total = os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES")
+    except (AttributeError, ValueError, OSError):
+        total = 16 * 2**30
+    return int(MEMORY_FRACTION * total)
+
+
 BAND_MEMORY_FRACTION = 0.25
-"""Share of :func:`vibrocontact.problem.memory_limit` the band forms of a model may take (the
+"""Share of :func:`memory_limit` the band forms of a model may take (the
 band storage of M, K, C, the factor of M and, at run time, the step matrix and its factor)."""
 
 
@@ -444,7 +458,6 @@ class Model:
 def _check_band_size(n: int, p: int) -> None:
     """ValueError when the band forms of an ``n``-DOF model of half-bandwidth ``p`` (six arrays
     of ``(p + 1) n`` floats) exceed ``BAND_MEMORY_FRACTION`` of the run memory limit."""
-    from .problem import memory_limit
     need = 6 * 8 * (p + 1) * n
     limit = BAND_MEMORY_FRACTION * memory_limit()
     if need > limit:

@@ -6,14 +6,13 @@ returns a :class:`Problem` that each method's runner (``vibrocontact.methods``) 
 from __future__ import annotations
 
 import math
-import os
 from dataclasses import dataclass
 
 import numpy as np
 import scipy.linalg as sla
 import scipy.sparse as sp
 
-from .model import (Contact, Model, SeparableLoad, _coordinates, _pattern_bandwidth, _real,
+from .model import (Contact, Model, SeparableLoad, _coordinates, memory_limit, _pattern_bandwidth, _real,
                     _real_array, _type_name, band_storage)
 
 NORMAL, PRESCRIBED = 0, 1  # pair kinds (same codes as the compiled kernels)
@@ -70,19 +69,6 @@ def check_scalar(name: str, x) -> float:
 
 
 # ---- the size of a run, checked before anything is allocated -----------------------------------
-
-MEMORY_FRACTION = 0.5  # of the machine's physical memory that one run's arrays may take
-
-
-def memory_limit() -> int:
-    """Largest number of bytes :func:`prepare` lets a run allocate: ``MEMORY_FRACTION`` (one
-    half) of the machine's physical memory (8 GiB where the platform does not tell)."""
-    try:
-        total = os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES")
-    except (AttributeError, ValueError, OSError):
-        total = 16 * 2**30
-    return int(MEMORY_FRACTION * total)
-
 
 def run_bytes(n: int, pairs: int, nsteps: int, load_columns: int = 0) -> int:
     """Bytes of the arrays a run of ``nsteps`` steps allocates when every step is saved: per

@@ -421,7 +421,7 @@ def _show_progress(progress: bool | None) -> bool:
     with no kernel behind it: an empty box)."""
     if progress is not None:
         return bool(progress)
-    from ..display import building_book
+    from .._paths import building_book
     return not building_book()
 
 

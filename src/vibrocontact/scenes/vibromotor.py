@@ -647,7 +647,7 @@ STEPS_LADDER = (500, 1000, 2000, 4000, 8000, 16000, 32000)
 def _show_progress(progress):
     if progress is not None:
         return bool(progress)
-    from ..display import building_book
+    from .._paths import building_book
     return not building_book()
 
 
