@@ -116,6 +116,14 @@ ANIMATIONS = """() => Array.from(document.querySelectorAll('img[id^="_anim_img"]
 })"""
 
 
+# display equations of the text (not computed ones in a cell's output, which scroll) that
+# are wider than their box: the theme cuts them off at the column's edge
+WIDE_MATH = """() => Array.from(document.querySelectorAll('mjx-container[display="true"]'))
+    .filter(e => !e.closest('.cell_output') && e.scrollWidth > e.clientWidth + 1)
+    .map(e => ({where: (e.closest('[id]') || {}).id || '(no id)',
+                width: e.scrollWidth, column: e.clientWidth}))"""
+
+
 def page_problems(page, url: str, redirect_to: str | None = None,
                   animation_wait_ms: int = 10_000) -> list[str]:
     """Open ``url`` in ``page`` and list everything wrong with it (empty: fine)."""
@@ -194,6 +202,9 @@ def reading_problems(page) -> list[str]:
                         f"{pre['line'][:100]!r}")
     for line in found["long"]:
         problems.append(f"line longer than {MAX_LINE} characters ({len(line)}): {line[:100]!r}")
+    for math in page.evaluate(WIDE_MATH):
+        problems.append(f"display equation wider than the column ({math['width']} > "
+                        f"{math['column']} px) in #{math['where']}")
     for image in page.evaluate(IMAGE_STD):
         if image["std"] < 0:
             problems.append(f"image could not be read: {image['src']} {image.get('error')}")
