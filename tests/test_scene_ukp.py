@@ -350,3 +350,35 @@ def test_every_corner_of_the_replay_sliders_runs():
     allowed = ("psi_max = ", "the rod did not move", "the rod did not come to rest",
                "no result for these values")
     assert all(kind.startswith(allowed) for kind in messages), messages
+
+
+def test_a_cycling_loop_is_retried_with_a_slightly_shorter_step(monkeypatch):
+    """The work-around of ukp(): a ContactSolverError reruns the scene with dt shortened by
+    0.1 %, 0.2 %, ... (counted in parameters["retries"]); after max_retries it is raised."""
+    import importlib
+    ukp_module = importlib.import_module("vibrocontact.scenes.ukp")  # (scenes.ukp is also a function)
+    real = ukp_module.integrate
+    seen = []
+
+    def failing_twice(*args, **kwargs):
+        seen.append(args[5])  # dt
+        if len(seen) <= 2:
+            raise vc.ContactSolverError("cycling (planted by the test)")
+        return real(*args, **kwargs)
+
+    monkeypatch.setattr(ukp_module, "integrate", failing_twice)
+    run = ukp(periods=1, steps_per_period=100)
+    dt0 = 2 * math.pi / 100
+    assert run.parameters["retries"] == 2
+    assert seen == pytest.approx([dt0, dt0 * (1 - 1e-3), dt0 * (1 - 1e-3) * (1 - 2e-3)])
+    assert run.dt == pytest.approx(seen[-1])
+
+    def always_failing(*args, **kwargs):
+        seen.append(args[5])
+        raise vc.ContactSolverError("cycling (planted by the test)")
+
+    seen.clear()
+    monkeypatch.setattr(ukp_module, "integrate", always_failing)
+    with pytest.raises(vc.ContactSolverError):
+        ukp(periods=1, steps_per_period=100, max_retries=3)
+    assert len(seen) == 4  # the first try and three retries
