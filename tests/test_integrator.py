@@ -67,7 +67,7 @@ def test_sticking_point_does_not_creep():
 
 def test_den_hartog_steady_amplitude():
     case = verification.den_hartog_case(400)
-    assert case["exact_amplitude"] == pytest.approx(0.4, abs=1e-12)  # the check value
+    assert case["exact_amplitude"] == pytest.approx(0.4, abs=1e-12)  # the steady amplitude of this case in closed form
     assert case["orbit_amplitude"] == pytest.approx(case["exact_amplitude"], rel=1e-9)
     assert not case["stuck"]
     assert case["error"] < 5e-3

@@ -43,6 +43,16 @@ def load_work(problem, u: np.ndarray) -> np.ndarray:
     return np.concatenate(([0.0], np.cumsum(dw)))
 
 
+def _trivial_growth(balance: np.ndarray, scale: float) -> float | None:
+    """The growth of a history too short or without scale to judge (0), or not finite (inf);
+    None when it must be measured."""
+    if balance.size < 2 or (scale <= 0.0 and np.isfinite(balance).all()):
+        return 0.0
+    if not np.isfinite(balance).all():
+        return math.inf
+    return None
+
+
 def balance_growth(balance: np.ndarray, scale: float) -> float:
     """Growth of an energy balance history ``E - W`` (which a passive scheme keeps from rising):
     the largest rise of its envelope (maximum over trailing windows of ``k/4``
@@ -54,13 +64,10 @@ def balance_growth(balance: np.ndarray, scale: float) -> float:
     credited against energy created later). Negative values (no rise at all) are the largest
     fall per step, ``max_k (B_k - B_{k-1})`` when every step falls.
     """
+    trivial = _trivial_growth(balance, scale)
+    if trivial is not None:
+        return trivial
     k = balance.size
-    if k < 2:
-        return 0.0
-    if not np.isfinite(balance).all():
-        return math.inf
-    if scale <= 0.0:
-        return 0.0
     # the envelope (maximum over full trailing windows of w = k/4 samples) keeps the
     # bounded oscillation of the measured energy of GN22 near its stability limit or with
     # beta0 != 1/2 (it conserves a modified energy) from counting; a trend or a jump after the
@@ -83,13 +90,10 @@ def quarter_growth(balance: np.ndarray, scale: float) -> float:
     step) that ignores any bounded oscillation, e.g. of the measured energy of the explicit
     central difference near its limit. Not a watch of energy created at some step (that is
     :func:`balance_growth`)."""
+    trivial = _trivial_growth(balance, scale)
+    if trivial is not None:
+        return trivial
     k = balance.size
-    if k < 2:
-        return 0.0
-    if not np.isfinite(balance).all():
-        return math.inf
-    if scale <= 0.0:
-        return 0.0
     w = max(1, k // 4)
     return float((balance[-w:].max() - balance[:w].max()) / scale)
 
