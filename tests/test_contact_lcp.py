@@ -261,9 +261,10 @@ def test_many_pairs(c):
     assert status == L.SOLVED
     check_contact(W, y0, nmode, tmode, coef, g)
     # warm start from the solution's states: the guessed basis is solved directly (one solve,
-    # counted as one pivot) and is the same solution
+    # counted as one pivot) and is the same solution (the default guess, every pair open and
+    # slipping, may reach it by the block swaps as well: one pivot or more)
     status, piv2, g2, _, _ = contact(W, y0, nmode, tmode, coef, guess=(st, sg))
-    assert status == L.SOLVED and np.allclose(g, g2, atol=1e-9) and piv2 == 1 < piv
+    assert status == L.SOLVED and np.allclose(g, g2, atol=1e-9) and piv2 == 1 <= piv
 
 
 def test_sliding_form_reports_a_painleve_case():

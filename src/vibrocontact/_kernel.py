@@ -71,6 +71,43 @@ def band_cho_solve(L, b, out):
 
 
 @njit(cache=True, error_model="numpy", _nrt=False, inline="always")
+def keep_step(step, row, plan, keep, U, ST, SN, STI, ITERS, ext, ext_step, pair_tot, pair_cnt,
+              iter_hist):
+    """After a loop has written step ``step`` into row ``row`` of its result arrays: update the
+    running reductions over every step (``ext``: min and max of each DOF of U, ``ext_step``
+    their first steps; ``pair_tot``: sums of the normal and tangential step impulses;
+    ``pair_cnt``: impacts (steps of a pair open at their start that transmit a positive
+    normal impulse or end closed) and the last state; ``iter_hist[m]``: steps after
+    step 0 with m iterations, the last bin counting the larger ones) and return the row of the next
+    step: ``row + 1`` when this step is kept, else ``row`` (the next step overwrites it).
+
+    ``plan = [nsteps, stride]``: with ``stride >= 1`` every stride-th step and the last are
+    kept; with ``stride == 0`` the steps listed in ``keep`` (sorted). Shared by every family's
+    compiled loop (:class:`vibrocontact.result.SavePlan`); inlined, so it costs no call."""
+    for i in range(U.shape[1]):
+        x = U[row, i]
+        if x < ext[0, i]:
+            ext[0, i] = x
+            ext_step[0, i] = step
+        if x > ext[1, i]:
+            ext[1, i] = x
+            ext_step[1, i] = step
+    for j in range(ST.shape[1]):
+        pair_tot[0, j] += SN[row, j]
+        pair_tot[1, j] += STI[row, j]
+        if step > 0 and pair_cnt[1, j] == OPEN and (ST[row, j] != OPEN or SN[row, j] > 0.0):
+            pair_cnt[0, j] += 1  # open at t_n, and a normal impulse or closed at t_n+1
+        pair_cnt[1, j] = ST[row, j]
+    if step > 0:
+        iter_hist[min(ITERS[row], iter_hist.shape[0] - 1)] += 1
+    if plan[1] > 0:
+        kept = step % plan[1] == 0 or step == plan[0]
+    else:
+        kept = row < keep.shape[0] and keep[row] == step
+    return row + 1 if kept else row
+
+
+@njit(cache=True, error_model="numpy", _nrt=False, inline="always")
 def sliding_coefficient(kf, gamma, ca, cb, cbeta, v):
     """Friction coefficient of a slipping pair with the continuous part of (20).
 
@@ -450,7 +487,10 @@ def place_on_surfaces(c, n, kind, gap, rows, rnorm, Z, DM, Ms, Ks, R, R_prev, u_
     system ``s`` in [0, 1] is the largest for which the energy balance of the step
     ``E(u, v) - (R_n + R_{n+1})/2 (u - u_n)`` stays at most that of t_n (or where it already
     is): the projection adds no energy. ``passive`` as in :func:`step_is_physical`. Returns
-    True if it moved anything.
+    0 where no pair penetrates, 1 when the projection was made in full, 2 when only in part (the
+    energy allowed no more) and 3 when not at all, 4 when the penetrating rows are dependent
+    and inconsistent (nothing moved). After 2 and 3 the step loop projects again in the next
+    steps, as far as their energy balance allows.
     """
     rows_act = wsi[0]
     m = 0
@@ -468,14 +508,14 @@ def place_on_surfaces(c, n, kind, gap, rows, rnorm, Z, DM, Ms, Ks, R, R_prev, u_
             wsf[2 * c, m] = pen
             m += 1
     if m == 0:
-        return False
+        return 0
     W = wsf[: 2 * c]
     for a in range(m):
         for b in range(m):
             W[a, b] = DM[rows_act[a], rows_act[b]]
     x = wsf[2 * c + 1]
     if not small_solve(W, wsf[2 * c], m, x, wsi[1], wsf[2 * c + 2]):
-        return False
+        return 4
     for i in range(n):
         s = 0.0
         for a in range(m):
@@ -506,10 +546,10 @@ def place_on_surfaces(c, n, kind, gap, rows, rnorm, Z, DM, Ms, Ks, R, R_prev, u_
                 frac = 1.0
             frac = min(max(frac, 0.0), 1.0)
     if frac <= 0.0:
-        return False
+        return 3
     for i in range(n):
         u[i] += frac * du[i]
-    return True
+    return 1 if frac >= 1.0 else 2
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)
@@ -751,9 +791,9 @@ def run(Lfac, Lm, Ms, Cs, Ks, has_damping, rows, Y, Z, CZ, DA, DM, DCZ,
         kind, has_t, kf, ks, gap, wsurf, cgamma, ca, cb, cbeta, fn_grid, load_grid, load_vecs,
         load_sig, load_mode, dt, beta0, beta1, u0, v0, a_free0, st_v0, vslip0, kfe0, tol_v0,
         rest_from, rest_tol, max_iter, paper_step, events,
-        U, V, A, ST, SG, FN, FT, SN, STI, L0, L1, ITERS,
-        wn, wr, wc, wci, wcb, wsf, wsi, whi, whf, li, lf, wn2, counts, Mm, T, fv, iv):
-    """Integrate from step 0 to the last row of U.
+        U, V, A, ST, SG, FN, FT, SN, STI, L0, L1, ITERS, plan, keep, ext, ext_step, pair_tot,
+        pair_cnt, iter_hist, wn, wr, wc, wci, wcb, wsf, wsi, whi, whf, li, lf, wn2, counts, Mm, T, fv, iv):
+    """Integrate from step 0 to step ``plan[0]``, storing the kept steps (:func:`keep_step`).
 
     The initial contact forces come from the acceleration level with the free accelerations
     ``a_free0`` and the closed pairs ``st_v0``. Returns (status, last_step, info_pair,
@@ -774,9 +814,10 @@ def run(Lfac, Lm, Ms, Cs, Ks, has_damping, rows, Y, Z, CZ, DA, DM, DCZ,
     pass did not remove here, and those were most of the cost of a step (0.8 of 0.9 us on one
     DOF, found with perf). So nothing in here allocates; the scratch comes from :func:`workspace`.
     """
-    nsteps = U.shape[0] - 1
+    nsteps = plan[0]
     n = U.shape[1]
     c = kind.shape[0]
+    fn_last = fn_grid.shape[0] - 1  # one row when no pair has a prescribed force
     b0 = 0.5 * beta0 * dt * dt
     b1 = beta1 * dt
     gam = beta1
@@ -796,6 +837,7 @@ def run(Lfac, Lm, Ms, Cs, Ks, has_damping, rows, Y, Z, CZ, DA, DM, DCZ,
     u_end, v_end, u_fr, v_fr, R_prev, d_end = wn2[0], wn2[1], wn2[2], wn2[3], wn2[4], wn2[5]
     e_valid = False  # e_last: the energy at t_n, known from the previous step's check
     e_last = 0.0
+    carried = False  # a penetration that the last projection could not remove (energy)
     e_end = 0.0
     end_known = False
     # 2: passive, trapezoidal rule; 1: passive, another GN22; 0: not passive
@@ -837,6 +879,9 @@ def run(Lfac, Lm, Ms, Cs, Ks, has_damping, rows, Y, Z, CZ, DA, DM, DCZ,
         fn_prev[j] = g2_0[2 * j] if kind[j] == NORMAL else fn_grid[0, j]
         FN[0, j] = fn_prev[j]
         FT[0, j] = -g2_0[2 * j + 1]
+    prev = 0  # the row of step k, and the row of step k + 1
+    row = keep_step(0, 0, plan, keep, U, ST, SN, STI, ITERS, ext, ext_step, pair_tot, pair_cnt,
+                    iter_hist)
     rest_count = 0
     vpeak = 0.0
     for r in range(2 * c):
@@ -862,7 +907,7 @@ def run(Lfac, Lm, Ms, Cs, Ks, has_damping, rows, Y, Z, CZ, DA, DM, DCZ,
             for i in range(n):
                 R[i] = 0.0
         for j in range(c):
-            fn1[j] = fn_grid[k + 1, j]
+            fn1[j] = fn_grid[min(k + 1, fn_last), j]
         inside_before = counts[10] + counts[11]
         for attempt in range(c + 1):  # each redo releases one pair or more at t_n
             # predictors and the free acceleration increment: A' dfree = R - M a - C q1 - K q0
@@ -1191,7 +1236,7 @@ def run(Lfac, Lm, Ms, Cs, Ks, has_damping, rows, Y, Z, CZ, DA, DM, DCZ,
             if not released:
                 break
             counts[12] += 1
-        ITERS[k + 1] = it
+        ITERS[row] = it
         # new state: U = q0 + b0 d, V = V^- - Z g1, a from the acceleration level
         for j in range(c):
             if graze[j]:
@@ -1291,38 +1336,45 @@ def run(Lfac, Lm, Ms, Cs, Ks, has_damping, rows, Y, Z, CZ, DA, DM, DCZ,
             return 5, k + 1, -1, counts[2]
         e_valid = end_known and passive != 0
         e_last = e_end
-        if counts[10] + counts[11] != inside_before:
+        if counts[10] + counts[11] != inside_before or carried:
             # pairs placed beyond their gap (mid-step placement, or the impulse level alone):
             # projected onto it in the step that put them there, the positions alone, as far
-            # as that adds no energy (a later projection would move a body at rest)
-            if place_on_surfaces(c, n, kind, gap, rows, rnorm, Z, DM, Ms, Ks, R, R_prev, U[k],
-                                 V[k], u, v, wsf, wsi, G, q0, q1, passive):
+            # as that adds no energy; what the energy did not allow then is projected in the
+            # next steps, each as far as its own balance allows (a step keeps a penetration it
+            # starts with, so without this it would stay as long as the pair is closed)
+            placed = place_on_surfaces(c, n, kind, gap, rows, rnorm, Z, DM, Ms, Ks, R, R_prev,
+                                       U[prev], V[prev], u, v, wsf, wsi, G, q0, q1, passive)
+            if placed == 1 or placed == 2:
                 counts[13] += 1
+            carried = placed == 2 or placed == 3
             e_valid = False
         for i in range(n):
-            U[k + 1, i] = u[i]
-            V[k + 1, i] = v[i]
-            A[k + 1, i] = a[i]
+            U[row, i] = u[i]
+            V[row, i] = v[i]
+            A[row, i] = a[i]
             vpeak = max(vpeak, abs(v[i]))
         for j in range(c):
-            ST[k + 1, j] = st_acc[j]
-            SG[k + 1, j] = sg_acc[j]
+            ST[row, j] = st_acc[j]
+            SG[row, j] = sg_acc[j]
             if kind[j] == NORMAL:
-                FN[k + 1, j] = g2[2 * j]
-                SN[k + 1, j] = S[2 * j]
+                FN[row, j] = g2[2 * j]
+                SN[row, j] = S[2 * j]
             else:
-                FN[k + 1, j] = fn1[j]
-                SN[k + 1, j] = dt * ((1.0 - gam) * fn_prev[j] + gam * fn1[j])
-            FT[k + 1, j] = -g2[2 * j + 1]
-            STI[k + 1, j] = -S[2 * j + 1]
-            fn_prev[j] = FN[k + 1, j]
+                FN[row, j] = fn1[j]
+                SN[row, j] = dt * ((1.0 - gam) * fn_prev[j] + gam * fn1[j])
+            FT[row, j] = -g2[2 * j + 1]
+            STI[row, j] = -S[2 * j + 1]
+            fn_prev[j] = FN[row, j]
         for r in range(2 * c):
-            L0[k + 1, r] = g0[r]
-            L1[k + 1, r] = g1[r]
+            L0[row, r] = g0[r]
+            L1[row, r] = g1[r]
             g2_prev[r] = g2[r]
         for j in range(c):
             st_prev[j] = st_acc[j]
             sg_prev[j] = sg_acc[j]
+        prev = row
+        row = keep_step(k + 1, row, plan, keep, U, ST, SN, STI, ITERS, ext, ext_step, pair_tot,
+                        pair_cnt, iter_hist)
         if t1 >= rest_from:
             vmax = 0.0
             for i in range(n):

@@ -185,11 +185,69 @@ def _lemke_from(T, rhs, basis, m, cand, max_pivots, pivots):
 
 
 #: passes of :func:`_solve_guess` (complementary swaps of the guessed basis) before Lemke
-GUESS_PASSES = 4
+GUESS_PASSES = 8
 
 
 @njit(cache=True, error_model="numpy", _nrt=False, inline="always")
-def _solve_guess(Mm, q, m, warm, z, A, b, idx, inb, typed, vtype):
+def _pair_swaps(m, inb, vtype, vpair):
+    """Make the swaps of one pass of :func:`_solve_guess` consistent per frictional pair.
+
+    ``inb`` as there (1 basic, 0 not, -1 basic and leaving, 2 entering); a pair's unknowns are
+    contiguous, ``[lambda,] beta+, beta-, sigma``. Coulomb's stick/slip logic on the swaps:
+
+    * sliding (sigma basic) with a negative sliding speed: a loaded pair (its lambda stays or
+      enters, or its normal force is known) sticks (sigma leaves, its facet stays, the other
+      facet does not enter); an unloaded one reverses its slip (one facet for the other, sigma
+      stays). Reversing a loaded pair instead toggles between the two slips of a pair that
+      sticks (a cycle of period two);
+    * sigma basic needs exactly one basic facet, else its column is zero in the block: a facet
+      that leaves with no other entering is a reversal; a sigma that would enter with no facet
+      does not, and with both facets the one that was not basic does not enter;
+    * a stuck pair whose facet stays does not take the other facet in too.
+    """
+    for s in range(2, m):
+        if vtype[s] != 3:
+            continue
+        fp, fm = s - 2, s - 1
+        lam = s - 3 if s >= 3 and vtype[s - 3] == 0 and vpair[s - 3] == vpair[s] else -1
+        loaded = lam < 0 or inb[lam] >= 1
+        was_p = inb[fp] == 1 or inb[fp] == -1
+        was_m = inb[fm] == 1 or inb[fm] == -1
+        old, other = (fp, fm) if was_p or not was_m else (fm, fp)
+        if inb[s] == 1 or inb[s] == -1:  # sliding
+            if inb[s] == -1 and loaded:  # it stops: sticks
+                if inb[old] == -1:
+                    inb[old] = 1
+                if inb[other] == 2:
+                    inb[other] = 0
+            elif inb[s] == -1:  # free: its slip reverses
+                inb[s] = 1
+                if was_p or was_m:
+                    inb[old] = -1
+                inb[other] = 2
+            elif inb[other] == 2:
+                inb[other] = 0  # a non-negative sliding speed keeps its facet
+            elif inb[old] == -1:
+                inb[other] = 2  # sigma stays: its facet reverses
+        elif inb[s] == 2:  # a stuck or free pair starts sliding
+            after_p = inb[fp] >= 1
+            after_m = inb[fm] >= 1
+            if not after_p and not after_m:
+                inb[s] = 0
+            elif after_p and after_m:
+                if inb[fp] == 2:
+                    inb[fp] = 0
+                else:
+                    inb[fm] = 0
+        else:  # stuck or without friction force
+            if inb[fp] == 1 and inb[fm] == 2:
+                inb[fm] = 0
+            elif inb[fm] == 1 and inb[fp] == 2:
+                inb[fp] = 0
+
+
+@njit(cache=True, error_model="numpy", _nrt=False, inline="always")
+def _solve_guess(Mm, q, m, warm, z, A, b, idx, inb, typed, vtype, vpair):
     """The complementary basis of the guess solved directly, with a few block swaps.
 
     Each pass solves ``z_B = -Mm_BB^-1 q_B`` (B the basic unknowns, LU with partial pivoting
@@ -197,11 +255,11 @@ def _solve_guess(Mm, q, m, warm, z, A, b, idx, inb, typed, vtype):
     q_N + Mm_NB z_B >= 0`` to round-off of the terms of each row; every violating index is
     swapped (z_i < 0 leaves the basis, w_i < 0 enters it: the block principal pivoting of
     Judice and Pires) and the next pass solves again, at most :data:`GUESS_PASSES` passes.
-    With the contact LCP's unknowns (``typed``; ``vtype[i]`` 1 and 2 the facets ``beta+-`` of
-    a pair, at ``i`` and ``i + 1``, its slack ``sigma`` after them) a facet that must
-    enter while the pair's other facet is basic replaces it, and the pair's ``sigma`` stays: a
-    reversed slip (an open pair's slip guessed with the wrong sign, a stick whose friction
-    changes sign) is one swap, where two plain swaps would make the block singular.
+    With the contact LCP's unknowns (``typed``; ``vtype[i]`` 0 a pair's ``lambda``, 1 and 2
+    its facets ``beta+-``, 3 its slack ``sigma``, contiguous per pair ``vpair[i]``) the swaps of
+    each pair follow Coulomb's stick/slip logic (:func:`_pair_swaps`): a loaded slip whose
+    sliding speed comes out negative sticks, a free one reverses, a stick beyond the cone
+    slides, and no pass leaves a pair's ``sigma`` basic without a facet (a singular block).
     ``warm`` is not changed (``inb``, int scratch, holds the working basis). Writes ``z``
     (zeros off the basis); returns True for a solution, False (z then meaningless) for a
     singular block or no solution within the passes: then Lemke decides.
@@ -262,12 +320,10 @@ def _solve_guess(Mm, q, m, warm, z, A, b, idx, inb, typed, vtype):
         for r in range(k):
             z[idx[r]] = b[r]
         # inb: 1 basic, 0 not; during the pass -1 (basic, leaves) and 2 (not, enters)
-        keep_sigma = -1
         for i in range(m):
-            if inb[i] == 1 or inb[i] == -1:
-                if inb[i] == 1 and z[i] < -ztol and i != keep_sigma:
+            if inb[i] == 1:
+                if z[i] < -ztol:
                     inb[i] = -1
-                    swaps += 1
                 continue
             w = q[i]
             size = abs(q[i])
@@ -277,14 +333,12 @@ def _solve_guess(Mm, q, m, warm, z, A, b, idx, inb, typed, vtype):
                 size += abs(t)
             if w < -1e-11 * size - 1e-13 * qmax:
                 inb[i] = 2
+        if typed:
+            _pair_swaps(m, inb, vtype, vpair)
+        swaps = 0
+        for i in range(m):
+            if inb[i] == -1 or inb[i] == 2:
                 swaps += 1
-                if typed and (vtype[i] == 1 or vtype[i] == 2):
-                    other = i + 1 if vtype[i] == 1 else i - 1
-                    if inb[other] == 1 or inb[other] == -1:
-                        inb[other] = -1  # the slip reverses: one facet for the other
-                        keep_sigma = i + 2 if vtype[i] == 1 else i + 1
-                        if inb[keep_sigma] == -1:
-                            inb[keep_sigma] = 1
         for i in range(m):
             inb[i] = 1 if inb[i] >= 1 else 0
         if swaps == 0:
@@ -307,11 +361,11 @@ def lemke(Mm, q, m, warm, z, T, rhs, basis, cand, max_pivots):
     tableau pivots, and 1 for a guess solved directly. ``T`` (m, 2m+1), ``rhs``, ``basis``,
     ``cand`` (int) are scratch.
     """
-    return _lemke(Mm, q, m, warm, z, T, rhs, basis, cand, max_pivots, False, warm)
+    return _lemke(Mm, q, m, warm, z, T, rhs, basis, cand, max_pivots, False, warm, warm)
 
 
 @njit(cache=True, error_model="numpy", _nrt=False, inline="always")
-def _lemke(Mm, q, m, warm, z, T, rhs, basis, cand, max_pivots, typed, vtype):
+def _lemke(Mm, q, m, warm, z, T, rhs, basis, cand, max_pivots, typed, vtype, vpair):
     """:func:`lemke`; ``typed``: ``vtype`` gives the contact LCP's unknowns (see
     :func:`_solve_guess`)."""
     pivots = 0
@@ -320,7 +374,8 @@ def _lemke(Mm, q, m, warm, z, T, rhs, basis, cand, max_pivots, typed, vtype):
     for i in range(m):
         if warm[i] != 0:
             nwarm += 1
-    if nwarm > 0 and _solve_guess(Mm, q, m, warm, z, T, rhs, cand, basis, typed, vtype):
+    if nwarm > 0 and _solve_guess(Mm, q, m, warm, z, T, rhs, cand, basis, typed, vtype,
+                                  vpair):
         return SOLVED, 1
     for attempt in range(2):
         if attempt == 1 and nwarm == 0:
@@ -452,7 +507,8 @@ def solve_contact(W, y0, nmode, tmode, coef, gn_known, sgn, st_guess, sg_guess, 
             warm[a] = 1 if st != OPEN and not pos else 0
         else:
             warm[a] = 1 if st == SLIP else 0
-    status, pivots = _lemke(Mm, q, m, warm, z, T, rhs, basis, cand, max_pivots, True, vtype)
+    status, pivots = _lemke(Mm, q, m, warm, z, T, rhs, basis, cand, max_pivots, True, vtype,
+                            vpair)
     for r in range(2 * c):
         g[r] = gfix[r]
     for a in range(m):

@@ -12,7 +12,8 @@ from .result import ContactSolverError, Result, StabilityWarning  # noqa: F401  
 
 
 def integrate(model, contacts, u0, v0, t_end, dt, *, method: str = "constraint",
-              penetration_tolerance: float = 1e-9, **options) -> Result:
+              penetration_tolerance: float = 1e-9, save_every: int | None = None,
+              t_eval=None, **options) -> Result:
     """Integrate ``M U'' + C U' + K U = R(t)`` with contact pairs from ``t = 0`` to ``t_end``.
 
     The default ``method="constraint"`` is the paper's: the generalised Newmark scheme GN22 with
@@ -34,11 +35,22 @@ def integrate(model, contacts, u0, v0, t_end, dt, *, method: str = "constraint",
         is used for every DOF. The initial acceleration follows from the equation of motion with
         the contact forces the initial state needs.
     t_end : final time (>= 0). The grid is ``t_k = k dt``, ``k = 0..ceil(t_end/dt)``.
-    dt : time step (> 0). Every step is saved: a run whose arrays would take more than half of
-        the machine's memory is refused before anything is allocated (see
-        :func:`vibrocontact.problem.check_run_size`).
+    dt : time step (> 0). By default every step is saved: a run whose arrays would take more
+        than half of the machine's memory is refused before anything is allocated, with the
+        size it needs (see :func:`vibrocontact.problem.check_run_size` and
+        :func:`vibrocontact.problem.run_bytes`).
     method : ``"constraint"`` (default); see ``vibrocontact.methods.METHODS`` for the others.
     penetration_tolerance : allowed initial penetration ``n @ u0 - gap`` (length units, >= 0).
+    save_every : integer k >= 1: save every k-th step and the last one (default: every step).
+    t_eval : strictly increasing times in ``[0, t_end]``: save only the grid steps nearest to
+        them (``round(t / dt)``; ``Result.t`` holds those grid times, within ``dt/2`` of the
+        requested ones; two times that round to one step are refused). Not with
+        ``save_every``. Either way the run computes every step, and the running reductions of
+        the result (``u_min``, ``u_max`` and their steps, ``total_normal_impulse``,
+        ``total_tangent_impulse``, ``impacts``, ``rest_time``) cover every step; a run stopped
+        at rest also keeps its last step. The energy check sees the saved rows only (and
+        judges nothing, ``stats["energy_growth"]`` NaN, for a loaded system saved in part:
+        the work of the load needs every step).
     **options : the method's own keywords (an unknown one is refused with the list of the
         method's options). For ``"constraint"``:
 
@@ -115,7 +127,8 @@ def integrate(model, contacts, u0, v0, t_end, dt, *, method: str = "constraint",
         raise ValueError(f"unknown method {method!r}; available: {', '.join(map(repr, METHODS))}")
     runner = METHODS[method]
     options = check_options(method, runner, options)
-    problem = prepare(model, contacts, u0, v0, t_end, dt, penetration_tolerance)
+    problem = prepare(model, contacts, u0, v0, t_end, dt, penetration_tolerance, save_every,
+                      t_eval)
     return problem.restore_order(runner(problem, **options))
 
 

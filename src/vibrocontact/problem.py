@@ -12,8 +12,9 @@ import numpy as np
 import scipy.linalg as sla
 import scipy.sparse as sp
 
-from .model import (Contact, Model, SeparableLoad, _coordinates, memory_limit, _pattern_bandwidth, _real,
-                    _real_array, _type_name, band_storage)
+from .model import (Contact, Model, SeparableLoad, _coordinates, _integer, memory_limit,
+                    _pattern_bandwidth, _real, _real_array, _type_name, band_storage)
+from .result import SavePlan, result_bytes
 
 NORMAL, PRESCRIBED = 0, 1  # pair kinds (same codes as the compiled kernels)
 DENSE_EIG_LIMIT = 500  # DOFs up to which the largest frequency comes from a dense eigh
@@ -70,12 +71,23 @@ def check_scalar(name: str, x) -> float:
 
 # ---- the size of a run, checked before anything is allocated -----------------------------------
 
-def run_bytes(n: int, pairs: int, nsteps: int, load_columns: int = 0) -> int:
-    """Bytes of the arrays a run of ``nsteps`` steps allocates when every step is saved: per
-    saved time ``u, v, a`` (``3 n`` floats), the time and the iteration count (2), twelve numbers
-    per pair (state, slip sign, forces, impulses, multipliers, prescribed ``F_N``, anchor) and
-    ``load_columns`` numbers of a load tabulated on the grid."""
-    return 8 * (nsteps + 1) * (3 * n + 2 + 12 * pairs + load_columns)
+def run_bytes(n: int, pairs: int, nsteps: int, load_columns: int = 0, rows: int | None = None,
+              grid_pairs: int | None = None) -> int:
+    """Bytes of the arrays a run of ``nsteps`` steps allocates, stated before it starts.
+
+    ``rows`` saved times (default ``nsteps + 1``: every step; see :func:`save_plan`): the
+    result's arrays (:func:`vibrocontact.result.result_bytes`: ``3 n + 2`` numbers and ten per
+    pair per row) and one more number per pair per row (the anchors of the spring-dashpot law,
+    allocated by the force-law family only). Tabulated on the whole grid, whatever is saved:
+    ``load_columns`` numbers per step for the load (``n`` for a callable load, the signal count
+    of a :class:`~vibrocontact.SeparableLoad`) and the prescribed normal forces of ``grid_pairs``
+    pairs (default ``pairs``; 0 when no pair has a prescribed force, one row then). The running
+    reductions (``O(n + pairs)``) are not counted."""
+    rows = nsteps + 1 if rows is None else int(rows)
+    grid_pairs = pairs if grid_pairs is None else int(grid_pairs)
+    grid_rows = nsteps + 1 if grid_pairs else 1
+    return (result_bytes(n, pairs, rows) + 8 * rows * pairs
+            + 8 * (nsteps + 1) * load_columns + 8 * grid_rows * pairs)
 
 
 def step_count(t_end: float, dt: float) -> int:
@@ -87,18 +99,63 @@ def step_count(t_end: float, dt: float) -> int:
     return int(math.ceil(ratio - 1e-9)) if t_end > 0 else 0
 
 
-def check_run_size(n: int, pairs: int, t_end: float, dt: float, load_columns: int = 0) -> int:
-    """Number of steps, after checking that the run's arrays (:func:`run_bytes`) fit in
-    :func:`memory_limit`; ValueError naming ``dt`` and ``t_end`` otherwise (nothing allocated)."""
+def save_plan(nsteps: int, dt: float, t_end: float, save_every=None, t_eval=None) -> SavePlan:
+    """Which steps a run keeps (see :class:`vibrocontact.result.SavePlan`).
+
+    ``save_every=k`` (integer >= 1): the steps ``0, k, 2k, ...`` and the last one.
+    ``t_eval``: strictly increasing finite times in ``[0, t_end]``; each is rounded to the
+    nearest grid step ``round(t / dt)`` (the result's ``t`` holds the grid times ``k dt`` of the
+    steps kept, which differ from the requested ones by at most ``dt / 2``; interpolating with
+    the step's polynomial would add an error of the scheme's order to the saved states, so we
+    keep the computed ones). Two times that round to one step are refused (use a smaller
+    ``dt``). Neither: every step. Both: refused. Errors name the argument."""
+    if save_every is not None and t_eval is not None:
+        raise ValueError("save_every and t_eval were both given: choose one way of saving less")
+    if t_eval is not None:
+        times = _real_array("t_eval", t_eval)
+        if times.ndim != 1 or times.size == 0:
+            raise ValueError(f"t_eval must be a non-empty 1-D array of times, got shape "
+                             f"{times.shape}")
+        if not np.all(np.isfinite(times)):
+            raise ValueError("t_eval has non-finite entries")
+        if times.size > 1 and not np.all(np.diff(times) > 0):
+            i = int(np.nonzero(np.diff(times) <= 0)[0][0])
+            raise ValueError(f"t_eval must be strictly increasing: t_eval[{i + 1}] = "
+                             f"{times[i + 1]:g} follows t_eval[{i}] = {times[i]:g}")
+        if times[0] < 0 or times[-1] > t_end * (1 + 1e-12):
+            bad = times[0] if times[0] < 0 else times[-1]
+            raise ValueError(f"t_eval must lie in [0, t_end] = [0, {t_end:g}], got {bad:g}")
+        keep = np.minimum(np.rint(times / dt), nsteps).astype(np.int64)
+        if keep.size > 1 and not np.all(np.diff(keep) > 0):
+            i = int(np.nonzero(np.diff(keep) <= 0)[0][0])
+            raise ValueError(f"t_eval[{i}] = {times[i]:g} and t_eval[{i + 1}] = {times[i + 1]:g} "
+                             f"round to the same grid step t = {keep[i] * dt:g} (dt = {dt:g}): "
+                             "give times at least dt apart, or a smaller dt")
+        return SavePlan(nsteps, dt, 0, keep)
+    stride = 1 if save_every is None else _integer("save_every", save_every, low=1)
+    return SavePlan(nsteps, dt, stride)
+
+
+def check_run_size(n: int, pairs: int, t_end: float, dt: float, load_columns: int = 0,
+                   plan: SavePlan | None = None, grid_pairs: int | None = None) -> int:
+    """Number of steps, after checking that the run's arrays (:func:`run_bytes` for the saved
+    rows of ``plan``, default every step) fit in :func:`memory_limit`; ValueError naming
+    ``dt``, ``t_end`` and the saving options otherwise (nothing allocated)."""
     nsteps = step_count(t_end, dt)
-    need, limit = run_bytes(n, pairs, nsteps, load_columns), memory_limit()
+    rows = nsteps + 1 if plan is None else plan.rows
+    need, limit = run_bytes(n, pairs, nsteps, load_columns, rows, grid_pairs), memory_limit()
     if need > limit:
         per_step = need / (nsteps + 1)
+        saving = ("saving every step" if rows == nsteps + 1 else f"saving {rows} of the "
+                  f"{nsteps + 1} steps")
+        grid = (f"; {8 * (nsteps + 1) * load_columns / 1e9:.3g} GB of it is the load "
+                "tabulated on every step" if load_columns else "")
         raise ValueError(
-            f"t_end = {t_end:g} with dt = {dt:g} is {nsteps:.4g} steps; saving every step "
-            f"({per_step:.0f} bytes each for {n} DOF and {pairs} pair(s)) needs {need / 1e9:.3g} "
-            f"GB, more than the limit of {limit / 1e9:.3g} GB (half of this machine's memory): "
-            f"save less with a larger dt (at least {dt * need / limit:.3g}) or a shorter t_end "
+            f"t_end = {t_end:g} with dt = {dt:g} is {nsteps:.4g} steps; {saving} "
+            f"({per_step:.0f} bytes per step for {n} DOF and {pairs} pair(s)) needs "
+            f"{need / 1e9:.3g} GB, more than the limit of {limit / 1e9:.3g} GB (half of this "
+            f"machine's memory){grid}: save less (save_every=k or t_eval), or use a larger dt "
+            f"(at least {dt * need / limit:.3g}) or a shorter t_end "
             f"(at most {t_end * limit / need:.3g})")
     return nsteps
 
@@ -130,7 +187,7 @@ class Problem:
     u0: np.ndarray
     v0: np.ndarray
     dt: float
-    t: np.ndarray  # the grid t_k = k dt
+    steps: int  # the grid t_k = k dt, k = 0..steps (see the property t)
     rows: np.ndarray  # (2c, n)
     kind: np.ndarray  # NORMAL or PRESCRIBED per pair
     has_t: np.ndarray
@@ -142,7 +199,8 @@ class Problem:
     ca: np.ndarray
     cb: np.ndarray
     cbeta: np.ndarray
-    fn_grid: np.ndarray  # (N+1, c) prescribed normal forces (zeros for constraint pairs)
+    fn_grid: np.ndarray  # (N+1, c) prescribed normal forces (zeros for constraint pairs); one
+    # row of zeros when no pair has a prescribed force (the loops read row min(k, rows - 1))
     load_mode: int  # 0 none, 1 grid, 2 separable
     load_grid: np.ndarray  # (N+1, n) when load_mode == 1
     load_vecs: np.ndarray  # (n, k) when load_mode == 2
@@ -155,6 +213,25 @@ class Problem:
     has_damping: bool
     penetration_tolerance: float
     order: np.ndarray | None = None  # model.dof_order: problem DOF i is model DOF order[i]
+    plan: SavePlan | None = None  # which steps are saved (default: every step)
+
+    @property
+    def t(self) -> np.ndarray:
+        """The whole grid ``t_k = k dt`` (allocated at each call: ``8 (steps + 1)`` bytes)."""
+        t = np.arange(self.steps + 1, dtype=np.float64)
+        t *= self.dt
+        return t
+
+    @property
+    def t_end(self) -> float:
+        """The last grid time ``steps * dt``."""
+        return self.steps * self.dt
+
+    @property
+    def energy_judged(self) -> bool:
+        """Whether the energy check can judge the saved rows: every step saved, or no load
+        (the load's work needs every step)."""
+        return self.plan is None or self.plan.every_step or self.load_mode == 0
 
     @property
     def n(self) -> int:
@@ -166,7 +243,7 @@ class Problem:
 
     @property
     def nsteps(self) -> int:
-        return self.t.size - 1
+        return self.steps
 
     def load_at(self, k: int) -> np.ndarray:
         """External force R(t_k)."""
@@ -253,14 +330,15 @@ class Problem:
         return closed
 
 
-def prepare(model, contacts, u0, v0, t_end, dt, penetration_tolerance=1e-9) -> Problem:
+def prepare(model, contacts, u0, v0, t_end, dt, penetration_tolerance=1e-9, save_every=None,
+            t_eval=None) -> Problem:
     """Validate the common arguments of :func:`vibrocontact.integrate` and set them up.
 
     Checks, before anything of the run's size is allocated: the types (TypeError) and values
     (ValueError) of every argument, the length of each contact row, the size of each row
     against the model's scale (:func:`row_scales` within ``ROW_SCALE``, else refused: far
-    outside it the contact would be lost to round-off), and the memory of the run
-    (:func:`check_run_size`)."""
+    outside it the contact would be lost to round-off), the saving options (:func:`save_plan`)
+    and the memory of the run (:func:`check_run_size`)."""
     if not isinstance(model, Model):
         raise TypeError(f"model must be a vibrocontact.Model, got {_type_name(model)}")
     if isinstance(contacts, Contact):
@@ -282,7 +360,10 @@ def prepare(model, contacts, u0, v0, t_end, dt, penetration_tolerance=1e-9) -> P
     load = model.load
     load_columns = (n if callable(load) and not isinstance(load, SeparableLoad)
                     else load.vectors.shape[1] if isinstance(load, SeparableLoad) else 0)
-    nsteps = check_run_size(n, len(contacts), t_end, dt, load_columns)
+    plan = save_plan(step_count(t_end, dt), dt, t_end, save_every, t_eval)
+    prescribed = any(pair.normal is None for pair in contacts)
+    nsteps = check_run_size(n, len(contacts), t_end, dt, load_columns, plan,
+                            len(contacts) if prescribed else 0)
 
     # the band forms and the factor of M were built (and checked) with the model
     order = model.dof_order
@@ -320,10 +401,11 @@ def prepare(model, contacts, u0, v0, t_end, dt, penetration_tolerance=1e-9) -> P
                 f"(sqrt(r M^-1 r^T mean(diag M)), accepted {ROW_SCALE[0]:g}..{ROW_SCALE[1]:g}): "
                 "scale the row, and the pair's gap, normal_force and surface_velocity with it")
 
-    t = np.arange(nsteps + 1) * dt
-    fn_grid = np.zeros((nsteps + 1, c))
-    for j, pair in enumerate(contacts):
-        fn_grid[:, j] = pair.normal_force_on(t)
+    t = np.arange(nsteps + 1) * dt if prescribed or load_mode_of(load) else None
+    fn_grid = np.zeros((nsteps + 1 if prescribed else 1, c))
+    if prescribed:
+        for j, pair in enumerate(contacts):
+            fn_grid[:, j] = pair.normal_force_on(t)
 
     load_grid, load_vecs, load_sig, load_mode = np.zeros((1, n)), np.zeros((n, 1)), np.zeros((1, 1)), 0
     if isinstance(load, SeparableLoad):
@@ -340,14 +422,19 @@ def prepare(model, contacts, u0, v0, t_end, dt, penetration_tolerance=1e-9) -> P
         load_grid = load_grid[:, order] if load_mode == 1 else load_grid
 
     has_damping = bool(np.any(Cs))
-    problem = Problem(model, contacts, *(kernel_array(x) for x in (u0, v0)), dt, t,
+    problem = Problem(model, contacts, *(kernel_array(x) for x in (u0, v0)), dt, nsteps,
                       kernel_array(rows), kernel_array(kind, np.int64),
                       kernel_array(has_t, np.bool_), *(kernel_array(x) for x in (
                           kf, ks, gap, wsurf, cgamma, ca, cb, cbeta, fn_grid)),
                       load_mode, *(kernel_array(x) for x in (load_grid, load_vecs, load_sig)),
-                      p, Ms, Cs, Ks, Lm, has_damping, penetration_tolerance, order)
+                      p, Ms, Cs, Ks, Lm, has_damping, penetration_tolerance, order, plan)
     problem.initially_closed()  # raises on initial penetration
     return problem
+
+
+def load_mode_of(load) -> int:
+    """0 no load, 1 a callable tabulated on the grid, 2 a separable load."""
+    return 2 if isinstance(load, SeparableLoad) else 1 if callable(load) else 0
 
 
 def _reordered(model: Model) -> Model:

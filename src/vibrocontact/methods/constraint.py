@@ -12,7 +12,8 @@ from .. import _kernel
 from ..newmark import is_unconditionally_stable, stability_limit
 from ..problem import Problem, band, check_scalar
 from ..energy import check_energy
-from ..result import STATUS_MESSAGES, ContactSolverError, ContactWarning, Result, StabilityWarning
+from ..result import (ContactSolverError, ContactWarning, Result, StabilityWarning, allocate,
+                      build_result)
 
 
 def check_newmark(problem: Problem, beta0, beta1, stacklevel: int = 4) -> tuple[float, float]:
@@ -134,12 +135,8 @@ def run(problem: Problem, *, beta0: float = 0.5, beta1: float = 0.5,
     kfe0 = np.array([_kernel.sliding_coefficient(P.kf[j], P.cgamma[j], P.ca[j], P.cb[j],
                                                  P.cbeta[j], vslip[j]) for j in range(c)], float)
 
-    N1 = P.nsteps + 1
-    U, V, A = np.zeros((N1, n)), np.zeros((N1, n)), np.zeros((N1, n))
-    ST, SG = np.zeros((N1, c), np.int64), np.ones((N1, c))
-    FN, FT, SN, STI = (np.zeros((N1, c)) for _ in range(4))
-    L0, L1 = np.zeros((N1, 2 * c)), np.zeros((N1, 2 * c))
-    ITERS = np.zeros(N1, np.int64)
+    plan = P.plan
+    store = allocate(plan, n, c, multipliers=True, max_iterations=int(max_iterations))
     rest_from = math.inf if stop_at_rest is None else check_scalar("stop_at_rest", stop_at_rest)
     rest_tol = -1.0 if rest_velocity is None else check_scalar("rest_velocity", rest_velocity)
     scratch = _kernel.workspace(n, c, int(max_iterations))
@@ -150,7 +147,7 @@ def run(problem: Problem, *, beta0: float = 0.5, beta1: float = 0.5,
         P.load_grid, P.load_vecs, P.load_sig, P.load_mode, dt, beta0, beta1, u0, v0, a_free,
         st_v, vslip, kfe0, tol_v, rest_from, rest_tol, int(max_iterations),
         modes[contact_solve], bool(event_corrections)))
-    args = args + (U, V, A, ST, SG, FN, FT, SN, STI, L0, L1, ITERS, *scratch)
+    args = args + (*store.series(), *plan.kernel_arrays(), *store.reductions(), *scratch)
     kernel = _kernel.ready(_kernel.run, *args)  # numba's cache loaded before the timer starts
     setup_time = time.perf_counter() - t_setup
     t_run = time.perf_counter()
@@ -185,20 +182,16 @@ def run(problem: Problem, *, beta0: float = 0.5, beta1: float = 0.5,
                       "law at the acceleration level (a Painleve-type inconsistency of frictional "
                       "contact): the forces of the impulse level were used there; a smaller dt "
                       "usually removes it", ContactWarning, stacklevel=3)
-    sl = slice(0, last + 1)
-    res = Result(
-        t=P.t[sl], u=U[sl], v=V[sl], a=A[sl], state=ST[sl], slip_sign=SG[sl],
-        normal_force=FN[sl], tangent_force=FT[sl], normal_impulse=SN[sl], tangent_impulse=STI[sl],
-        lambda0=L0[sl].reshape(last + 1, c, 2), lambda1=L1[sl].reshape(last + 1, c, 2),
-        iterations=ITERS[sl], status=int(status), message=STATUS_MESSAGES[int(status)])
-    res.stats = dict(method="constraint", steps=int(last), iterations=int(ITERS[sl].sum()),
-                     active_set_iterations=int(ITERS[sl].sum()), wall_time=wall,
+    passes = store.iteration_counts  # passes[m]: steps whose last loop took m passes
+    iterations = store.iteration_total()
+    stats = dict(method="constraint", steps=int(last), iterations=iterations,
+                     active_set_iterations=iterations, wall_time=wall,
                      setup_time=setup_time, us_per_step=1e6 * wall / max(last, 1),
                      bandwidth=P.p, contact_solve=contact_solve,
                      event_corrections=bool(event_corrections),
-                     loop_passes=np.bincount(ITERS[1:last + 1]).tolist(),
+                     loop_passes=np.trim_zeros(passes, "b").tolist(),
                      event_redos=int(counts[12]), placement_projections=int(counts[13]),
-                     contact_solver_iterations=int(ITERS[sl].sum() + counts[1]),
+                     contact_solver_iterations=int(iterations + counts[1]),
                      lemke_pivots=int(counts[1]), lcp_solves=int(counts[0] + counts[5]),
                      lcp_steps=int(counts[3] + counts[4]) if contact_solve != "lcp" else int(last),
                      loop_failures=int(counts[4]), loop_rejections=int(counts[3]),
@@ -210,5 +203,6 @@ def run(problem: Problem, *, beta0: float = 0.5, beta1: float = 0.5,
                      # the name of earlier versions (closed pairs were held stuck there)
                      forced_stick_steps=int(painleve))
     # a passive system must not gain energy: a check of the scheme and of the contact treatment
-    res.stats["energy_growth"] = check_energy(P, res, energy_tolerance, method="constraint")
-    return res
+    return build_result(plan, store, last, status, stats, energy=lambda res: check_energy(
+        P, res, energy_tolerance, method="constraint", stacklevel=6) if P.energy_judged
+        else math.nan)

@@ -32,16 +32,17 @@ again with ``k_s`` for it, so a slip that stops sticks while the holding force s
 """
 from __future__ import annotations
 
+import math
 import time
 
 import numpy as np
 import scipy.linalg as sla
 from numba import njit
 
-from .._kernel import band_cho_solve, band_matvec_add, ready
+from .._kernel import band_cho_solve, band_matvec_add, keep_step, ready
 from ..contact_lcp import solve_contact, workspace as lcp_workspace
 from ..problem import NORMAL, Problem, band, check_scalar, reject_continuous_part
-from ..result import ContactSolverError, Result, STATUS_MESSAGES
+from ..result import ContactSolverError, Result, allocate, build_result
 from ..energy import check_energy
 
 OPEN, STICK, SLIP = 0, 1, 2
@@ -51,20 +52,27 @@ OPEN, STICK, SLIP = 0, 1, 2
 def run_moreau_jean(Lw, Ms, Cs, Ks, has_damping, rows, Yw, D, kind, has_t, kf, ks, gap, wsurf,
                     fn_grid, load_grid, load_vecs, load_sig, load_mode, h, theta, restitution,
                     u0, v0, st_start, max_pivots, rest_from, rest_tol,
-                    U, V, A, ST, SG, FN, FT, SN, STI, ITERS, counts, Mm, T, fv, iv):
+                    U, V, A, ST, SG, FN, FT, SN, STI, L0, L1, ITERS, plan, keep, ext, ext_step,
+                    pair_tot, pair_cnt, iter_hist, counts, Mm, T, fv, iv):
     """Moreau-Jean loop. Returns ``(status, last_step)``: 0 ok, 1 stopped at rest (as in the
     force loop of ``penalty.py``), 3 contact problem unsolved (Lemke's ray or pivot cap),
-    5 non-finite. ``counts``: [contact solves, Lemke pivots, re-solves with k_s at a stop]."""
+    5 non-finite. ``counts``: [contact solves, Lemke pivots, re-solves with k_s at a stop].
+    The kept steps are stored as in the constraint loop (:func:`vibrocontact._kernel.keep_step`;
+    ``L0``, ``L1`` are not written: this method has no multipliers)."""
     rest_count = 0
     vpeak = 0.0
-    nsteps = U.shape[0] - 1
+    nsteps = plan[0]
     n = U.shape[1]
     c = kind.shape[0]
+    fn_last = fn_grid.shape[0] - 1  # one row when no pair has a prescribed force
     m2 = 2 * c
     u = u0.copy()
     v = v0.copy()
     U[0] = u
     V[0] = v
+    row = keep_step(0, 0, plan, keep, U, ST, SN, STI, ITERS, ext, ext_step, pair_tot, pair_cnt,
+                    iter_hist)
+    row0 = 0 if row == 1 else -1  # the row of step 0 while it is kept (its A copies step 1's)
     rhs = np.zeros(n)
     vfree = np.zeros(n)
     tmp = np.zeros(n)
@@ -87,6 +95,8 @@ def run_moreau_jean(Lw, Ms, Cs, Ks, has_damping, rows, Yw, D, kind, has_t, kf, k
     st_prev = st_start.copy()
     sg_prev = np.ones(c)
     for k in range(nsteps):
+        f0 = min(k, fn_last)
+        f1 = min(k + 1, fn_last)
         # rhs = M v - h (1-theta) C v - h K (u + h theta (1-theta) v) + h R_theta
         for i in range(n):
             rhs[i] = 0.0
@@ -140,7 +150,7 @@ def run_moreau_jean(Lw, Ms, Cs, Ks, has_damping, rows, Yw, D, kind, has_t, kf, k
             if kind[j] == NORMAL:
                 nmode[j] = 1 if active[j] else 0
             else:
-                gn_known[j] = h * ((1.0 - theta) * fn_grid[k, j] + theta * fn_grid[k + 1, j])
+                gn_known[j] = h * ((1.0 - theta) * fn_grid[f0, j] + theta * fn_grid[f1, j])
                 nmode[j] = 2 if gn_known[j] > 0.0 else 0
             tmode[j] = 1 if (has_t[j] and kf[j] > 0.0 and nmode[j] != 0) else 0
             coef[j] = ks[j] if st_prev[j] == STICK else kf[j]
@@ -167,40 +177,44 @@ def run_moreau_jean(Lw, Ms, Cs, Ks, has_damping, rows, Yw, D, kind, has_t, kf, k
         for j in range(c):
             st_prev[j] = st[j]
             sg_prev[j] = sg[j]
-        ITERS[k + 1] = sweeps
+        ITERS[row] = sweeps
         finite = True
         for i in range(n):
             vn = vfree[i]
             for r in range(m2):
                 vn += Yw[i, r] * p[r]
-            A[k + 1, i] = (vn - v[i]) / h  # mean acceleration over the step
+            A[row, i] = (vn - v[i]) / h  # mean acceleration over the step
             u[i] += h * ((1.0 - theta) * v[i] + theta * vn)
             v[i] = vn
             if not (np.isfinite(u[i]) and np.isfinite(vn)):
                 finite = False
         if not finite:
             return 5, k + 1
-        U[k + 1] = u
-        V[k + 1] = v
+        for i in range(n):
+            U[row, i] = u[i]
+            V[row, i] = v[i]
         for j in range(c):
             pn = -p[2 * j] if kind[j] == NORMAL else (
-                h * ((1.0 - theta) * fn_grid[k, j] + theta * fn_grid[k + 1, j]) if active[j] else 0.0)
-            SN[k + 1, j] = pn
-            STI[k + 1, j] = p[2 * j + 1]
-            FN[k + 1, j] = pn / h if kind[j] == NORMAL else fn_grid[k + 1, j]
-            FT[k + 1, j] = p[2 * j + 1] / h
+                h * ((1.0 - theta) * fn_grid[f0, j] + theta * fn_grid[f1, j]) if active[j] else 0.0)
+            SN[row, j] = pn
+            STI[row, j] = p[2 * j + 1]
+            FN[row, j] = pn / h if kind[j] == NORMAL else fn_grid[f1, j]
+            FT[row, j] = p[2 * j + 1] / h
             if kind[j] == NORMAL and pn <= 0.0:
-                ST[k + 1, j] = OPEN
-            elif kind[j] != NORMAL and fn_grid[k + 1, j] <= 0.0 and pn <= 0.0:
-                ST[k + 1, j] = OPEN
+                ST[row, j] = OPEN
+            elif kind[j] != NORMAL and fn_grid[f1, j] <= 0.0 and pn <= 0.0:
+                ST[row, j] = OPEN
             elif has_t[j] and kf[j] > 0.0:
-                ST[k + 1, j] = st[j] if st[j] != OPEN else STICK
+                ST[row, j] = st[j] if st[j] != OPEN else STICK
             else:
-                ST[k + 1, j] = SLIP
-            SG[k + 1, j] = sg[j]
-        if k == 0:
+                ST[row, j] = SLIP
+            SG[row, j] = sg[j]
+        if k == 0 and row0 == 0:
             for i in range(n):
-                A[0, i] = A[1, i]
+                A[0, i] = A[row, i]
+        cur = row
+        row = keep_step(k + 1, row, plan, keep, U, ST, SN, STI, ITERS, ext, ext_step, pair_tot,
+                        pair_cnt, iter_hist)
         vmax = 0.0
         for i in range(n):
             vmax = max(vmax, abs(v[i]))
@@ -208,7 +222,7 @@ def run_moreau_jean(Lw, Ms, Cs, Ks, has_damping, rows, Yw, D, kind, has_t, kf, k
         if (k + 1) * h >= rest_from:
             resting = vmax <= (rest_tol if rest_tol > 0.0 else 1e-6 * vpeak)
             for j in range(c):
-                if ST[k + 1, j] == SLIP and has_t[j] and kf[j] > 0.0:
+                if ST[cur, j] == SLIP and has_t[j] and kf[j] > 0.0:
                     resting = False
             rest_count = rest_count + 1 if resting else 0
             if rest_count >= 3:
@@ -238,7 +252,8 @@ def run(problem: Problem, *, theta: float = 0.5, restitution: float = 0.0,
     unknowns of the method); ``normal_force``/``tangent_force`` are their means ``P/h`` over the
     step (prescribed ``F_N`` at the grid time for prescribed-force pairs); ``a`` is the mean
     acceleration ``(v+ - v)/h`` of the step ending at each time (row 0 copies row 1);
-    ``iterations`` the Lemke pivots of each step. ``lambda0``, ``lambda1`` are zeros.
+    ``iterations`` the Lemke pivots of each step. ``lambda0``, ``lambda1`` are NaN (no
+    multipliers here).
     ``stats``: ``contact_solves`` (LCPs solved), ``lemke_pivots``, ``contact_solver_iterations``
     (= pivots), ``static_resolves`` (steps solved again with ``k_s`` at a stop),
     ``impulse_level_resolutions`` (always 0 here: the method works with impulses only).
@@ -265,27 +280,25 @@ def run(problem: Problem, *, theta: float = 0.5, restitution: float = 0.0,
     rows = P.rows
     Yw = np.ascontiguousarray(sla.cho_solve_banded((Lw, True), rows.T)) if c else np.zeros((n, 0))
     D = rows @ Yw
-    N1 = P.nsteps + 1
-    U, V, A = np.zeros((N1, n)), np.zeros((N1, n)), np.zeros((N1, n))
-    ST, SG = np.zeros((N1, c), np.int64), np.ones((N1, c))
-    FN, FT, SN, STI = (np.zeros((N1, c)) for _ in range(4))
-    ITERS = np.zeros(N1, np.int64)
+    plan = P.plan
+    max_pivots = max(int(max_sweeps), 50 * (4 * c + 1))
+    store = allocate(plan, n, c, multipliers=False, max_iterations=2 * max_pivots)
     if c:
         closed = P.initially_closed()
-        ST[0] = np.where(closed & ((P.kind == NORMAL) | (P.fn_grid[0] > 0)), STICK, OPEN)
-        FN[0] = P.fn_grid[0]
-    if N1 == 1:
-        A[0] = P.solve_mass(P.load_at(0) - C @ P.v0 - K @ P.u0)
+        store.state[0] = np.where(closed & ((P.kind == NORMAL) | (P.fn_grid[0] > 0)), STICK, OPEN)
+        store.normal_force[0] = P.fn_grid[0]
+    if P.nsteps == 0:
+        store.a[0] = P.solve_mass(P.load_at(0) - C @ P.v0 - K @ P.u0)
     rest_from = np.inf if stop_at_rest is None else check_scalar("stop_at_rest", stop_at_rest)
     rest_tol = -1.0 if rest_velocity is None else check_scalar("rest_velocity", rest_velocity)
     counts = np.zeros(4, np.int64)
-    st_start = np.ascontiguousarray(ST[0]) if c else np.zeros(0, np.int64)
-    max_pivots = max(int(max_sweeps), 50 * (4 * c + 1))
+    st_start = np.ascontiguousarray(store.state[0]) if c else np.zeros(0, np.int64)
     args = tuple(np.ascontiguousarray(x) if isinstance(x, np.ndarray) else x for x in (
         Lw, P.Ms, P.Cs, P.Ks, P.has_damping, rows, Yw, D, P.kind, P.has_t,
         P.kf, P.ks, P.gap, P.wsurf, P.fn_grid, P.load_grid, P.load_vecs, P.load_sig, P.load_mode,
         h, theta, restitution, P.u0, P.v0, st_start, max_pivots, rest_from, rest_tol))
-    args = args + (U, V, A, ST, SG, FN, FT, SN, STI, ITERS, counts, *lcp_workspace(c))
+    args = args + (*store.series(), *plan.kernel_arrays(), *store.reductions(), counts,
+                   *lcp_workspace(c))
     kernel = ready(run_moreau_jean, *args)
     setup_time = time.perf_counter() - t_setup
     t_run = time.perf_counter()
@@ -297,17 +310,12 @@ def run(problem: Problem, *, theta: float = 0.5, restitution: float = 0.0,
                                  f"(Lemke's method ended on a ray or hit {max_pivots} pivots)")
     if status == 5:
         raise FloatingPointError(f"moreau-jean: the solution became non-finite at {where}")
-    N1 = last + 1
-    U, V, A, ST, SG, FN, FT, SN, STI, ITERS = (x[:N1] for x in (
-        U, V, A, ST, SG, FN, FT, SN, STI, ITERS))
-    res = Result(t=P.t[:N1], u=U, v=V, a=A, state=ST, slip_sign=SG, normal_force=FN,
-                 tangent_force=FT, normal_impulse=SN, tangent_impulse=STI,
-                 lambda0=np.zeros((N1, c, 2)), lambda1=np.zeros((N1, c, 2)), iterations=ITERS,
-                 status=int(status), message=STATUS_MESSAGES[int(status)])
-    growth = check_energy(P, res, energy_tolerance, method="moreau-jean")
-    res.stats = dict(method="moreau-jean", steps=int(last), iterations=int(ITERS.sum()),
-                     contact_solver_iterations=int(ITERS.sum()), lemke_pivots=int(counts[1]),
-                     contact_solves=int(counts[0]), static_resolves=int(counts[2]),
-                     impulse_level_resolutions=0, wall_time=wall, setup_time=setup_time,
-                     us_per_step=1e6 * wall / max(last, 1), bandwidth=P.p, energy_growth=growth)
-    return res
+    pivots = store.iteration_total()
+    stats = dict(method="moreau-jean", steps=int(last), iterations=pivots,
+                 contact_solver_iterations=pivots, lemke_pivots=int(counts[1]),
+                 contact_solves=int(counts[0]), static_resolves=int(counts[2]),
+                 impulse_level_resolutions=0, wall_time=wall, setup_time=setup_time,
+                 us_per_step=1e6 * wall / max(last, 1), bandwidth=P.p)
+    return build_result(plan, store, last, status, stats, energy=lambda res: check_energy(
+        P, res, energy_tolerance, method="moreau-jean", stacklevel=6) if P.energy_judged
+        else math.nan)

@@ -37,9 +37,9 @@ import numpy as np
 import scipy.linalg as sla
 from numba import njit
 
-from .._kernel import band_cho_solve, band_matvec_add
+from .._kernel import band_cho_solve, band_matvec_add, keep_step
 from ..problem import NORMAL, Problem, band, check_scalar, reject_continuous_part
-from ..result import ContactSolverError, Result, STATUS_MESSAGES
+from ..result import ContactSolverError, Result, allocate, build_result
 from .constraint import check_newmark
 from ..energy import check_energy
 
@@ -158,19 +158,22 @@ def run_force_laws(Lfac, Ms, Cs, Ks, has_damping, rows, Y, DA, kind, has_t, kf, 
                    fn_grid, load_grid, load_vecs, load_sig, load_mode, dt, beta0, beta1,
                    u0, v0, a0, phi0, law, alpha, kN, cN, kT, cT, reset, anchor0, newton_tol,
                    newton_max, stick_velocity, rest_from, rest_tol,
-                   U, V, A, ST, SG, FN, FT, SN, STI, ANCH, ITERS,
-                   wn, wr, wm, wc, wcb, wci):
+                   U, V, A, ST, SG, FN, FT, SN, STI, L0, L1, ITERS, plan, keep, ext, ext_step,
+                   pair_tot, pair_cnt, iter_hist, ANCH, wn, wr, wm, wc, wcb, wci):
     """GN22 time loop with contact forces solved by Newton in row space.
 
     Returns ``(status, last_step)``: status 0 ok, 1 stopped at rest (after ``rest_from``, all
     speeds below ``rest_tol`` (or 1e-6 of the peak speed when ``rest_tol <= 0``) for three steps,
     no pair slipping), 3 Newton did not converge, 4 singular Newton matrix, 5 non-finite state.
+    The kept steps are stored as in the constraint loop (:func:`vibrocontact._kernel.keep_step`;
+    ``L0``, ``L1`` are not written: this family has no multipliers).
     """
     rest_count = 0
     vpeak = 0.0
-    nsteps = U.shape[0] - 1
+    nsteps = plan[0]
     n = U.shape[1]
     c = kind.shape[0]
+    fn_last = fn_grid.shape[0] - 1  # one row when no pair has a prescribed force
     m2 = 2 * c
     b0 = 0.5 * beta0 * dt * dt
     b1 = beta1 * dt
@@ -194,7 +197,10 @@ def run_force_laws(Lfac, Ms, Cs, Ks, has_damping, rows, Y, DA, kind, has_t, kf, 
         FN[0, j] = fn_prev[j]
         FT[0, j] = phi0[2 * j + 1]
         ANCH[0, j] = anchor[j]
+    row = keep_step(0, 0, plan, keep, U, ST, SN, STI, ITERS, ext, ext_step, pair_tot, pair_cnt,
+                    iter_hist)
     for k in range(nsteps):
+        fk = min(k + 1, fn_last)
         t1 = (k + 1) * dt
         if load_mode == 1:
             for i in range(n):
@@ -239,7 +245,7 @@ def run_force_laws(Lfac, Ms, Cs, Ks, has_damping, rows, Y, DA, kind, has_t, kf, 
                     s += DA[r, r2] * phi[r2]
                 x[r] = rq0[r] + b0 * s
                 w[r] = rq1[r] + b1 * s
-            contact_forces(x, w, t1, kind, has_t, kf, gap, wsurf, fn_grid[k + 1], law, alpha,
+            contact_forces(x, w, t1, kind, has_t, kf, gap, wsurf, fn_grid[fk], law, alpha,
                            kN, cN, kT, cT, anchor, F, Jx, Jw, saturated, branch, no_force)
             rmax = 0.0
             scale = 1e-300
@@ -260,7 +266,7 @@ def run_force_laws(Lfac, Ms, Cs, Ks, has_damping, rows, Y, DA, kind, has_t, kf, 
                 guard = guard or force_stick[j]
                 branch_prev[j] = branch[j]
             if guard:
-                contact_forces(x, w, t1, kind, has_t, kf, gap, wsurf, fn_grid[k + 1], law, alpha,
+                contact_forces(x, w, t1, kind, has_t, kf, gap, wsurf, fn_grid[fk], law, alpha,
                                kN, cN, kT, cT, anchor, F, Jx, Jw, saturated, branch, force_stick)
                 for r in range(m2):
                     res[r] = phi[r] - F[r]
@@ -278,7 +284,7 @@ def run_force_laws(Lfac, Ms, Cs, Ks, has_damping, rows, Y, DA, kind, has_t, kf, 
             it += 1
         if not converged:
             return 3, k + 1
-        ITERS[k + 1] = it
+        ITERS[row] = it
         finite = True
         for i in range(n):
             dd = d0[i]
@@ -292,31 +298,34 @@ def run_force_laws(Lfac, Ms, Cs, Ks, has_damping, rows, Y, DA, kind, has_t, kf, 
         if not finite:
             return 5, k + 1
         for i in range(n):
-            U[k + 1, i], V[k + 1, i], A[k + 1, i] = u[i], v[i], a[i]
+            U[row, i], V[row, i], A[row, i] = u[i], v[i], a[i]
         for j in range(c):
             rn, rt = 2 * j, 2 * j + 1
-            fn = -phi[rn] if kind[j] == NORMAL else fn_grid[k + 1, j]
-            FN[k + 1, j] = fn
-            FT[k + 1, j] = phi[rt]
-            SN[k + 1, j] = dt * ((1.0 - beta1) * fn_prev[j] + beta1 * fn)
-            STI[k + 1, j] = dt * ((1.0 - beta1) * phi_prev[rt] + beta1 * phi[rt])
+            fn = -phi[rn] if kind[j] == NORMAL else fn_grid[fk, j]
+            FN[row, j] = fn
+            FT[row, j] = phi[rt]
+            SN[row, j] = dt * ((1.0 - beta1) * fn_prev[j] + beta1 * fn)
+            STI[row, j] = dt * ((1.0 - beta1) * phi_prev[rt] + beta1 * phi[rt])
             fn_prev[j] = fn
             vs = w[rt] - wsurf[j]
-            SG[k + 1, j] = 1.0 if vs >= 0.0 else -1.0
+            SG[row, j] = 1.0 if vs >= 0.0 else -1.0
             if fn <= 0.0:
-                ST[k + 1, j] = OPEN
+                ST[row, j] = OPEN
             elif law == LAW_SPRING:
-                ST[k + 1, j] = SLIP if (saturated[j] or kf[j] <= 0.0 or not has_t[j]) else STICK
+                ST[row, j] = SLIP if (saturated[j] or kf[j] <= 0.0 or not has_t[j]) else STICK
                 if saturated[j]:
-                    SG[k + 1, j] = -1.0 if phi[rt] > 0.0 else 1.0  # slip opposes the friction
+                    SG[row, j] = -1.0 if phi[rt] > 0.0 else 1.0  # slip opposes the friction
                     s = x[rt] - wsurf[j] * t1
                     if reset == RESET_ZERO:
                         anchor[j] = s  # the paper's text: the deformation is "taken equal to zero"
                     else:
-                        anchor[j] = s - SG[k + 1, j] * kf[j] * fn / kT[j]
+                        anchor[j] = s - SG[row, j] * kf[j] * fn / kT[j]
             else:
-                ST[k + 1, j] = STICK if abs(vs) <= stick_velocity else SLIP
-            ANCH[k + 1, j] = anchor[j]
+                ST[row, j] = STICK if abs(vs) <= stick_velocity else SLIP
+            ANCH[row, j] = anchor[j]
+        cur = row
+        row = keep_step(k + 1, row, plan, keep, U, ST, SN, STI, ITERS, ext, ext_step, pair_tot,
+                        pair_cnt, iter_hist)
         for r in range(m2):
             phi_prev[r] = phi[r]
         vmax = 0.0
@@ -326,7 +335,7 @@ def run_force_laws(Lfac, Ms, Cs, Ks, has_damping, rows, Y, DA, kind, has_t, kf, 
         if t1 >= rest_from:
             resting = vmax <= (rest_tol if rest_tol > 0.0 else 1e-6 * vpeak)
             for j in range(c):
-                if ST[k + 1, j] == SLIP and has_t[j] and kf[j] > 0.0:
+                if ST[cur, j] == SLIP and has_t[j] and kf[j] > 0.0:
                     resting = False
             rest_count = rest_count + 1 if resting else 0
             if rest_count >= 3:
@@ -381,14 +390,12 @@ def run_forces(problem: Problem, *, method: str, law: int, beta0: float, beta1: 
                        np.zeros(c, np.bool_))
     a0 = P.solve_mass(P.load_at(0) - C @ P.v0 - K @ P.u0 + rows.T @ phi0)
 
-    N1 = P.nsteps + 1
-    U, V, A = np.zeros((N1, n)), np.zeros((N1, n)), np.zeros((N1, n))
-    ST, SG = np.zeros((N1, c), np.int64), np.ones((N1, c))
-    FN, FT, SN, STI, ANCH = (np.zeros((N1, c)) for _ in range(5))
+    plan = P.plan
+    store = allocate(plan, n, c, multipliers=False, max_iterations=int(newton_max),
+                     anchors=True)
     if c:
         fn0 = np.where(P.kind == NORMAL, -phi0[0::2], P.fn_grid[0])
-        ST[0] = np.where(fn0 > 0, STICK, OPEN)
-    ITERS = np.zeros(N1, np.int64)
+        store.state[0] = np.where(fn0 > 0, STICK, OPEN)
     rest_from = math.inf if stop_at_rest is None else check_scalar("stop_at_rest", stop_at_rest)
     rest_tol = -1.0 if rest_velocity is None else check_scalar("rest_velocity", rest_velocity)
     scratch = force_workspace(n, c)
@@ -400,7 +407,7 @@ def run_forces(problem: Problem, *, method: str, law: int, beta0: float, beta1: 
         P.wsurf, P.fn_grid, P.load_grid, P.load_vecs, P.load_sig, P.load_mode, dt, beta0, beta1,
         P.u0, P.v0, a0, phi0, law, float(alpha), kN, cN, kT, cT, reset, anchor0,
         newton_tol, int(newton_max), float(stick_velocity), rest_from, rest_tol,
-        U, V, A, ST, SG, FN, FT, SN, STI, ANCH, ITERS, *scratch)
+        *store.series(), *plan.kernel_arrays(), *store.reductions(), store.anchor, *scratch)
     wall = time.perf_counter() - t_run
     where = f"step {last} (t = {last * dt:.6g})"
     if status == 3:
@@ -412,29 +419,30 @@ def run_forces(problem: Problem, *, method: str, law: int, beta0: float, beta1: 
         raise ContactSolverError(f"{method}: singular Newton matrix at {where}")
     if status == 5:
         raise FloatingPointError(f"{method}: the solution became non-finite at {where}")
-    N1 = last + 1
-    U, V, A, ST, SG, FN, FT, SN, STI, ANCH, ITERS = (x[:N1] for x in (
-        U, V, A, ST, SG, FN, FT, SN, STI, ANCH, ITERS))
-    res = Result(
-        t=P.t[:N1], u=U, v=V, a=A, state=ST, slip_sign=SG, normal_force=FN, tangent_force=FT,
-        normal_impulse=SN, tangent_impulse=STI, lambda0=np.zeros((N1, c, 2)),
-        lambda1=np.zeros((N1, c, 2)), iterations=ITERS, status=int(status),
-        message=STATUS_MESSAGES[int(status)])
-    # stored energy of the contact springs: penalty 1/2 k_N p^2, tangential 1/2 k_T (s - s0)^2
-    stored = np.zeros(N1)
-    if c:
-        pen = np.clip(U @ rows[0::2].T - P.gap, 0.0, None) * normal_pairs
-        stored += 0.5 * (kN * pen**2).sum(axis=1)
-        if law == LAW_SPRING:
-            s = U @ rows[1::2].T - np.outer(res.t, P.wsurf)
-            stick = ST == STICK
-            stored += 0.5 * (kT * np.where(stick, s - ANCH, 0.0) ** 2).sum(axis=1)
-    growth = check_energy(P, res, energy_tolerance, stored=stored, method=method)
-    res.stats = dict(method=method, steps=int(last), iterations=int(ITERS.sum()),
-                     newton_iterations=int(ITERS.sum()), newton_max_per_step=int(ITERS.max()),
-                     wall_time=wall, setup_time=setup_time, us_per_step=1e6 * wall / max(last, 1),
-                     bandwidth=P.p, energy_growth=growth)
-    return res
+
+    def energy(res):
+        # stored energy of the contact springs: penalty 1/2 k_N p^2, tangential 1/2 k_T (s - s0)^2
+        if not P.energy_judged:
+            return math.nan
+        N1 = res.t.size
+        stored = np.zeros(N1)
+        if c:
+            pen = np.clip(res.u @ rows[0::2].T - P.gap, 0.0, None) * normal_pairs
+            stored += 0.5 * (kN * pen**2).sum(axis=1)
+            if law == LAW_SPRING:
+                s = res.u @ rows[1::2].T - np.outer(res.t, P.wsurf)
+                stick = res.state == STICK
+                stored += 0.5 * (kT * np.where(stick, s - store.anchor[:N1], 0.0) ** 2).sum(axis=1)
+        return check_energy(P, res, energy_tolerance, stored=stored, method=method, stacklevel=7)
+
+    hist = store.iteration_counts
+    newton = store.iteration_total()
+    stats = dict(method=method, steps=int(last), iterations=newton, newton_iterations=newton,
+                 newton_max_per_step=int(np.nonzero(hist)[0].max(initial=0)),
+                 contact_solver_iterations=newton, lemke_pivots=0, impulse_level_resolutions=0,
+                 wall_time=wall, setup_time=setup_time, us_per_step=1e6 * wall / max(last, 1),
+                 bandwidth=P.p)
+    return build_result(plan, store, last, status, stats, energy=energy)
 
 
 def _per_pair(name: str, value, c: int) -> np.ndarray:
