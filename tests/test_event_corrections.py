@@ -51,13 +51,9 @@ def test_event_corrections_make_the_stop_time_second_order(contact_solve):
 def test_without_corrections_the_step_changes_no_state_inside_a_step():
     """Without the corrections no step is redone with a release at t_n; with them, the bar on
     a wall (a loaded pair that opens) is."""
-    from vibrocontact.fe import bar_model
-    M, K = bar_model(10)
-    n = M.shape[0]
-    wall = np.zeros(n)
-    wall[0] = -1.0
-    runs = {ev: vc.integrate(vc.Model(M, K), [vc.Contact(normal=wall, gap=0.0)], np.zeros(n),
-                             np.full(n, -1.0), 3.0, 1 / 80, event_corrections=ev)
+    from vibrocontact import test_problems as tp
+    setup = tp.bar_on_wall(elements=10, speed=1.0, t_end=3.0)
+    runs = {ev: vc.integrate(*setup, 1 / 80, event_corrections=ev)
             for ev in (True, False)}
     assert runs[False].stats["event_redos"] == 0
     assert runs[True].stats["event_redos"] >= 1

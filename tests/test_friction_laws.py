@@ -7,6 +7,7 @@ import sympy as sp
 from hypothesis import given, settings, strategies as st
 
 from vibrocontact import friction_laws as fl
+from vibrocontact.studies import friction_law_steps as fls
 
 A, B, BETA = 3 / 7, 4 / 7, 10.0
 
@@ -43,8 +44,8 @@ def test_explicit_step_is_stable_below_2m_over_c_and_unstable_above():
     mass, kf_fn, alpha = 1.0, 1.0, 100.0
     dt_limit = 2 * mass / fl.arctan_slope(kf_fn, alpha)
     # Start near zero slip with no push: the linearised growth factor is |1 - c dt/m|.
-    below = fl.arctan_block_explicit(1e-6, 0.0, mass, kf_fn, alpha, 0.9 * dt_limit, 200)
-    above = fl.arctan_block_explicit(1e-6, 0.0, mass, kf_fn, alpha, 1.1 * dt_limit, 200)
+    below = fls.arctan_block_explicit(1e-6, 0.0, mass, kf_fn, alpha, 0.9 * dt_limit, 200)
+    above = fls.arctan_block_explicit(1e-6, 0.0, mass, kf_fn, alpha, 1.1 * dt_limit, 200)
     assert abs(below[-1]) < 1e-9
     assert abs(above[-1]) > 1e-4  # grew from 1e-6 and oscillates in sign (chatter)
     assert np.all(np.diff(np.sign(above[-20:])) != 0)
@@ -56,7 +57,7 @@ def test_newton_backward_euler_settles_at_any_step():
     # Push below the limit: the block must come to (nearly) rest, v = tan(pi push/2)/alpha.
     push = 0.5
     v_rest = math.tan(math.pi * push / 2) / alpha
-    v, iterations = fl.arctan_block_implicit(0.1, push, mass, kf_fn, alpha, 1e3 * dt_limit, 50)
+    v, iterations = fls.arctan_block_implicit(0.1, push, mass, kf_fn, alpha, 1e3 * dt_limit, 50)
     assert v[-1] == pytest.approx(v_rest, rel=1e-8)
     assert iterations.max() < 60
 
@@ -167,7 +168,7 @@ def test_family20_is_odd(v, gamma):
 # ------------------------------------------------------------ the chapter's studies
 
 def test_arctan_step_study_stable_unstable_and_implicit():
-    study = fl.arctan_step_study(push=0.1, alpha=200.0, factors=(0.8, 1.2))
+    study = fls.arctan_step_study(push=0.1, alpha=200.0, factors=(0.8, 1.2))
     creep = study["creep"]
     assert np.isclose(study["explicit"][0.8][-1], creep, rtol=1e-6)
     assert abs(study["explicit"][1.2][-1] - creep) > 0.1 * creep
@@ -175,14 +176,14 @@ def test_arctan_step_study_stable_unstable_and_implicit():
     # the creep velocity balances the push: -F_T(v_creep) = push
     assert np.isclose(-fl.arctan_friction(creep, 1.0, 200.0), 0.1, rtol=1e-12)
     with pytest.raises(ValueError, match="push"):
-        fl.arctan_step_study(push=1.5)
+        fls.arctan_step_study(push=1.5)
 
 
 def test_spring_dashpot_cycles_work_ordering_and_parallelogram():
-    out = fl.spring_dashpot_cycles(kf_fn=1.0, k_contact=10.0, amplitude=0.5)
+    out = fls.spring_dashpot_cycles(kf_fn=1.0, k_contact=10.0, amplitude=0.5)
     work = out["work"]
     assert np.isclose(work["saturated"], 2 * 1.0 * (2 * 0.5 - 2 * 1.0 / 10.0), rtol=2e-3)
     assert work["zero"] < work["saturated"] < work["coulomb"] == 2.0
     assert work["damped"] > work["saturated"]      # the dashpot adds dissipation
-    stiff = fl.spring_dashpot_cycles(kf_fn=1.0, k_contact=1000.0, amplitude=0.5)
+    stiff = fls.spring_dashpot_cycles(kf_fn=1.0, k_contact=1000.0, amplitude=0.5)
     assert abs(stiff["work"]["saturated"] - 2.0) < 0.01

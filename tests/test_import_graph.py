@@ -85,3 +85,14 @@ def test_the_core_does_not_import_the_layers_above_it():
     for core in ("vibrocontact.energy", "vibrocontact._kernel", "vibrocontact.contact_lcp",
                  "vibrocontact.model", "vibrocontact.problem", "vibrocontact.integrate"):
         assert not {t for t in graph[core] if t.startswith(above)}, core
+
+
+def test_scenes_import_no_display_code_and_run_no_progress_bar_of_their_own():
+    """The scenes are pure model builders and runs: no display module, no tqdm, and no look at
+    the book-build switch (the studies layer decides when a bar shows)."""
+    for name in ("ukp.py", "vibromotor.py"):
+        path = PACKAGE / "scenes" / name
+        text = path.read_text()
+        assert not {"vibrocontact.display", "vibrocontact._paths"} & top_level_imports(path)
+        for word in ("tqdm", "building_book", "from ..display", "from .. import display"):
+            assert word not in text, f"scenes/{name} mentions {word!r}"

@@ -8,6 +8,7 @@ import scipy.sparse as sp
 
 from vibrocontact import Contact, Model, SeparableLoad, StabilityWarning, integrate
 from vibrocontact import exact, verification
+from vibrocontact import test_problems as tp
 from vibrocontact.fe import bar_model
 
 T = 2 * math.pi  # period of the m = k = 1 oscillators
@@ -180,11 +181,9 @@ def test_accelerations_and_forces_satisfy_the_equation_of_motion():
 
 def test_momentum_balance_over_impacts():
     """Sum of impulses equals the momentum change of a free body hitting a wall."""
-    M, K = bar_model(5)
-    n = M.shape[0]
-    wall = np.zeros(n)
-    wall[0] = -1.0
-    res = integrate(Model(M, K), [Contact(normal=wall, gap=0.0)], np.zeros(n), np.full(n, -1.0), 3.0, 0.005)
+    setup = tp.bar_on_wall(elements=5, speed=1.0, t_end=3.0)
+    M = setup.model.M
+    res = integrate(*setup, 0.005)
     p = (M @ res.v.T).sum(axis=0)
     assert p[-1] - p[0] == pytest.approx(res.normal_impulse[:, 0].sum(), rel=1e-10)
 

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from vibrocontact import Contact, ContactSolverError, Model, SeparableLoad, exact, integrate
-from vibrocontact.fe import bar_model
+from vibrocontact import test_problems as tp
 from vibrocontact.methods import METHODS, constraint
 from vibrocontact.verification import observed_order
 
@@ -19,18 +19,16 @@ X0, F = 1.0, 0.13  # Coulomb oscillator: stops at x = -0.04 after 4 half cycles 
 
 
 def coulomb(method, dt, **options):
-    res = integrate(Model([[1.0]], [[1.0]]), [Contact(tangent=[1.0], friction=F, normal_force=1.0)],
-                    [X0], [0.0], 3 * T, dt, method=method, **options)
+    res = integrate(*tp.coulomb_oscillator(x0=X0, f_over_k=F, periods=3), dt, method=method,
+                    **options)
     _, _, x_stop = exact.coulomb_oscillator(X0, 1.0, F)
-    x_ex = exact.coulomb_oscillator_x(res.t, X0, 1.0, F)
+    x_ex = tp.coulomb_oscillator_exact(res.t, x0=X0, f_over_k=F)
     return res, float(np.abs(res.u[:, 0] - x_ex).max()), float(res.u[-1, 0] - x_stop)
 
 
 def ramp(method, dt, **options):
-    model = Model([[1.0]], [[0.0]], load=SeparableLoad([1.0], lambda t: t))
-    res = integrate(model, [Contact(tangent=[1.0], friction=0.5, normal_force=1.0)], [0.0], [0.0],
-                    2.0, dt, method=method, **options)
-    x_ex, tb = exact.ramp_block(res.t, 1.0, 1.0, 0.5)
+    res = integrate(*tp.ramp_block(kf_fn=0.5, t_end=2.0), dt, method=method, **options)
+    x_ex, tb = tp.ramp_block_exact(res.t, kf_fn=0.5, t_end=2.0)
     return res, abs(res.u[-1, 0] - x_ex[-1]) / x_ex[-1]
 
 
@@ -147,12 +145,9 @@ def test_bar_hitting_a_wall(method, options):
     """Continuum: contact 2 L/c = 2, rebound at the impact speed. 40 elements, dt = 0.005:
     measured duration 1.98 (MJ) / 1.98 (penalty), rebound 0.977 (MJ) / 0.93 (dissipative
     penalty: its GN22 damping)."""
-    M, K = bar_model(40)
-    n = M.shape[0]
-    wall = np.zeros(n)
-    wall[0] = -1.0
-    res = integrate(Model(M, K), [Contact(normal=wall, gap=0.0)], np.zeros(n), np.full(n, -1.0),
-                    4.0, 0.005, method=method, **options)
+    setup = tp.bar_on_wall(elements=40, speed=1.0, t_end=4.0)
+    M = setup.model.M
+    res = integrate(*setup, 0.005, method=method, **options)
     closed = np.nonzero(res.state[:, 0] != 0)[0]
     duration = res.t[closed[-1] + 1] - res.t[closed[0]]
     assert duration == pytest.approx(2.0, rel=0.04)
@@ -206,7 +201,8 @@ def test_result_shapes_stats_and_costs():
         res, _, _ = coulomb(method, T / 100, **options)
         N1 = res.t.size
         assert res.u.shape == (N1, 1) and res.state.shape == (N1, 1)
-        assert res.lambda0.shape == (N1, 1, 2) and not res.lambda0.any()
+        # no multipliers in these families: NaN, not zeros that read as a force
+        assert res.lambda0.shape == (N1, 1, 2) and np.isnan(res.lambda0).all()
         for key in ("method", "steps", "wall_time", "us_per_step", "iterations", "energy_growth"):
             assert key in res.stats
         assert res.stats["method"] == method and res.stats["steps"] == N1 - 1
@@ -259,9 +255,8 @@ def test_paper_reset_zero_transmits_less_than_coulomb():
 def test_stop_at_rest(method, options):
     """The Coulomb oscillator stops at t = 4 pi; each runner stops there like the constraint one
     (the penalty's contact spring needs its dashpot, here critical, to come to rest)."""
-    res = integrate(Model([[1.0]], [[1.0]]), [Contact(tangent=[1.0], friction=F, normal_force=1.0)],
-                    [X0], [0.0], 10 * T, T / 400, method=method, stop_at_rest=1.0,
-                    rest_velocity=1e-3, **options)
+    res = integrate(*tp.coulomb_oscillator(x0=X0, f_over_k=F, periods=10), T / 400,
+                    method=method, stop_at_rest=1.0, rest_velocity=1e-3, **options)
     assert res.status == 1 and "rest" in res.message
     assert 4 * math.pi < res.t[-1] < 4 * math.pi + 0.5
     assert res.u.shape[0] == res.t.size == res.stats["steps"] + 1

@@ -5,19 +5,25 @@ import numpy as np
 import pytest
 
 from vibrocontact import Contact, Model, SeparableLoad, exact, integrate
+from vibrocontact import test_problems as tp
 from vibrocontact.fe import bar_model
 from vibrocontact.reference import event_driven, richardson, solve_ivp_regularised
 
+#: the Coulomb oscillator of these tests: from rest at 1.05, F/k = 0.1, to t = 20
+OSCILLATOR = dict(x0=1.05, f_over_k=0.1)
 
-def oscillator(f_over_k=0.1):
-    return Model([[1.0]], [[1.0]]), Contact(tangent=[1.0], friction=f_over_k, normal_force=1.0)
+
+def oscillator():
+    """``(setup, its exact x(t))`` of the oscillator run to t = 20."""
+    setup = tp.coulomb_oscillator(**OSCILLATOR)._replace(t_end=20.0)
+    return setup, lambda t: tp.coulomb_oscillator_exact(t, **OSCILLATOR)
 
 
 def test_event_driven_coulomb_oscillator_matches_exact_history():
-    model, pair = oscillator()
+    setup, x_of_t = oscillator()
     t = np.linspace(0.0, 20.0, 4001)
-    res = event_driven(model, [pair], [1.05], [0.0], 20.0, t_eval=t)
-    x_exact = exact.coulomb_oscillator_x(res.t, 1.05, 1.0, 0.1)
+    res = event_driven(*setup, t_eval=t)
+    x_exact = x_of_t(res.t)
     assert np.abs(res.u[:, 0] - x_exact).max() < 1e-8
     _, t_stop, x_stop = exact.coulomb_oscillator(1.05, 1.0, 0.1)
     stops = [e["t"] for e in res.events if e["kind"] == "stop"]
@@ -28,10 +34,9 @@ def test_event_driven_coulomb_oscillator_matches_exact_history():
 
 
 def test_event_driven_ramp_block_breaks_away_at_the_static_limit():
-    model = Model([[1.0]], [[0.0]], load=SeparableLoad([1.0], lambda t: t))
-    pair = Contact(tangent=[1.0], friction=0.5, static_friction=0.7, normal_force=1.0)
-    res = event_driven(model, [pair], [0.0], [0.0], 2.0)
-    x_exact, t_break = exact.ramp_block(res.t, 1.0, 1.0, 0.5, 0.7)
+    ramp = dict(rate=1.0, kf_fn=0.5, ks_fn=0.7, t_end=2.0)
+    res = event_driven(*tp.ramp_block(**ramp))
+    x_exact, t_break = tp.ramp_block_exact(res.t, **ramp)
     (event,) = res.events
     assert event["kind"] == "breakaway" and abs(event["t"] - t_break) < 1e-10
     assert np.abs(res.u[:, 0] - x_exact).max() < 1e-9 * x_exact[-1]
@@ -54,13 +59,9 @@ def test_event_driven_oblique_impact_with_friction(v_tangent):
 
 
 def test_event_driven_belt_stick_slip_durations():
-    ref = exact.belt_stick_slip(1.0, 1.0, 0.3, 0.5, 0.1)
-    period = ref["t_stick"] + ref["t_slip"]
-    model = Model([[1.0]], [[1.0]])
-    pair = Contact(tangent=[1.0], friction=0.3, static_friction=0.5, normal_force=1.0,
-                   surface_velocity=0.1)
-    res = event_driven(model, [pair], [ref["x_stick"]], [0.1], 3.5 * period,
-                       watch={"turning": lambda t, u, v: v[0]})
+    belt = dict(kf_fn=0.3, ks_fn=0.5, belt_speed=0.1, cycles=3)   # 3.5 periods
+    ref = tp.belt_exact(**belt)
+    res = event_driven(*tp.belt(**belt), watch={"turning": lambda t, u, v: v[0]})
     times = np.array([e["t"] for e in res.events])
     kinds = [e["kind"] for e in res.events]
     assert kinds[:4] == ["breakaway", "stop", "breakaway", "stop"]
@@ -84,18 +85,15 @@ def test_event_driven_den_hartog_orbit_amplitude():
 
 
 def test_event_driven_bar_impact_agrees_with_the_constraint_method():
-    M, K = bar_model(10)
-    n = M.shape[0]
-    wall = np.zeros(n)
-    wall[0] = -1.0
-    model, pair = Model(M, K), Contact(normal=wall, gap=0.0)
-    ref = event_driven(model, [pair], np.zeros(n), np.full(n, -1.0), 4.0)
+    setup = tp.bar_on_wall(elements=10, speed=1.0, t_end=4.0)
+    M = setup.model.M
+    ref = event_driven(*setup)
     assert ref.events[0]["kind"] == "impact" and ref.events[0]["t"] == 0.0
     releases = [e["t"] for e in ref.events if e["kind"] == "release"]
     duration = releases[-1]
     rebound = (M @ ref.v[-1]).sum() / M.sum()
     dt = 1e-4
-    res = integrate(model, [pair], np.zeros(n), np.full(n, -1.0), 4.0, dt)
+    res = integrate(*setup, dt)
     closed = np.nonzero(res.state[:, 0] != 0)[0]
     assert abs(res.t[closed[-1] + 1] - duration) <= 2 * dt
     assert abs((M @ res.v[-1]).sum() / M.sum() - rebound) < 1e-3
@@ -105,12 +103,11 @@ def test_event_driven_bar_impact_agrees_with_the_constraint_method():
 
 
 def test_regularised_approaches_coulomb_as_alpha_grows():
-    model, pair = oscillator()
-    _, _, x_stop = exact.coulomb_oscillator(1.05, 1.0, 0.1)
+    setup, x_of_t = oscillator()
+    x_stop = float(x_of_t([1e9])[0])   # at rest long after the stop
     errors = []
     for alpha in (1e2, 1e3, 1e4):
-        res = solve_ivp_regularised(model, [pair], [1.05], [0.0], 20.0, alpha=alpha,
-                                    method="LSODA", rtol=1e-9, atol=1e-12)
+        res = solve_ivp_regularised(*setup, alpha=alpha, method="LSODA", rtol=1e-9, atol=1e-12)
         errors.append(abs(res.u[-1, 0] - x_stop))
         assert res.stats["nfev"] > 0 and res.stats["wall_time"] > 0
     assert errors[0] > errors[1] > errors[2]
@@ -118,15 +115,10 @@ def test_regularised_approaches_coulomb_as_alpha_grows():
 
 
 def test_regularised_penalty_bar_rebounds_like_the_constraint_method():
-    M, K = bar_model(6)
-    n = M.shape[0]
-    wall = np.zeros(n)
-    wall[0] = -1.0
-    res = solve_ivp_regularised(Model(M, K), [Contact(normal=wall, gap=0.0)], np.zeros(n),
-                                np.full(n, -1.0), 4.0, alpha=1.0, method="LSODA", rtol=1e-6,
-                                atol=1e-9)
-    ref = event_driven(Model(M, K), [Contact(normal=wall, gap=0.0)], np.zeros(n),
-                       np.full(n, -1.0), 4.0)
+    setup = tp.bar_on_wall(elements=6, speed=1.0, t_end=4.0)
+    M = setup.model.M
+    res = solve_ivp_regularised(*setup, alpha=1.0, method="LSODA", rtol=1e-6, atol=1e-9)
+    ref = event_driven(*setup)
     v_pen = (M @ res.v[-1]).sum() / M.sum()
     v_ref = (M @ ref.v[-1]).sum() / M.sum()
     assert abs(v_pen - v_ref) < 0.05 * abs(v_ref)
@@ -204,10 +196,9 @@ def test_regularised_ode_jacobian_is_the_derivative_of_its_right_hand_side(gamma
 
 
 def test_regularised_with_and_without_the_jacobian_agree():
-    model, pair = oscillator()
-    a = solve_ivp_regularised(model, [pair], [1.05], [0.0], 20.0, alpha=1e3, method="BDF",
-                              rtol=1e-8, atol=1e-11)
-    b = solve_ivp_regularised(model, [pair], [1.05], [0.0], 20.0, alpha=1e3, method="BDF",
-                              rtol=1e-8, atol=1e-11, jacobian=False)
+    setup, _ = oscillator()
+    a = solve_ivp_regularised(*setup, alpha=1e3, method="BDF", rtol=1e-8, atol=1e-11)
+    b = solve_ivp_regularised(*setup, alpha=1e3, method="BDF", rtol=1e-8, atol=1e-11,
+                              jacobian=False)
     assert a.stats["jacobian"] and not b.stats["jacobian"]
     assert abs(a.u[-1, 0] - b.u[-1, 0]) < 1e-5

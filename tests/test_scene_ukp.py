@@ -264,7 +264,7 @@ def test_bad_inputs_are_refused_with_the_argument_named():
 
 
 def test_breakdown_gamma_brackets_the_loss_of_rest():
-    from vibrocontact.scenes.ukp import breakdown_gamma
+    from vibrocontact.studies.ukp_breakdown import breakdown_gamma
     scale = 0.1  # a velocity scale at which the falling branch of (20) is reached
     gamma, _tried = breakdown_gamma((0.0, 20.0, 40.0), 2.0, progress=False, elements=4,
                                    velocity_scale=scale, max_time=31.5 + 120)

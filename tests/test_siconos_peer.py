@@ -173,3 +173,17 @@ def test_frame_bad_arguments_exit_2():
     r = subprocess.run([SYS_PY, str(SCRIPT), "--case", "frame", "--pairs", "1"],
                        capture_output=True, text=True, timeout=60)
     assert r.returncode == 2 and "pairs" in r.stderr
+
+
+def test_the_package_calls_the_peer_through_one_function(monkeypatch):
+    """vibrocontact.siconos_peer.run: the JSON of the peer under $VIBROCONTACT_SICONOS_PYTHON
+    (here the venv's interpreter, which has no siconos), None when that cannot start."""
+    from vibrocontact import siconos_peer, work_precision
+
+    assert work_precision.siconos_run is siconos_peer.run
+    if subprocess.run([sys.executable, "-c", "import siconos"], capture_output=True).returncode:
+        monkeypatch.setenv("VIBROCONTACT_SICONOS_PYTHON", sys.executable)
+        out = siconos_peer.run("coulomb", 0.5, t_end=1.0, repeat=1, x0=1.0)
+        assert out["available"] is False and out["case"] == "coulomb" and out["reason"]
+    monkeypatch.setenv("VIBROCONTACT_SICONOS_PYTHON", "/nonexistent/python3")
+    assert siconos_peer.run("coulomb", 0.5, t_end=1.0) is None

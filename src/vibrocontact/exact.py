@@ -1,7 +1,8 @@
 """Exact solutions of small friction and impact problems (public, well-known cases).
 
-Each function returns closed-form values; :mod:`vibrocontact.verification` builds the matching
-models and compares. Units are consistent and arbitrary (mass m, stiffness k, force F, ...).
+Each function returns closed-form values; :mod:`vibrocontact.test_problems` builds the matching
+models (and names each problem with its exact solution), :mod:`vibrocontact.verification` runs
+and compares. Units are consistent and arbitrary (mass m, stiffness k, force F, ...).
 """
 from __future__ import annotations
 

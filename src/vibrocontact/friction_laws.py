@@ -11,12 +11,19 @@ takes it as a slip of sign and uses ``+P_T^T F_T`` with ``F_T`` from here.
 ``kf_fn`` is the product ``k_f F_N`` (friction coefficient times normal force, a
 force, >= 0). Units are any consistent set: forces in N, velocities in m/s,
 displacements in m, then ``alpha`` is in s/m and a damper coefficient in N s/m.
+
+The arctan law (3') and law (20) are evaluated through their one definition in
+:mod:`vibrocontact.contact_laws` (the one the integrators use, with its overflow policy);
+the friction chapter's one-block steppers are in :mod:`vibrocontact.studies.friction_law_steps`.
 """
 from __future__ import annotations
 
 import math
 
 import numpy as np
+
+from .contact_laws import (arctan_shape_slopes, arctan_shapes, sliding_coefficient_slopes,
+                           sliding_coefficients)
 
 
 # ---------------------------------------------------------------- Coulomb (3), (3')
@@ -41,7 +48,7 @@ def arctan_friction(v, kf_fn, alpha):
     ``alpha`` (units 1/velocity) sets how sharp the regularisation is: the force reaches
     half of ``kf_fn`` at ``|v| = 1/alpha``.
     """
-    return -kf_fn * (2.0 / math.pi) * np.arctan(alpha * np.asarray(v, dtype=float))
+    return -kf_fn * arctan_shapes(alpha, np.asarray(v, dtype=float))
 
 
 def arctan_slope(kf_fn, alpha):
@@ -50,60 +57,12 @@ def arctan_slope(kf_fn, alpha):
     Near zero slip the law acts as a linear damper of this coefficient (N s/m): the
     stiffness-like quantity that limits an explicit step to ``dt < 2 m / c``.
     """
-    return 2.0 * kf_fn * alpha / math.pi
+    return kf_fn * float(arctan_shape_slopes(alpha, 0.0))
 
 
 def arctan_friction_derivative(v, kf_fn, alpha):
     """``dF_T/dv`` of (3'): ``-(2 kf_fn alpha / pi) / (1 + (alpha v)^2)`` (always <= 0)."""
-    v = np.asarray(v, dtype=float)
-    return -arctan_slope(kf_fn, alpha) / (1.0 + (alpha * v) ** 2)
-
-
-# ------------------------------------------------ one block on a (3') plane: the cost
-
-
-def arctan_block_explicit(v0, push, mass, kf_fn, alpha, dt, n_steps):
-    """Slip velocity of a block under a constant push and friction (3'), explicit Euler.
-
-    ``mass v' = push + F_T(v)`` with ``F_T`` from :func:`arctan_friction`. The step is
-    ``v_{n+1} = v_n + dt/mass * (push + F_T(v_n))``. Linearised at ``v = 0`` this is
-    ``v_{n+1} = (1 - c dt/mass) v_n`` with ``c = arctan_slope``: stable only while
-    ``dt < 2 mass / c``. Returns the array of ``n_steps + 1`` velocities.
-    """
-    v = np.empty(n_steps + 1)
-    v[0] = v0
-    for n in range(n_steps):
-        v[n + 1] = v[n] + dt / mass * (push + arctan_friction(v[n], kf_fn, alpha))
-    return v
-
-
-def arctan_block_implicit(v0, push, mass, kf_fn, alpha, dt, n_steps, tol=1e-12, max_iter=100):
-    """The same block, backward Euler, each step solved by Newton's method.
-
-    Solves ``g(v) = mass (v - v_n)/dt - push - F_T(v) = 0`` for ``v = v_{n+1}``, starting
-    every step from ``v = 0``. Because ``-F_T`` is concave for ``v > 0`` and convex for
-    ``v < 0`` with its inflection at 0, Newton from 0 approaches the root monotonically
-    from the side of the origin, for any ``dt``. Returns ``(v, iterations)``: the
-    velocities and the number of Newton iterations per step. Raises ``RuntimeError``
-    if a step does not converge.
-    """
-    v = np.empty(n_steps + 1)
-    iterations = np.zeros(n_steps, dtype=int)
-    v[0] = v0
-    for n in range(n_steps):
-        w = 0.0
-        for k in range(1, max_iter + 1):
-            g = mass * (w - v[n]) / dt - push - arctan_friction(w, kf_fn, alpha)
-            dg = mass / dt - arctan_friction_derivative(w, kf_fn, alpha)
-            step = g / dg
-            w -= step
-            if abs(step) <= tol * (1.0 + abs(w)):
-                break
-        else:
-            raise RuntimeError(f"Newton did not converge in step {n} (dt={dt}, alpha={alpha})")
-        v[n + 1] = w
-        iterations[n] = k
-    return v, iterations
+    return -kf_fn * arctan_shape_slopes(alpha, np.asarray(v, dtype=float))
 
 
 # ------------------------------------------------------------ spring-dashpot law (6)
@@ -179,9 +138,11 @@ def dissipated_work(slip_displacement, force):
 # ------------------------------------------------------ family (20) and its parts (13)
 
 
-def _family20_bracket(s, a, b, beta):
-    """Bracket of (20): ``1 - a e^{beta s} - b e^{-beta s}``, with ``s = |v| * scale``."""
-    return 1.0 - a * np.exp(beta * s) - b * np.exp(-beta * s)
+def _family20_factor(v, gamma, a, b, beta, velocity_scale):
+    """``1 + gamma (1 - a e^{beta|s|} - b e^{-beta|s|})`` (``-inf`` where the exponent passes
+    :data:`~vibrocontact.contact_laws.EXP_LIMIT`), through the one definition of (20)."""
+    return sliding_coefficients(1.0, gamma, a, b, beta * velocity_scale,
+                                np.asarray(v, dtype=float))
 
 
 def family20(v, kf_fn, gamma, a=3 / 7, b=4 / 7, beta=10.0, velocity_scale=1.0):
@@ -195,9 +156,7 @@ def family20(v, kf_fn, gamma, a=3 / 7, b=4 / 7, beta=10.0, velocity_scale=1.0):
     ``v = 0`` this returns 0: there the Coulomb part is set-valued and the integrator
     treats it as a stick constraint (2b).
     """
-    v = np.asarray(v, dtype=float)
-    s = np.abs(v) * velocity_scale
-    return -kf_fn * np.sign(v) * (1.0 + gamma * _family20_bracket(s, a, b, beta))
+    return -kf_fn * np.sign(v) * _family20_factor(v, gamma, a, b, beta, velocity_scale)
 
 
 def family20_continuous(v, kf_fn, gamma, a=3 / 7, b=4 / 7, beta=10.0, velocity_scale=1.0):
@@ -209,9 +168,7 @@ def family20_continuous(v, kf_fn, gamma, a=3 / 7, b=4 / 7, beta=10.0, velocity_s
     constraints (2a), (2b). It is continuous at ``v = 0`` (the bracket vanishes there,
     since ``a + b = 1``). Force on the body, N.
     """
-    v = np.asarray(v, dtype=float)
-    s = np.abs(v) * velocity_scale
-    return -kf_fn * gamma * np.sign(v) * _family20_bracket(s, a, b, beta)
+    return -kf_fn * np.sign(v) * (_family20_factor(v, gamma, a, b, beta, velocity_scale) - 1.0)
 
 
 def family20_continuous_derivative(v, kf_fn, gamma, a=3 / 7, b=4 / 7, beta=10.0,
@@ -224,9 +181,8 @@ def family20_continuous_derivative(v, kf_fn, gamma, a=3 / 7, b=4 / 7, beta=10.0,
     negative for ``a < b``, i.e. a positive damper on the rising branch. It changes sign
     at the extremum ``v*`` and is positive (a negative damper) on the falling branch.
     """
-    v = np.asarray(v, dtype=float)
-    s = np.abs(v) * velocity_scale
-    return kf_fn * gamma * beta * velocity_scale * (a * np.exp(beta * s) - b * np.exp(-beta * s))
+    return -kf_fn * sliding_coefficient_slopes(1.0, gamma, a, b, beta * velocity_scale,
+                                               np.asarray(v, dtype=float))
 
 
 def family20_extremum(a=3 / 7, b=4 / 7, beta=10.0, velocity_scale=1.0):
@@ -247,52 +203,3 @@ def family20_bracket_zero(a=3 / 7, b=4 / 7, beta=10.0, velocity_scale=1.0):
     literally, falls without bound.
     """
     return math.log(b / a) / (beta * velocity_scale)
-
-
-# ------------------------------------------------------------ the chapter's two studies
-
-
-def arctan_step_study(push=0.1, mass=1.0, kf_fn=1.0, alpha=200.0, n_steps=60,
-                      factors=(0.8, 1.2), implicit_factor=20.0):
-    """A block under ``push`` on the law (3'), stepped explicitly and implicitly.
-
-    The steps are multiples of the explicit limit ``2 mass/c`` (``c`` from
-    :func:`arctan_slope`): :func:`arctan_block_explicit` at each of ``factors`` and
-    :func:`arctan_block_implicit` (Newton) at ``implicit_factor``. Returns a dict with
-    ``dt_limit``, ``creep`` (the steady slip ``tan(pi push/(2 kf_fn))/alpha`` where the
-    regularised force balances the push), ``explicit`` ``{factor: velocities}``,
-    ``implicit`` (velocities) and ``newton_iterations`` (per step).
-    """
-    if not 0 <= push < kf_fn:
-        raise ValueError(f"push must lie in [0, kf_fn) (below the friction limit), got {push!r}")
-    dt_limit = 2 * mass / arctan_slope(kf_fn, alpha)
-    creep = math.tan(math.pi * push / (2 * kf_fn)) / alpha
-    explicit = {f: arctan_block_explicit(0.0, push, mass, kf_fn, alpha, f * dt_limit, n_steps)
-                for f in factors}
-    implicit, iterations = arctan_block_implicit(0.0, push, mass, kf_fn, alpha,
-                                                 implicit_factor * dt_limit, n_steps)
-    return dict(dt_limit=dt_limit, creep=creep, explicit=explicit, implicit=implicit,
-                implicit_factor=implicit_factor, newton_iterations=iterations)
-
-
-def spring_dashpot_cycles(kf_fn=1.0, k_contact=10.0, amplitude=0.5, c_contact=2.0,
-                          cycles=2, samples=8001):
-    """The law (6) along a prescribed slip ``x = amplitude sin t`` over ``cycles`` cycles.
-
-    Returns a dict: ``slip`` and ``time`` of the last cycle, ``force`` ``{"zero",
-    "saturated", "damped"}`` (the literal reset, the elasto-plastic reset, and the
-    elasto-plastic one with the dashpot ``c_contact``; forces on the body), and ``work``
-    per cycle of each (:func:`dissipated_work`), with ``coulomb`` ``4 kf_fn amplitude``.
-    """
-    time = np.linspace(0.0, cycles * 2 * math.pi, samples)
-    slip = amplitude * np.sin(time)
-    dt = time[1]
-    force = {reset: spring_dashpot_history(slip, dt, kf_fn, k_contact, 0.0, reset=reset)
-             for reset in ("zero", "saturated")}
-    force["damped"] = spring_dashpot_history(slip, dt, kf_fn, k_contact, c_contact,
-                                             reset="saturated")
-    last = time >= (cycles - 1) * 2 * math.pi
-    work = {name: dissipated_work(slip[last], f[last]) for name, f in force.items()}
-    work["coulomb"] = 4 * kf_fn * amplitude
-    return dict(time=time[last], slip=slip[last],
-                force={name: f[last] for name, f in force.items()}, work=work)

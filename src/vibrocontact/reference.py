@@ -34,11 +34,12 @@ import numpy as np
 import scipy.linalg as sla
 from scipy.integrate import solve_ivp
 
+from .contact_laws import (arctan_shape_slopes, arctan_shapes, penalty_normal_forces,
+                           sliding_coefficient, sliding_coefficient_slopes, sliding_coefficients)
+from .contact_states import OPEN, SLIP, STICK
 from .model import Contact, Model
 from .problem import check_vector
 from .result import Result
-
-OPEN, STICK, SLIP = 0, 1, 2
 
 
 @dataclass
@@ -78,7 +79,8 @@ class _Pairs:
         self.normal = np.zeros((c, n))
         self.tangent = np.zeros((c, n))
         self.is_normal = np.zeros(c, bool)
-        self.has_t = np.zeros(c, bool)
+        # a tangent row with k_f > 0 (prepare()'s has_t is "has a tangent row", friction or not)
+        self.has_friction = np.zeros(c, bool)
         self.kf, self.ks, self.gap, self.wsurf = (np.zeros(c) for _ in range(4))
         self.gamma, self.ca, self.cb, self.cbeta = (np.zeros(c) for _ in range(4))
         self._fn = []
@@ -92,7 +94,7 @@ class _Pairs:
                 self.is_normal[j] = True
             if p.tangent is not None:
                 self.tangent[j] = p.tangent
-                self.has_t[j] = p.friction > 0
+                self.has_friction[j] = p.friction > 0
             self.kf[j], self.ks[j] = p.friction, p.static_friction
             self.gap[j], self.wsurf[j] = p.gap, p.surface_velocity
             self.gamma[j] = p.friction_gamma
@@ -127,11 +129,8 @@ class _Pairs:
 
     def kinetic_coefficient(self, j: int, slip_velocity: float) -> float:
         """Sliding coefficient with the continuous part (20): ``k_f (1 + gamma (...))``."""
-        if self.gamma[j] == 0.0:
-            return self.kf[j]
-        x = min(self.cbeta[j] * abs(slip_velocity), 700.0)
-        return self.kf[j] * (1.0 + self.gamma[j] * (1.0 - self.ca[j] * math.exp(x)
-                                                      - self.cb[j] * math.exp(-x)))
+        return sliding_coefficient(self.kf[j], self.gamma[j], self.ca[j], self.cb[j],
+                                   self.cbeta[j], float(slip_velocity))
 
 
 def _check_positive(name, value):
@@ -193,7 +192,7 @@ def _regularised_ode(P: _Pairs, alpha: float, kp: np.ndarray, cp: np.ndarray):
     J0[n:, n:] = -Minv @ P.C
     Nr, Tr = P.normal, P.tangent
     MinvN, MinvT = Minv @ Nr.T, Minv @ Tr.T            # (n, c)
-    is_normal, has_t = P.is_normal[:, None], P.has_t[:, None]
+    is_normal, has_friction = P.is_normal[:, None], P.has_friction[:, None]
     gap, wsurf = P.gap[:, None], P.wsurf[:, None]
     kf, gamma = P.kf[:, None], P.gamma[:, None]
     ca, cb, cbeta = P.ca[:, None], P.cb[:, None], P.cbeta[:, None]
@@ -202,7 +201,6 @@ def _regularised_ode(P: _Pairs, alpha: float, kp: np.ndarray, cp: np.ndarray):
     fn_const = np.array([f if isinstance(f, float) else 0.0 for f in P._fn])[:, None] \
         if c else np.zeros((0, 1))
     fn_calls = [(j, f) for j, f in enumerate(P._fn) if callable(f)]
-    two_pi = 2.0 / math.pi
     load = P._load
     if isinstance(load, SeparableLoad):
         shapes, functions = Minv @ load.vectors, load.functions
@@ -224,22 +222,20 @@ def _regularised_ode(P: _Pairs, alpha: float, kp: np.ndarray, cp: np.ndarray):
         for j, f in fn_calls:
             fn[j] = np.asarray(f(t), dtype=float)
         g = Nr @ U - gap
-        push = kp_ * g + cp_ * (Nr @ V)
-        active = is_normal & (g > 0) & (push > 0)
-        fn = np.where(is_normal, np.where(active, push, 0.0), fn)
+        push = penalty_normal_forces(kp_, cp_, g, Nr @ V)
+        active = is_normal & (push > 0)
+        fn = np.where(is_normal, push, fn)
         vs = Tr @ V - wsurf
-        at = np.arctan(alpha * vs)
+        at = arctan_shapes(alpha, vs)
         if any_gamma:
-            x = np.minimum(cbeta * np.abs(vs), 700.0)
-            ex, emx = np.exp(x), np.exp(-x)
-            kfe = kf * (1.0 + gamma * (1.0 - ca * ex - cb * emx))
-            dkfe = kf * gamma * cbeta * np.sign(vs) * (cb * emx - ca * ex) * (x < 700.0)
+            kfe = sliding_coefficients(kf, gamma, ca, cb, cbeta, vs)
+            dkfe = sliding_coefficient_slopes(kf, gamma, ca, cb, cbeta, vs) * np.sign(vs)
         else:
             kfe, dkfe = np.broadcast_to(kf, vs.shape), 0.0
-        shape = np.where(has_t, -kfe * two_pi * at, 0.0)       # F_T / F_N
+        shape = np.where(has_friction, -kfe * at, 0.0)       # F_T / F_N
         ft = shape * fn
-        dft_dvs = np.where(has_t, -fn * two_pi * (dkfe * at + kfe * alpha
-                                                 / (1.0 + (alpha * vs) ** 2)), 0.0)
+        dft_dvs = np.where(has_friction, -fn * (dkfe * at + kfe * arctan_shape_slopes(alpha, vs)),
+                           0.0)
         return fn, ft, vs, active, dft_dvs, shape, kfe
 
     # the right-hand side proper: the fewest numpy calls for the common cases (each costs
@@ -249,8 +245,8 @@ def _regularised_ode(P: _Pairs, alpha: float, kp: np.ndarray, cp: np.ndarray):
     back = np.hstack([MinvT, -MinvN])               # M^-1 (tau F_T - n F_N)
     gap1, wsurf1, kp1, cp1 = P.gap, P.wsurf, kp, cp
     normal1 = P.is_normal
-    any_normal, any_friction = bool(normal1.any()), bool(P.has_t.any())
-    fric1 = np.where(P.has_t, -P.kf * two_pi, 0.0)  # F_T = fric1 F_N arctan(alpha vs), gamma 0
+    any_normal, any_friction = bool(normal1.any()), bool(P.has_friction.any())
+    fric1 = np.where(P.has_friction, -P.kf, 0.0)  # F_T = fric1 F_N arctan_shape(alpha vs), gamma 0
     fn_const1 = fn_const[:, 0].copy() if c else np.zeros(0)
     load_kind = "separable" if isinstance(load, SeparableLoad) else ("none" if load is None
                                                                      else "callable")
@@ -270,13 +266,12 @@ def _regularised_ode(P: _Pairs, alpha: float, kp: np.ndarray, cp: np.ndarray):
                     fn[j] = float(f(t))
             if any_normal:
                 g = r[:c] - gap1
-                fn = np.where(normal1, np.where(g > 0, np.maximum(kp1 * g + cp1 * r[c:2 * c],
-                                                                  0.0), 0.0), fn)
+                fn = np.where(normal1, penalty_normal_forces(kp1, cp1, g, r[c:2 * c]), fn)
             if any_friction:
                 if any_gamma:
                     ft = forces(t, y[:n, None], y[n:, None])[1][:, 0]
                 else:
-                    ft = fric1 * fn * np.arctan(alpha * (r[2 * c:] - wsurf1))
+                    ft = fric1 * fn * arctan_shapes(alpha, r[2 * c:] - wsurf1)
                 dy[n:] += back @ np.concatenate((ft, fn))
             else:
                 dy[n:] -= MinvN @ fn
@@ -420,12 +415,12 @@ class _Modes:
         for j in range(P.c):
             if P.is_normal[j] and state[j] != OPEN:
                 col = -P.normal[j].copy()
-                if state[j] == SLIP and P.has_t[j]:
+                if state[j] == SLIP and P.has_friction[j]:
                     col -= sign[j] * kfe[j] * P.tangent[j]  # F_T = -s k_f F_N
                 cols.append(col)
                 rows.append(P.normal[j])
                 what.append((j, 0))
-            if state[j] == STICK and P.has_t[j]:
+            if state[j] == STICK and P.has_friction[j]:
                 cols.append(P.tangent[j].copy())
                 rows.append(P.tangent[j])
                 what.append((j, 1))
@@ -453,7 +448,7 @@ class _Modes:
         FN = np.where(P.is_normal, 0.0, fnp)
         FT = np.zeros(c)
         for j in range(c):
-            if not P.is_normal[j] and state[j] == SLIP and P.has_t[j]:
+            if not P.is_normal[j] and state[j] == SLIP and P.has_friction[j]:
                 FT[j] = -sign[j] * kfe[j] * fnp[j]
                 f = f + P.tangent[j] * FT[j]
         depends_on_v = any(P.is_normal[j] and state[j] == SLIP and P.gamma[j] > 0
@@ -470,7 +465,7 @@ class _Modes:
         for i, (j, kind) in enumerate(what):
             if kind == 0:
                 FN[j] = x[n + i]
-                if state[j] == SLIP and P.has_t[j]:
+                if state[j] == SLIP and P.has_friction[j]:
                     FT[j] = -sign[j] * kfe[j] * FN[j]
             else:
                 FT[j] = x[n + i]
@@ -491,7 +486,7 @@ def _impact(P: _Pairs, v_minus, closed, vs_minus, tol_v):
     closed = sorted(closed)
     options = []
     for j in closed:
-        opts = [(STICK, 1.0), (SLIP, 1.0), (SLIP, -1.0)] if P.has_t[j] else [(SLIP, 1.0)]
+        opts = [(STICK, 1.0), (SLIP, 1.0), (SLIP, -1.0)] if P.has_friction[j] else [(SLIP, 1.0)]
         s0 = 1.0 if vs_minus[j] >= 0 else -1.0
         opts.sort(key=lambda o: (o[0] != STICK, o[1] != s0))
         options.append(opts + [(OPEN, 1.0)])
@@ -503,7 +498,7 @@ def _impact(P: _Pairs, v_minus, closed, vs_minus, tol_v):
             if st == OPEN:
                 continue
             col = -P.normal[j].copy()
-            if st == SLIP and P.has_t[j]:
+            if st == SLIP and P.has_friction[j]:
                 col -= s * P.kf[j] * P.tangent[j]
             cols.append(col)
             rows.append(P.normal[j])
@@ -537,7 +532,7 @@ def _impact(P: _Pairs, v_minus, closed, vs_minus, tol_v):
             ok &= SN[j] >= -1e-12 * imp_scale
             if st == STICK:
                 ok &= abs(STn[j]) <= P.ks[j] * SN[j] + 1e-12 * imp_scale
-            elif P.has_t[j]:
+            elif P.has_friction[j]:
                 ok &= s * (P.tangent[j] @ vp - P.wsurf[j]) >= -tol_v
         if ok:
             return vp, {j: cs for j, cs in zip(closed, combo)}
@@ -641,9 +636,9 @@ def event_driven(model: Model, contacts: Sequence[Contact], u0, v0, t_end: float
                     state[j] = STICK
         else:
             state[j] = STICK
-        if state[j] != OPEN and P.has_t[j] and abs(vs[j]) > tol_v:
+        if state[j] != OPEN and P.has_friction[j] and abs(vs[j]) > tol_v:
             state[j], sign[j] = SLIP, (1.0 if vs[j] > 0 else -1.0)
-        if state[j] != OPEN and not P.has_t[j]:
+        if state[j] != OPEN and not P.has_friction[j]:
             state[j] = SLIP
     if impacting:
         v = _apply_impact(P, t, v, state, sign, impacting, tol_v, log)
@@ -701,12 +696,12 @@ def event_driven(model: Model, contacts: Sequence[Contact], u0, v0, t_end: float
                 f.direction = -1.0
                 ev_funcs.append(f)
                 ev_info.append((j, "release"))
-            if st[j] == STICK and P.has_t[j]:
+            if st[j] == STICK and P.has_friction[j]:
                 f = (lambda tt, y, j=j: P.ks[j] * solved(tt, y)[1][j] - abs(solved(tt, y)[2][j]))
                 f.direction = -1.0
                 ev_funcs.append(f)
                 ev_info.append((j, "breakaway"))
-            if st[j] == SLIP and P.has_t[j]:
+            if st[j] == SLIP and P.has_friction[j]:
                 f = (lambda tt, y, j=j: sg[j] * (P.tangent[j] @ y[n:] - P.wsurf[j]))
                 f.direction = -1.0
                 ev_funcs.append(f)
@@ -782,11 +777,11 @@ def event_driven(model: Model, contacts: Sequence[Contact], u0, v0, t_end: float
             for j in range(c):
                 if P.is_normal[j]:
                     # generalised impulse on the structure -n S_N + tau S_T: split by least squares
-                    B = np.column_stack([-P.normal[j], P.tangent[j]]) if P.has_t[j] else \
+                    B = np.column_stack([-P.normal[j], P.tangent[j]]) if P.has_friction[j] else \
                         -P.normal[j][:, None]
                     s = np.linalg.lstsq(B, jump, rcond=None)[0]
                     res.normal_impulse[k, j] += s[0]
-                    if P.has_t[j]:
+                    if P.has_friction[j]:
                         res.tangent_impulse[k, j] += s[1]
     res.stats = dict(method=f"event-driven:{method}", nfev=int(nfev), events=len(events),
                      segments=segments, wall_time=wall, rtol=rtol)
@@ -806,9 +801,9 @@ def _apply_impact(P, t, v, state, sign, impacting, tol_v, log):
     # them slip
     vs = P.tangent @ vp - P.wsurf
     for j in range(P.c):
-        if not P.is_normal[j] and P.has_t[j] and state[j] == STICK and abs(vs[j]) > tol_v:
+        if not P.is_normal[j] and P.has_friction[j] and state[j] == STICK and abs(vs[j]) > tol_v:
             state[j], sign[j] = SLIP, (1.0 if vs[j] > 0 else -1.0)
-        if state[j] == SLIP and P.has_t[j] and abs(vs[j]) > tol_v:
+        if state[j] == SLIP and P.has_friction[j] and abs(vs[j]) > tol_v:
             sign[j] = 1.0 if vs[j] > 0 else -1.0
     return vp
 
@@ -860,11 +855,11 @@ def _settle(P, modes, t, u, v, state, sign, tol_f, tol_v, log, tol_a=0.0, max_ch
                         and P.normal[j] @ a > tol_a and (j, "release") not in done:
                     # touching, not moving apart, and accelerating into the obstacle: closes
                     fix = fix or (j, "close")
-            if state[j] == STICK and P.has_t[j] and (j, "breakaway") not in done:
+            if state[j] == STICK and P.has_friction[j] and (j, "breakaway") not in done:
                 excess = abs(FT[j]) - P.ks[j] * FN[j]
                 if excess > max(worst, tol_f):
                     worst, fix = excess, (j, "breakaway")
-            if state[j] == SLIP and P.has_t[j] and abs(vs[j]) <= tol_v \
+            if state[j] == SLIP and P.has_friction[j] and abs(vs[j]) <= tol_v \
                     and (j, "slip-zero") not in done:
                 slip_acc = P.tangent[j] @ a
                 if sign[j] * slip_acc < -tol_a:
@@ -875,7 +870,7 @@ def _settle(P, modes, t, u, v, state, sign, tol_f, tol_v, log, tol_a=0.0, max_ch
         done.add((j, kind))
         if kind == "close":
             before = int(state[j])
-            state[j] = STICK if P.has_t[j] else SLIP
+            state[j] = STICK if P.has_friction[j] else SLIP
             log(t, j, "close", before, int(state[j]))
             continue
         state, sign, v = _switch(P, modes, t, u, v, state, sign, j, kind, tol_f, tol_v, log)

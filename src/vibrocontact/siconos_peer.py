@@ -541,5 +541,39 @@ def main(argv=None):
     _emit(res)
 
 
+def run(case: str, dt: float, t_end: float | None = None, repeat: int = 3,
+        threads: int | None = 1, timeout: float = 600.0, **params) -> dict | None:
+    """Run this peer on ``case`` under the Siconos interpreter; its JSON object, or None.
+
+    The one way the package calls Siconos. The interpreter is ``$VIBROCONTACT_SICONOS_PYTHON``
+    (default ``/usr/bin/python3``: Debian's ``python3-siconos`` is not in the virtual
+    environment), run with ``threads`` BLAS threads (None: the BLAS default). ``dt``, ``t_end``
+    in s; ``params`` are the command-line options of the case (``dofs=21`` gives
+    ``--dofs 21``). The JSON has
+    ``available: False`` and a ``reason`` when Siconos cannot be imported there; None means
+    the interpreter could not be started, timed out (``timeout`` s), failed or printed no JSON.
+    """
+    from ._paths import siconos_python  # only when imported as part of the package
+
+    cmd = [siconos_python(), os.path.abspath(__file__), "--case", case, "--dt", repr(float(dt)),
+           "--repeat", str(int(repeat))]
+    if threads is not None:
+        cmd += ["--threads", str(int(threads))]
+    if t_end is not None:
+        cmd += ["--t-end", repr(float(t_end))]
+    for k, v in params.items():
+        cmd += [f"--{k.replace('_', '-')}", str(v)]
+    try:
+        out = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout)
+    except (OSError, subprocess.TimeoutExpired):
+        return None
+    if out.returncode != 0:
+        return None
+    try:
+        return json.loads(out.stdout.strip().splitlines()[-1])
+    except (ValueError, IndexError):
+        return None
+
+
 if __name__ == "__main__":
     main()

@@ -28,6 +28,8 @@ from . import eddy, transducer
 # the modules (``vibrocontact.scenes.ukp`` is also the name of the scene function)
 ukp = importlib.import_module("vibrocontact.scenes.ukp")
 vm = importlib.import_module("vibrocontact.scenes.vibromotor")
+breakdown = importlib.import_module("vibrocontact.studies.ukp_breakdown")
+show_progress = importlib.import_module("vibrocontact.studies.progress").show
 
 #: A relative change below this counts as "little" / "hardly matters".
 LITTLE = 0.05
@@ -60,14 +62,15 @@ def _join(values, fmt="{:g}"):
 
 def ukp_studies(progress=None) -> dict:
     """All UKP computations the verdicts use (cached sweeps; see the module docstring)."""
+    progress = show_progress(progress)
     burst = 5 * 2 * math.pi
     # a run that fails three times is a gap (more retries of the same failure cost time)
     cap = dict(max_time=burst + GAMMA_COAST, max_retries=GAMMA_RETRIES)
     gamma_sweeps, thresholds, failures = {}, {}, {}
     for s in VELOCITY_SCALES:
         gamma_sweeps[s] = ukp.sweep("gamma", GAMMAS, progress, velocity_scale=s, **cap)
-        thresholds[s], tried = ukp.breakdown_gamma(np.arange(0.0, 201.0, 10.0), 1.0,
-                                                   progress, velocity_scale=s, **cap)
+        thresholds[s], tried = breakdown.breakdown_gamma(np.arange(0.0, 201.0, 10.0), 1.0,
+                                                         progress, velocity_scale=s, **cap)
         failures[s] = sorted({g for g, ok in tried if ok is None}
                              | set(gamma_sweeps[s]["values"][gamma_sweeps[s]["failed"]]))
     return dict(
@@ -318,6 +321,7 @@ def eddy_records() -> list[dict]:
 
 def vibromotor_studies(progress=None) -> dict:
     """The vibromotor computations the verdicts use (cached sweeps)."""
+    progress = show_progress(progress)
     # the same calls as the vibromotor chapter's, so that they are read from the cache
     out = dict(convergence={0.0: vm.steps_convergence(phi=0.0, progress=progress),
                             vm.DEFAULT_PHI_DEG: vm.steps_convergence(progress=progress)})

@@ -1,7 +1,8 @@
 """The integrator against exact solutions: each case builds its model, runs, and measures its error.
 
 Every ``*_case`` function takes the time step (and case parameters), runs
-:func:`vibrocontact.integrate` and returns a dict with the computed value(s), the exact value(s)
+:func:`vibrocontact.integrate` on a problem of :mod:`vibrocontact.test_problems` (or its own
+model where the table has none) and returns a dict with the computed value(s), the exact value(s)
 from :mod:`vibrocontact.exact`, and a scalar ``error`` (relative unless said otherwise), so the
 chapter and the tests share one definition. :func:`observed_order` fits the convergence order.
 """
@@ -11,8 +12,8 @@ import math
 
 import numpy as np
 
-from . import exact
-from .fe import bar_model
+from . import exact, test_problems
+from .contact_states import OPEN, SLIP, STICK
 from .integrate import integrate
 from .model import Contact, Model, SeparableLoad
 
@@ -36,13 +37,12 @@ def coulomb_oscillator_case(dt: float, x0: float = 1.0, f_over_k: float = 0.1, p
 
     ``error``: max over the run of ``|x - x_exact| / x0``. Also the stop position and time.
     """
-    model = Model([[1.0]], [[1.0]])
-    pair = Contact(tangent=[1.0], friction=f_over_k, normal_force=1.0)
-    res = integrate(model, [pair], [x0], [0.0], periods * 2 * math.pi, dt, **options)
+    params = dict(x0=x0, f_over_k=f_over_k, periods=periods)
+    res = integrate(*test_problems.coulomb_oscillator(**params), dt, **options)
     x = res.u[:, 0]
-    x_ex = exact.coulomb_oscillator_x(res.t, x0, 1.0, f_over_k)
+    x_ex = test_problems.coulomb_oscillator_exact(res.t, **params)
     _, t_stop, x_stop = exact.coulomb_oscillator(x0, 1.0, f_over_k)
-    moving = np.nonzero(res.state[:, 0] == 2)[0]
+    moving = np.nonzero(res.state[:, 0] == SLIP)[0]
     t_stop_num = res.t[moving[-1] + 1] if moving.size else 0.0
     return dict(result=res, error=float(np.abs(x - x_ex).max() / abs(x0)),
                 stop_position=float(x[-1]), exact_stop_position=x_stop,
@@ -56,12 +56,10 @@ def ramp_block_case(dt: float, rate: float = 1.0, kf_fn: float = 0.5, ks_fn: flo
     Also the breakaway time (first time the pair is reported slipping), the push there, and the
     largest displacement while sticking (creep).
     """
-    ks_fn = kf_fn if ks_fn is None else ks_fn
-    model = Model([[mass]], [[0.0]], load=SeparableLoad([rate], lambda t: t))
-    pair = Contact(tangent=[1.0], friction=kf_fn, static_friction=ks_fn, normal_force=1.0)
-    res = integrate(model, [pair], [0.0], [0.0], t_end, dt, **options)
-    x_ex, tb = exact.ramp_block(res.t, mass, rate, kf_fn, ks_fn)
-    first = int(np.argmax(res.state[:, 0] == 2))
+    params = dict(rate=rate, kf_fn=kf_fn, ks_fn=ks_fn, mass=mass, t_end=t_end)
+    res = integrate(*test_problems.ramp_block(**params), dt, **options)
+    x_ex, tb = test_problems.ramp_block_exact(res.t, **params)
+    first = int(np.argmax(res.state[:, 0] == SLIP))
     return dict(result=res, error=float(abs(res.u[-1, 0] - x_ex[-1]) / x_ex[-1]),
                 breakaway_time=float(res.t[first]), exact_breakaway_time=tb,
                 push_before=float(rate * res.t[first - 1]), push_at=float(rate * res.t[first]),
@@ -85,7 +83,7 @@ def den_hartog_case(steps_per_period: int, frequency_ratio: float = 1.5,
     amp = float(np.abs(res.u[tail, 0]).max())
     A = exact.den_hartog_amplitude(b, r)
     return dict(result=res, error=abs(amp - A) / A, amplitude=amp, exact_amplitude=A,
-                orbit_amplitude=X, stuck=bool(np.any(res.state[1:, 0] == 1)))
+                orbit_amplitude=X, stuck=bool(np.any(res.state[1:, 0] == STICK)))
 
 
 def oblique_impact_case(dt: float, v_tangent: float, v_normal: float = 1.0, friction: float = 0.5,
@@ -117,18 +115,14 @@ def bar_impact_case(n_elements: int, dt: float, speed: float = 1.0, t_end: float
     Returns the contact duration (first contact to release) and the rebound speed (momentum over
     mass after release); continuum: ``2 L/c`` and the impact speed.
     """
-    M, K = bar_model(n_elements)
-    n = M.shape[0]
-    wall = np.zeros(n)
-    wall[0] = -1.0  # u_0 >= 0
-    model = Model(M, K)
-    res = integrate(model, [Contact(normal=wall, gap=0.0)], np.zeros(n), np.full(n, -speed), t_end, dt)
-    closed = np.nonzero(res.state[:, 0] != 0)[0]
+    setup = test_problems.bar_on_wall(elements=n_elements, speed=speed, t_end=t_end)
+    res = integrate(*setup, dt)
+    closed = np.nonzero(res.state[:, 0] != OPEN)[0]
     released = closed[-1] + 1 if closed.size and closed[-1] + 1 < res.t.size else None
     duration = float(res.t[released]) if released is not None else math.inf
-    mass = M.sum()
-    rebound = float((M @ res.v[-1]).sum() / mass)
-    T, v_ex = exact.bar_wall_impact(1.0, 1.0, speed)
+    M = setup.model.M
+    rebound = float((M @ res.v[-1]).sum() / M.sum())
+    T, v_ex = test_problems.bar_on_wall_exact(speed=speed)
     return dict(result=res, duration=duration, exact_duration=T, rebound=rebound,
                 exact_rebound=v_ex, error=abs(duration - T) / T)
 
@@ -141,14 +135,11 @@ def belt_case(dt: float, kf_fn: float = 0.3, ks_fn: float = 0.5, belt_speed: flo
     extreme positions, relative to the cycle's span. The stick and slip durations
     are returned too; they are read off the time grid, so they carry an error of up to ``dt``.
     """
-    ref = exact.belt_stick_slip(1.0, 1.0, kf_fn, ks_fn, belt_speed)
+    params = dict(kf_fn=kf_fn, ks_fn=ks_fn, belt_speed=belt_speed, cycles=cycles)
+    ref = test_problems.belt_exact(**params)
     period = ref["t_stick"] + ref["t_slip"]
-    model = Model([[1.0]], [[1.0]])
-    pair = Contact(tangent=[1.0], friction=kf_fn, static_friction=ks_fn, normal_force=1.0,
-                   surface_velocity=belt_speed)
-    res = integrate(model, [pair], [ref["x_stick"]], [belt_speed], (cycles + 0.5) * period, dt,
-                    **options)
-    stick = res.state[:, 0] == 1
+    res = integrate(*test_problems.belt(**params), dt, **options)
+    stick = res.state[:, 0] == STICK
     edges = np.nonzero(np.diff(stick.astype(int)))[0] + 1  # indices where stick flips
     times = res.t[edges]
     starts = times[~stick[edges - 1] & stick[edges]]  # slip -> stick
@@ -207,24 +198,6 @@ def convergence_studies(names=None, progress=False, **options):
     return out
 
 
-def single_pair_cases(dt_fraction: float = 400):
-    """The verification cases with exactly one contact pair, each run once.
-
-    ``dt_fraction``: steps per period ``2 pi`` of the unit oscillators (the other cases use
-    their own default steps). Returns ``{name: Result}``; the results' ``iterations`` (the
-    active-set iterations of each step) are what :func:`iteration_histogram` counts.
-    """
-    dt = 2 * math.pi / dt_fraction
-    return {
-        "Coulomb oscillator": coulomb_oscillator_case(dt)["result"],
-        "ramp, k_s > k_f": ramp_block_case(2.7e-3, ks_fn=0.7)["result"],
-        "Den Hartog": den_hartog_case(int(dt_fraction))["result"],
-        "oblique impact": oblique_impact_case(2 * math.pi / 4000, 2.0)["result"],
-        "belt stick-slip": belt_case(dt)["result"],
-        "bar on a wall": bar_impact_case(20, 1.0 / 80)["result"],
-    }
-
-
 def iteration_histogram(results: dict, largest: int = 4):
     """Active-set iterations per step of each result, counted.
 
@@ -242,7 +215,7 @@ def iteration_histogram(results: dict, largest: int = 4):
         counts[largest] = int(np.sum(it >= largest))
         state = np.asarray(res.state)
         sign = np.asarray(res.slip_sign)
-        reversed_slip = (state[1:] == 2) & (state[:-1] == 2) & (sign[1:] != sign[:-1])
+        reversed_slip = (state[1:] == SLIP) & (state[:-1] == SLIP) & (sign[1:] != sign[:-1])
         changed = np.any((state[1:] != state[:-1]) | reversed_slip, axis=1)
         counts["state changes"] = int(changed.sum())
         counts["extra at a change"] = int(np.sum(it[changed] > 1))

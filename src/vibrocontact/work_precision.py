@@ -53,20 +53,18 @@ import json
 import math
 import os
 import platform
-import subprocess
 import sys
 import time
 from dataclasses import dataclass, field
-from pathlib import Path
 
 import numpy as np
 
-from . import exact
+from . import exact, test_problems
+from .contact_states import OPEN
 from ._paths import SICONOS_PEER as SICONOS_SCRIPT, siconos_python
-from .fe import bar_model
+from .siconos_peer import run as siconos_run  # the one launcher of the Siconos peer
 from .integrate import integrate
 from .methods import METHODS
-from .model import Contact, Model
 from .reference import default_penalty, event_driven, solve_ivp_regularised
 
 QUANTITIES = ("coulomb_stop", "coulomb_plus_stop", "bar_duration", "bar_rebound", "ukp_psi_max",
@@ -79,7 +77,6 @@ RATIO_TARGETS = (1e-2, 1e-3, 1e-4)
 SCENE = {"coulomb_stop": "coulomb", "coulomb_plus_stop": "coulomb_plus", "bar_duration": "bar",
          "bar_rebound": "bar", "ukp_psi_max": "ukp", "vibromotor_link_step": "vibromotor"}
 
-SYSTEM_PYTHON = siconos_python()  # $VIBROCONTACT_SICONOS_PYTHON overrides
 
 COULOMB = dict(x0=1.05, f_over_k=0.1, t_end=20.0)
 #: The continuous part (20) of family 4's quantity: beta = 1 keeps the oscillator's slip speeds
@@ -109,6 +106,8 @@ SICONOS_CONFIGURATION = (
     "step loop (model set-up and the first step excluded), median of the repeats")
 
 
+# the scene modules, loaded when a scene quantity runs (``vibrocontact.scenes.ukp`` as an
+# attribute is the scene function of the same name, hence import_module)
 def _ukp_module():
     return importlib.import_module("vibrocontact.scenes.ukp")
 
@@ -123,20 +122,14 @@ def _vibromotor_module():
 def coulomb_problem(continuous: bool = False):
     """``(model, contacts, u0, v0, t_end)`` of the Coulomb oscillator quantity; with
     ``continuous``, the friction law has the continuous part :data:`COULOMB_PLUS` (family 4)."""
-    model = Model([[1.0]], [[1.0]])
-    pair = Contact(tangent=[1.0], friction=COULOMB["f_over_k"], normal_force=1.0,
-                   **(COULOMB_PLUS if continuous else {}))
-    return model, [pair], np.array([COULOMB["x0"]]), np.zeros(1), COULOMB["t_end"]
+    setup = test_problems.coulomb_oscillator(x0=COULOMB["x0"], f_over_k=COULOMB["f_over_k"],
+                                             continuous=COULOMB_PLUS if continuous else None)
+    return setup._replace(t_end=COULOMB["t_end"])
 
 
 def bar_problem(elements: int = BAR["elements"]):
     """``(model, contacts, u0, v0, t_end)`` of the bar hitting the wall (``u_0 >= 0``)."""
-    M, K = bar_model(elements)
-    n = M.shape[0]
-    wall = np.zeros(n)
-    wall[0] = -1.0
-    return (Model(M, K), [Contact(normal=wall, gap=0.0)], np.zeros(n),
-            np.full(n, -BAR["speed"]), BAR["t_end"])
+    return test_problems.bar_on_wall(elements=elements, speed=BAR["speed"], t_end=BAR["t_end"])
 
 
 def bar_outputs(t, state_closed, momentum_over_mass, gap=None, velocity=None):
@@ -299,7 +292,7 @@ def _integrate_scene(scene: str, method: str, dt: float, options: dict):
         opts = _stiffness_options(method, options,
                                   normal=lambda: default_penalty(model, contacts)[0][0])
         res = integrate(model, contacts, u0, v0, t_end, dt, method=method, **opts)
-        return _bar_values(model, res, res.state[:, 0] != 0), res.stats["wall_time"]
+        return _bar_values(model, res, res.state[:, 0] != OPEN), res.stats["wall_time"]
     if scene == "ukp":
         U = _ukp_module()
         if method == "constraint" and not options:  # the scene's own runner
@@ -385,27 +378,6 @@ def _event_driven_scene(scene: str, rtol: float):
         first = next(u for t, u, _ in res.watch["v"] if t > 1e-9 * sc.period)
         return {"vibromotor_link_step": float(first[link] / sc.u_p)}, res.stats["wall_time"]
     raise ValueError(f"unknown scene {scene!r}")
-
-
-def siconos_run(case: str, dt: float, t_end: float | None = None, repeat: int = 3,
-                **extra) -> dict | None:
-    """Run ``vibrocontact/siconos_peer.py`` (system Python, one BLAS thread); its JSON or None."""
-    cmd = [siconos_python(), str(SICONOS_SCRIPT), "--case", case, "--dt", repr(float(dt)),
-           "--repeat", str(int(repeat)), "--threads", "1"]
-    if t_end is not None:
-        cmd += ["--t-end", repr(float(t_end))]
-    for k, v in extra.items():
-        cmd += [f"--{k.replace('_', '-')}", str(v)]
-    try:
-        out = subprocess.run(cmd, capture_output=True, text=True, timeout=600)
-    except (OSError, subprocess.TimeoutExpired):
-        return None
-    if out.returncode != 0:
-        return None
-    try:
-        return json.loads(out.stdout.strip().splitlines()[-1])
-    except (ValueError, IndexError):
-        return None
 
 
 def siconos_available() -> tuple[bool, str]:
@@ -684,11 +656,6 @@ def measure(quantity: str, variants=None, reference: dict | None = None, repeat:
                             np.array([k for k, _ in ok], float), arr("value"), arr("error"),
                             arr("cpu"), failed))
     return dict(quantity=quantity, reference=reference, curves=curves)
-
-
-def measure_all(quantities=QUANTITIES, **kwargs) -> dict:
-    """:func:`measure` for every quantity: ``{quantity: measurement}``."""
-    return {q: measure(q, **kwargs) for q in quantities}
 
 
 # ------------------------------------------------------------------ reading the curves
@@ -1059,15 +1026,6 @@ def stability_map_data(kind: str, cache_dir=None, use_cache: bool = True,
     return dict(kind=kind, dts=spec["dts"], values=spec["values"], works=works,
                 largest_stable_dt=largest, key=spec["key"], ylabel=spec["ylabel"],
                 slope=stability.power_law_slope(spec["values"], largest))
-
-
-def project_cache_dir(start=None) -> Path:
-    """The cache directory of the references and maps: ``$VIBROCONTACT_CACHE`` if set, else the
-    per-user default of :func:`vibrocontact.sweep.default_cache_dir` (``start`` is ignored; kept
-    for old callers)."""
-    from .sweep import default_cache_dir
-    return Path(os.environ["VIBROCONTACT_CACHE"]) if os.environ.get("VIBROCONTACT_CACHE") \
-        else Path(default_cache_dir())
 
 
 # ------------------------------------------------------------------ the command

@@ -42,6 +42,7 @@ from .. import (
     integrate,
     transducer,
 )
+from ..contact_states import SLIP, STICK
 
 #: Paper's case (Figs. 2, 4): friction capacity of each end ``(k_f F_N)~``.
 PAPER_KF_FN = 0.019
@@ -76,7 +77,6 @@ DEFAULT_VELOCITY_SCALE = transducer.paper_units(transducer.example_ferrite_ukp()
 #: Velocity below which (for all nodes) the rod counts as at rest: the run stops there.
 DEFAULT_REST_VELOCITY = 1e-3
 
-STICK, SLIP = 1, 2
 
 
 @dataclass
@@ -416,15 +416,6 @@ def statically_held(kf_fn: float = PAPER_KF_FN, force=None) -> bool:
 # ------------------------------------------------------------------ sweeps
 
 
-def _show_progress(progress: bool | None) -> bool:
-    """Progress bars by default, except in the static book build (a tqdm bar there is a widget
-    with no kernel behind it: an empty box)."""
-    if progress is not None:
-        return bool(progress)
-    from .._paths import building_book
-    return not building_book()
-
-
 def try_ukp(**parameters):
     """:func:`ukp`, or None if the integrator's active-set loop fails on every retry."""
     try:
@@ -433,14 +424,14 @@ def try_ukp(**parameters):
         return None
 
 
-def sweep(name: str, values, progress: bool | None = None, **parameters):
+def sweep(name: str, values, progress: bool = False, **parameters):
     """Run :func:`ukp` for each value of the parameter ``name``; the rest from ``parameters``.
 
     Cached through :func:`sweep_grid` (the package's :func:`vibrocontact.sweep.sweep`).
     Returns a dict of arrays: ``values``, ``psi_max``, ``t_max``, ``final_displacement``,
     ``rest_time``, ``at_rest`` (bool), ``wall_time`` (s), ``forced_stick_steps`` (see
-    :class:`UKPRun`), ``failed`` (bool: the integrator gave up; nan entries). A tqdm bar shows
-    progress (``progress=None``: yes, except in the static book build).
+    :class:`UKPRun`), ``failed`` (bool: the integrator gave up; nan entries). ``progress``:
+    a progress bar (the studies layer decides when: :func:`vibrocontact.studies.progress.show`).
     """
     values = list(values)
     data = sweep_grid({name: values}, progress, desc=f"UKP sweep over {name}", **parameters)
@@ -451,62 +442,6 @@ def sweep(name: str, values, progress: bool | None = None, **parameters):
     out["at_rest"] = data["at_rest"].astype(bool)
     out["failed"] = data["failed"].astype(bool)
     return out
-
-
-def breakdown_gamma(gammas=tuple(range(0, 201, 10)), tolerance: float = 1.0,
-                    progress: bool | None = None, **parameters):
-    """Smallest ``gamma`` of (20) at which the rod no longer comes to rest after the burst.
-
-    The paper's "breakdown" (Fig. 4b). The grid ``gammas`` (ascending, the first must come to
-    rest) is scanned for the first value at which the rod is still moving at ``max_time``;
-    bisection between it and the grid value before it then narrows the threshold to
-    ``tolerance``. (Scanning first matters: at large gamma the rising branch of (20) can brake
-    the feet so hard that they never reach the falling branch, so "at rest" is not monotonic
-    in gamma.) Other parameters go to :func:`ukp`. Returns ``(gamma, tried)`` with ``tried``
-    the ``(gamma, at_rest)`` pairs run (``at_rest`` None where the integrator failed on every
-    retry: that value is skipped, and bisection stops at it); ``gamma`` is nan if every grid
-    value that ran comes to rest.
-    """
-    from tqdm.auto import tqdm
-
-    from ..sweep import sweep as cached_sweep
-
-    def rests(g):
-        """True/False: at rest or not; None: the integrator failed (a gap, skipped)."""
-        point = cached_sweep(step_point, [{**parameters, "gamma": float(g)}],
-                             progress=False).values[0]
-        return None if point["failed"] else bool(point["at_rest"])
-
-    gammas = [float(g) for g in gammas]
-    tried = []
-    low = high = None
-    with tqdm(total=len(gammas), desc="breakdown threshold",
-              disable=not _show_progress(progress), leave=False) as bar:
-        for g in gammas:
-            ok = rests(g)
-            tried.append((g, ok))
-            bar.update()
-            if ok is None:
-                continue
-            if not ok:
-                high = g
-                break
-            low = g
-        if high is None:
-            return math.nan, tried
-        if low is None:
-            raise ValueError(f"the rod does not come to rest even at gamma = {gammas[0]}")
-        while high - low > tolerance:
-            mid = 0.5 * (low + high)
-            ok = rests(mid)
-            tried.append((mid, ok))
-            if ok is None:       # a failed run inside the bracket: stop narrowing there
-                break
-            if ok:
-                low = mid
-            else:
-                high = mid
-    return high, tried
 
 
 def smallest_within(sizes, relative_error, tolerance: float = 0.01):
@@ -550,7 +485,7 @@ def step_point(elements: int = DEFAULT_ELEMENTS, steps_per_period: int = DEFAULT
                 forced_stick_steps=int(run.forced_stick_steps), failed=0)
 
 
-def sweep_grid(grid: dict, progress: bool | None = None, desc: str = "UKP sweep",
+def sweep_grid(grid: dict, progress: bool = False, desc: str = "UKP sweep",
                **fixed) -> dict:
     """:func:`step_point` over the Cartesian ``grid`` (``{name: values}``, the last name
     varying fastest) through the package's cached :func:`vibrocontact.sweep.sweep`.
@@ -564,7 +499,7 @@ def sweep_grid(grid: dict, progress: bool | None = None, desc: str = "UKP sweep"
     names = list(grid)
     axes = [list(grid[k]) for k in names]
     points = [dict(zip(names, combo), **fixed) for combo in itertools.product(*axes)]
-    result = cached_sweep(step_point, points, progress=_show_progress(progress), desc=desc)
+    result = cached_sweep(step_point, points, progress=bool(progress), desc=desc)
     shape = tuple(len(a) for a in axes)
     out = {name: np.asarray(a) for name, a in zip(names, axes)}
     for key in result.values[0]:
@@ -598,7 +533,7 @@ def coarsest_converged(errors, tolerance: float):
 
 
 def time_convergence(elements=FIG2_ELEMENTS + (DEFAULT_ELEMENTS,), ladder=TIME_LADDER,
-                     tolerance: float = RESOLUTION_TOLERANCE, progress: bool | None = None,
+                     tolerance: float = RESOLUTION_TOLERANCE, progress: bool = False,
                      **parameters) -> dict:
     """psi_max, T_max and the mean-velocity minimum against the time step, per model.
 
@@ -661,7 +596,7 @@ def map_steps_per_period(study: dict | None = None) -> int:
 def element_convergence(elements=(1, 2, 3, 4, 6, 8, 10, 12, 16, 20, 24, 32, 40),
                         reference_elements=(48, 64, 80),
                         steps_per_period=(DEFAULT_STEPS_PER_PERIOD,),
-                        tolerance: float = ELEMENT_TOLERANCE, progress: bool | None = None,
+                        tolerance: float = ELEMENT_TOLERANCE, progress: bool = False,
                         **parameters) -> dict:
     """psi_max against the number of elements, and the smallest model the scene needs.
 
@@ -716,7 +651,7 @@ DAMPING_FORMS = ("mass", "stiffness", "rayleigh")
 
 
 def damping_map(dampings=MAP_DAMPINGS, elements=MAP_ELEMENTS, forms=DAMPING_FORMS,
-                steps_per_period: int = MAP_STEPS_PER_PERIOD, progress: bool | None = None,
+                steps_per_period: int = MAP_STEPS_PER_PERIOD, progress: bool = False,
                 **parameters) -> dict:
     """psi_max against (damping value mu~, elements) for each damping shape.
 
@@ -764,7 +699,7 @@ MAP_KF_FN_OMEGA = (0.005, 0.01, 0.019, 0.03, 0.05)
 def friction_frequency_map(kf_fns=MAP_KF_FN_OMEGA, omegas=MAP_OMEGAS,
                            elements=(1, DEFAULT_ELEMENTS),
                            steps_per_period: int = MAP_STEPS_PER_PERIOD,
-                           progress: bool | None = None, **parameters) -> dict:
+                           progress: bool = False, **parameters) -> dict:
     """psi_max against (k_f F_N, omega~) for each model of ``elements`` (pull F = k_f F_N/2).
 
     Returns ``{"kf_fns", "omegas", "elements", "steps_per_period", elements_value: {key:

@@ -56,6 +56,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .. import fe
+from ..contact_states import OPEN
 from ..geometry import plane_rows
 from ..integrate import ContactSolverError, Result, integrate
 from ..model import Contact, Model, SeparableLoad
@@ -380,7 +381,7 @@ def run_checks(run: VibromotorRun) -> dict:
     return dict(momentum_error=float(np.abs(m0 * res.v[:, sc.link] - received).max()),
                 penetration=float((res.u @ sc.contact.normal - sc.contact.gap).max()),
                 energy_rise=float((energy - energy[0]).max() / energy[0]),
-                open_fraction=float(np.mean(res.state[:, 0] == 0)))
+                open_fraction=float(np.mean(res.state[:, 0] == OPEN)))
 
 
 #: A run "holds" when its energy never rises above ``E(0)`` by more than this fraction.
@@ -408,7 +409,7 @@ def quiet_run(**kwargs):
     return run, contact
 
 
-def integrator_map(phis_deg, elements, steps=500, progress: bool | None = None,
+def integrator_map(phis_deg, elements, steps=500, progress: bool = False,
                    **scene) -> dict:
     """Try the scene for every contact angle [deg] and model size; what does the integrator do?
 
@@ -439,7 +440,7 @@ def integrator_map(phis_deg, elements, steps=500, progress: bool | None = None,
 
     points = [dict(scene, elements=int(n), phi=math.radians(float(phi)), steps=int(steps))
               for phi in phis for n in sizes]
-    results = sweep(link_point, points, progress=_show_progress(progress),
+    results = sweep(link_point, points, progress=bool(progress),
                     desc=f"vibromotor map, {int(steps)} steps").values
     for k, point in enumerate(results):
         i, j = divmod(k, sizes.size)
@@ -589,7 +590,7 @@ def _first_impact(run: VibromotorRun):
     """``(opened, t_close, impulse)``: whether the pair is open at some saved time, the time
     ``t/T`` of its first re-closing and the normal impulse ``S_N/(k_l u_p)`` of that step."""
     state = run.result.state[:, 0]
-    closing = np.nonzero((state[:-1] == 0) & (state[1:] != 0))[0] + 1
+    closing = np.nonzero((state[:-1] == OPEN) & (state[1:] != OPEN))[0] + 1
     if closing.size == 0:
         return bool(np.any(state == 0)), math.nan, math.nan
     k = int(closing[0])
@@ -619,7 +620,7 @@ def impact_check(phi_deg: float, elements: int = DEFAULT_ELEMENTS, steps: int = 
     impulses = [f[0][2] for f in found]
     finest = found[-1][1]
     state = finest.result.state[:, 0]
-    smooth = float(np.median(finest.s_normal[state != 0]))
+    smooth = float(np.median(finest.s_normal[state != OPEN]))
     ratio = impulses[2] / impulses[1] if opens and impulses[1] > 0 else math.nan
     impacts = bool(opens and 0.8 <= ratio <= 1.25 and impulses[2] >= 3 * smooth)
     return dict(phi_deg=float(phi_deg), t_close=found[-1][0][1], impulse=impulses,
@@ -642,13 +643,6 @@ def default_phi_deg(angles=IMPACT_ANGLES_DEG, **check) -> tuple[float, list]:
 
 #: Step counts (over :data:`DEFAULT_SPAN`) of the time-step convergence table.
 STEPS_LADDER = (500, 1000, 2000, 4000, 8000, 16000, 32000)
-
-
-def _show_progress(progress):
-    if progress is not None:
-        return bool(progress)
-    from .._paths import building_book
-    return not building_book()
 
 
 def link_point(**scene) -> dict:
@@ -676,7 +670,7 @@ def link_point(**scene) -> dict:
 
 
 def steps_convergence(ladder=STEPS_LADDER, span: float = DEFAULT_SPAN,
-                      tolerance: float = RESOLUTION_TOLERANCE, progress: bool | None = None,
+                      tolerance: float = RESOLUTION_TOLERANCE, progress: bool = False,
                       **scene) -> dict:
     """Link step (and ``psi_p``) against the number of steps over ``span`` periods.
 
@@ -691,7 +685,7 @@ def steps_convergence(ladder=STEPS_LADDER, span: float = DEFAULT_SPAN,
     from .ukp import coarsest_converged, observed_orders
 
     points = [dict(scene, steps=int(n), span=float(span)) for n in ladder]
-    runs = sweep(link_point, points, progress=_show_progress(progress),
+    runs = sweep(link_point, points, progress=bool(progress),
                  desc="vibromotor time-step convergence").values
     x = np.array([r["link_step"] for r in runs])
     err = np.abs(x - x[-1]) / abs(x[-1])

@@ -15,5 +15,10 @@ and arrays) that a chapter renders and a test checks; nothing here draws or prin
   widget timing.
 - :mod:`.speed_timing`: the speed chapter's timed subset of the work-precision benchmark and
   the conclusions written from it.
+- :mod:`.friction_law_steps`: the friction chapter's one-block steppers of law (3') and the
+  prescribed-slip cycles of law (6).
+- :mod:`.ukp_breakdown`: the UKP's breakdown threshold in gamma (scan and bisection).
+- :mod:`.progress`: when a study shows a progress bar (never in the static book build); the
+  scenes take a plain flag.
 - :mod:`.stability_maps`: the energy-growth experiments of the method families.
 """
