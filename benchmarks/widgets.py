@@ -1,9 +1,10 @@
 """Cost of one slider move of the book's two live widgets, split into its parts.
 
-For each scene (the UKP replay and the vibromotor view) a slider is moved back and forth
-between its default and the next position; each move runs the widget's callback exactly as
-JupyterLab does (``vibrocontact.display.LiveControls``: simulate, update the figure, render
-one PNG, replace the output). Printed per scene, as medians over the moves, in ms:
+For each scene (the UKP replay and the vibromotor view) a slider is dragged step by step from
+its default to positions it has not had before (up, then on a fresh view down); each move
+runs the widget's callback exactly as JupyterLab does (``vibrocontact.display.LiveControls``:
+simulate, update the figure, render one PNG, replace the output). Printed per scene, as
+medians over the moves, in ms:
 
 * simulate: the scene's run (``view.simulate``);
 * update: moving the data of the existing artists (``view.draw``);
@@ -12,7 +13,11 @@ one PNG, replace the output). Printed per scene, as medians over the moves, in m
 * total: the whole callback, measured separately through the widget (wall time), and its
   CPU time ("cpu", ``time.process_time``: on a machine shared with other work, the wall time
   grows with the load, the CPU time much less);
-* layouts: how many of the moves had to lay the figure out and draw its background again.
+* back, b.cpu: the whole callback (wall and CPU time) when the slider then goes back over
+  the same positions: a view that keeps its recent runs (the UKP replay) draws them without
+  simulating again; "-" for a view that keeps none;
+* bg/lay: how many of the moves had to draw the figure's background again / and solve its
+  layout before that.
 
 Three reference columns show, in the same run, the render of earlier ways of drawing the
 same figure: "full": the same view drawing into a plain Agg figure, every artist drawn and
@@ -56,19 +61,24 @@ def _ms(samples):
     return 1e3 * statistics.median(samples)
 
 
-def _positions(controls, name, defaults):
-    start = defaults[name]
-    return [start, start + controls[name].step]
+def _positions(controls, name, defaults, count, direction=1):
+    """``count`` slider positions a drag reaches step by step from the default: 1, 2, ...
+    steps up (``direction=1``) or down (``-1``)."""
+    spec, start = controls[name], defaults[name]
+    out = [float(f"{start + direction * k * spec.step:.12g}") for k in range(1, count + 1)]
+    if not all(spec.low <= v <= spec.high for v in out):
+        raise ValueError(f"{name}: no room for {count} steps from its default")
+    return out
 
 
 def _moves(view, controls, slider, moves):
-    """Move ``slider`` ``moves`` times on ``view`` (after one warm-up move); the medians (ms)
-    of simulate, update and render of the moves."""
+    """Move ``slider`` to ``moves + 1`` new positions on ``view`` (the first a warm-up
+    move); the medians (ms) of simulate, update and render of the moves."""
     defaults = vd.default_values(view, controls)
-    positions = _positions(controls, slider, defaults)
+    positions = _positions(controls, slider, defaults, moves + 1)
     parts = {"simulate": [], "update": [], "render": []}
     for k in range(moves + 1):
-        values = {**defaults, slider: positions[k % 2]}
+        values = {**defaults, slider: positions[k]}
         t0 = time.perf_counter()
         result = view.simulate(**values)
         t1 = time.perf_counter()
@@ -87,28 +97,40 @@ def _moves(view, controls, slider, moves):
 
 
 def measure_view(view_class, controls, slider, moves):
-    """Medians (ms) of simulate, update, render and total per move of the live widget, and
-    the number of moves that laid the figure out again."""
+    """Medians (ms) of simulate, update, render, total and back per move of the live widget,
+    and the number of moves that laid the figure out again."""
     view = view_class()
     row = _moves(view, controls, slider, moves)
-    # the whole callback, through the widget as the browser drives it
+    # the whole callback, through the widget as the browser drives it, at positions that
+    # neither view has had (a fresh view, the slider dragged the other way)
     view = view_class()
     defaults = vd.default_values(view, controls)
-    positions = _positions(controls, slider, defaults)
+    positions = _positions(controls, slider, defaults, moves + 1, direction=-1)
     live = vd.LiveControls(view, controls, defaults, continuous_update=False)
     widget = live.controls[slider]
-    widget.value = positions[1]  # warm-up move
-    layouts = view.canvas.background_draws
+    widget.value = positions[0]  # warm-up move
+    layouts = view.canvas.background_draws, view.canvas.layouts
     totals, cpu = [], []
-    for k in range(moves):
+    for value in positions[1:]:
         t0, c0 = time.perf_counter(), time.process_time()
-        widget.value = positions[k % 2]  # runs the observer synchronously
+        widget.value = value  # runs the observer synchronously
         totals.append(time.perf_counter() - t0)
         cpu.append(time.process_time() - c0)
     assert live.calls == moves + 2, live.calls  # one draw on load, one per move
     assert live.output.outputs[0]["data"]["image/png"]
-    return row | {"total": _ms(totals), "cpu": _ms(cpu),
-                  "layouts": view.canvas.background_draws - layouts}
+    layouts = (view.canvas.background_draws - layouts[0], view.canvas.layouts - layouts[1])
+    back, back_cpu = [], []
+    kept = getattr(view, "kept_runs_used", None)
+    if kept is not None:  # and back over the same positions
+        for value in positions[-2::-1]:
+            t0, c0 = time.perf_counter(), time.process_time()
+            widget.value = value
+            back.append(time.perf_counter() - t0)
+            back_cpu.append(time.process_time() - c0)
+        assert view.kept_runs_used - kept == len(back), "the kept runs were not used"
+    return row | {"total": _ms(totals), "cpu": _ms(cpu), "layouts": layouts,
+                  "back": _ms(back) if back else None,
+                  "back_cpu": _ms(back_cpu) if back else None}
 
 
 def measure_full_draw(view_class, controls, slider, moves):
@@ -127,14 +149,14 @@ def measure_function(func, controls, slider, moves, tight):
     """Median ms per move when ``func`` draws a new pyplot figure each time (the render only:
     the simulation is subtracted as measured in the same loop)."""
     defaults = vd.default_values(func, controls)
-    positions = _positions(controls, slider, defaults)
+    positions = _positions(controls, slider, defaults, moves + 1)
     renders = []
     for k in range(moves + 1):
         plt.close("all")
         t0 = time.perf_counter()
-        func(**{**defaults, slider: positions[k % 2]}, draw=False)
+        func(**{**defaults, slider: positions[k]}, draw=False)
         t1 = time.perf_counter()
-        func(**{**defaults, slider: positions[k % 2]})
+        func(**{**defaults, slider: positions[k]})
         for number in plt.get_fignums():
             fig = plt.figure(number)
             if tight:
@@ -162,8 +184,8 @@ def main(argv=None) -> int:
           f"load average {load:.1f}")
     print()
     header = (f"{'scene':16} {'slider':12} {'simulate':>9} {'update':>7} {'render':>7} "
-              f"{'total':>7} {'cpu':>6} {'target':>7} {'layouts':>8} | {'full':>6} {'new fig':>8} "
-              f"{'+tight':>7}")
+              f"{'total':>7} {'cpu':>6} {'target':>7} {'back':>6} {'b.cpu':>6} {'bg/lay':>9} | "
+              f"{'full':>6} {'new fig':>8} {'+tight':>7}")
     print(header)
     print("-" * len(header))
     for name, view_class, controls, func, slider in SCENES:
@@ -172,9 +194,12 @@ def main(argv=None) -> int:
         plain = measure_function(func, controls, slider, args.moves, tight=False)
         tight = measure_function(func, controls, slider, args.moves, tight=True)
         verdict = "met" if row["total"] <= TARGET_MS else "MISSED"
+        back = "-" if row["back"] is None else f"{row['back']:.1f}"
+        back_cpu = "-" if row["back"] is None else f"{row['back_cpu']:.1f}"
         print(f"{name:16} {slider:12} {row['simulate']:9.1f} {row['update']:7.1f} "
               f"{row['render']:7.1f} {row['total']:7.1f} {row['cpu']:6.1f} {verdict:>7} "
-              f"{row['layouts']:>4}/{args.moves:<3} | {full:6.1f} {plain:8.1f} {tight:7.1f}")
+              f"{back:>6} {back_cpu:>6} {'%d/%d' % row['layouts']:>4} of {args.moves:<2} | "
+              f"{full:6.1f} {plain:8.1f} {tight:7.1f}")
         print(f"{'':16} render: {full / row['render']:.1f}x cheaper than full, "
               f"{plain / row['render']:.1f}x than new fig, {tight / row['render']:.1f}x than "
               "+tight")

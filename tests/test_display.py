@@ -266,6 +266,22 @@ def test_figure_png_renders_once_without_a_second_layout_pass(monkeypatch):
     assert _pixels(png).shape == (200, 300)
 
 
+@pytest.mark.parametrize("facecolor, mode", [("white", "RGB"), ((1.0, 1.0, 1.0, 0.0), "RGBA")])
+def test_figure_png_drops_the_alpha_channel_only_of_an_opaque_figure(facecolor, mode):
+    import io
+
+    from matplotlib.figure import Figure
+    from PIL import Image as PILImage
+
+    fig = Figure(figsize=(2.0, 1.5), facecolor=facecolor)
+    fig.subplots().plot([0, 1], [1, 0])
+    image = PILImage.open(io.BytesIO(vd.figure_png(fig)))
+    assert image.mode == mode
+    # the same pixels as the canvas drew
+    drawn = np.asarray(fig.canvas.buffer_rgba())
+    assert np.array_equal(np.asarray(image.convert("RGBA")), drawn)
+
+
 def test_slider_labels_formats_and_continuous_update(live, shown):
     def func(a=0.0059478868928860805, n=3, phi=0.0, mode="x"):
         return "ok"

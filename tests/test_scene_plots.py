@@ -271,6 +271,82 @@ def test_the_background_is_kept_while_nothing_in_it_changes(view_class, controls
     assert np.array_equal(_rgba(png), _full_draw(view.figure))
 
 
+def test_new_limits_of_an_axis_redraw_the_background_without_a_new_layout():
+    """An axis of the background set to new limits whose tick labels fit the layout's room
+    is drawn again without solving the layout; a legend that changes lays the figure out."""
+    view = ukp_plots.ReplayView()
+    view()
+    vd.figure_png(view.figure)
+    draws, layouts = view.canvas.background_draws, view.canvas.layouts
+    lo, hi = view.axes[0].get_ylim()
+    view.axes[0].set_ylim(lo, hi + 0.5)  # the same tick label widths, one tick more
+    png = vd.figure_png(view.figure)
+    assert (view.canvas.background_draws, view.canvas.layouts) == (draws + 1, layouts)
+    assert np.array_equal(_rgba(png), _full_draw(view.figure))
+    view.axes[0].get_legend().set_title("changed")
+    png = vd.figure_png(view.figure)
+    assert (view.canvas.background_draws, view.canvas.layouts) == (draws + 2, layouts + 1)
+    assert np.array_equal(_rgba(png), _full_draw(view.figure))
+
+
+@pytest.mark.parametrize("lo, hi", [(-0.57, 1.29), (0.0, 1.0), (-3e-4, 2e-4), (5.0, 5.0),
+                                    (-1234.5, -17.0)])
+def test_round_limits_are_ticks_around_the_data_with_a_margin(lo, hi):
+    from matplotlib.ticker import MaxNLocator
+
+    from vibrocontact.scenes.live_canvas import TICK_BINS, round_limits
+
+    a, b = round_limits(lo, hi)
+    ticks = MaxNLocator(TICK_BINS).tick_values(a, b)
+    assert np.isclose(ticks, a).any() and np.isclose(ticks, b).any()
+    pad = 0.05 * (hi - lo)
+    assert a <= lo - pad and b >= hi + pad and a < b
+    # a small move of the data keeps the limits
+    assert round_limits(lo + 1e-3 * pad, hi - 1e-3 * pad) == (a, b)
+
+
+@pytest.mark.parametrize("lo, hi", [(1.0, 0.0), (float("nan"), 1.0), (0.0, float("inf"))])
+def test_round_limits_refuse_an_empty_or_infinite_range(lo, hi):
+    from vibrocontact.scenes.live_canvas import round_limits
+
+    with pytest.raises(ValueError, match="lo and hi"):
+        round_limits(lo, hi)
+
+
+def test_a_slider_moved_back_draws_the_kept_run_without_simulating(monkeypatch):
+    view = ukp_plots.ReplayView()
+    first = view(elements=2)
+    image = _rgba(vd.figure_png(view.figure))
+    view(elements=3)
+    monkeypatch.setattr(ukp_plots, "_simulate_replay", _no_simulation)
+    again = view(elements=2)
+    assert view.kept_runs_used == 1
+    assert again == first + ", kept from an earlier move"
+    assert np.array_equal(_rgba(vd.figure_png(view.figure)), image)
+    # a refused combination is kept as its message
+    monkeypatch.undo()
+    message = view(elements=2, damping=0.0)
+    monkeypatch.setattr(ukp_plots, "_simulate_replay", _no_simulation)
+    assert view(elements=2, damping=0.0) == message and view.kept_runs_used == 2
+
+
+def test_the_replay_keeps_only_its_most_recent_runs(monkeypatch):
+    monkeypatch.setattr(ukp_plots, "REPLAY_KEPT_RUNS", 2)
+    view = ukp_plots.ReplayView()
+    for elements in (1, 2, 3):
+        view(elements=elements, periods=1)
+    view(elements=3, periods=1)
+    view(elements=2, periods=1)
+    assert view.kept_runs_used == 2
+    monkeypatch.setattr(ukp_plots, "_simulate_replay", _no_simulation)
+    with pytest.raises(AssertionError, match="simulated"):
+        view(elements=1, periods=1)  # forgotten: the oldest of three
+
+
+def _no_simulation(*args, **kwargs):
+    raise AssertionError("simulated again")
+
+
 @pytest.mark.parametrize("view_class, controls, func, slider", VIEWS)
 def test_the_book_snapshot_of_a_view_is_drawn(monkeypatch, view_class, controls, func,
                                               slider):

@@ -16,11 +16,13 @@ figure in two layers:
   leaves them out, and drawn over a copy of the background in the order ``Axes.draw`` uses.
 
 Background artists are drawn first, so none may lie over a moving artist (the views put their
-legends above the axes, clear of the spines). The background, and with it the layout, is
-drawn again only when it is out of date: a
-background artist changed (matplotlib marks it ``stale``), the figure's size or dpi changed, or
-the tick labels reach out of the axes further than the layout made room for (or, at the y
-axis, a digit less far, which would leave a gap before the axis label). A saved figure
+legends above the axes, clear of the spines). The background is drawn again only when it is
+out of date, and the layout solved again before only when it must be: the layout when the
+figure's size or dpi changed, an artist the layout makes room for (a legend, a title, an axis
+label) changed (matplotlib marks it ``stale``), or the tick labels reach out of the axes
+further than the layout made room for (or, at the y axis, a digit less far, which would leave
+a gap before the axis label); the pixels alone when another background artist changed (an
+axis set to new limits, a patch inside the axes). A saved figure
 (``savefig``) is always drawn in full. The image equals a full draw of the same figure
 (tests/test_scene_plots.py compares the pixels).
 
@@ -30,13 +32,17 @@ measured from the tick labels at every draw): :func:`axis_label` makes one, and
 """
 from __future__ import annotations
 
+import math
+
 import matplotlib as mpl
 import numpy as np
 from matplotlib import cbook
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.layout_engine import ConstrainedLayoutEngine
+from matplotlib.ticker import MaxNLocator
 
-__all__ = ["LiveCanvas", "axis_label", "fit_layout", "tick_label_reach", "TICK_BINS"]
+__all__ = ["LiveCanvas", "axis_label", "fit_layout", "fit_caller_figure", "round_limits",
+           "tick_label_reach", "TICK_BINS"]
 
 #: Intervals at most between the y ticks of a live view (``MaxNLocator(nbins)``): each tick
 #: label is rendered again at every move, so the views keep them few.
@@ -45,6 +51,31 @@ TICK_BINS = 5
 #: Passes of label placement and layout solve at most (the tick count follows the axes' size,
 #: so the tick labels can change once more after the axes are placed).
 LAYOUT_PASSES = 3
+
+
+def round_limits(lo: float, hi: float, bins: int = TICK_BINS, margin: float = 0.05):
+    """Axis limits ``(a, b)`` for data in ``[lo, hi]``: the range widened by ``margin`` of its
+    length on each side, then out to the nearest ticks of ``MaxNLocator(bins)``.
+
+    Such limits (each a tick) stay the same while the data move a little, so an axis set to
+    them can stay in a :class:`LiveCanvas`' background (its ticks, labels and grid are then
+    not drawn again at every move: set the limits only when they change).
+    """
+    lo, hi = float(lo), float(hi)
+    if not (math.isfinite(lo) and math.isfinite(hi) and lo <= hi):
+        raise ValueError(f"lo and hi must be finite with lo <= hi, got {lo!r}, {hi!r}")
+    pad = margin * (hi - lo) if hi > lo else max(abs(lo), 1.0) * margin
+    a, b = lo - pad, hi + pad
+    locator = MaxNLocator(bins)
+    # the ticks of the widened range can have another spacing than those of the range out
+    # to them: widen until the limits are ticks of themselves (two or three passes)
+    for _ in range(8):
+        ticks = locator.tick_values(a, b)
+        tol = 1e-9 * (ticks[-1] - ticks[0])
+        if np.abs(ticks - a).min() <= tol and np.abs(ticks - b).min() <= tol:
+            break
+        a, b = ticks[ticks <= a + tol].max(), ticks[ticks >= b - tol].min()
+    return float(a), float(b)
 
 
 def axis_label(ax, which: str, text: str):
@@ -168,6 +199,15 @@ def fit_layout(fig, labels=(), renderer=None) -> dict:
     return reach
 
 
+def fit_caller_figure(fig, labels=()) -> None:
+    """Lay out a view's figure that is not on a :class:`LiveCanvas` (one the caller gave, e.g.
+    a pyplot figure) for its next draw: :func:`fit_layout` with the canvas' renderer, if the
+    canvas has one (a :class:`LiveCanvas` lays itself out when it draws)."""
+    renderer = getattr(fig.canvas, "get_renderer", None)
+    if renderer is not None:
+        fit_layout(fig, labels, renderer())
+
+
 def _needs_new_layout(room: dict, reach: dict, slack: float) -> bool:
     if room.keys() != reach.keys():
         return True
@@ -187,7 +227,8 @@ class LiveCanvas(FigureCanvasAgg):
     ``static`` are artists of the background besides the figure and axes faces, legends and
     titles (e.g. the axis labels of :func:`axis_label`, or an axis whose ticks never change);
     ``labels`` are the axis labels that :func:`fit_layout` places. ``background_draws`` and
-    ``moving_draws`` count the two kinds of draw (for tests and the benchmark).
+    ``moving_draws`` count the two kinds of draw, ``layouts`` the background draws that
+    solved the layout first (for tests and the benchmark).
     """
 
     def __init__(self, figure, static=(), labels=()):
@@ -198,7 +239,9 @@ class LiveCanvas(FigureCanvasAgg):
         self._key = None
         self._room = None
         self._metrics = {}
+        self._labels_pinned = set()
         self.background_draws = 0
+        self.layouts = 0
         self.moving_draws = 0
 
     def _background_artists(self):
@@ -215,24 +258,51 @@ class LiveCanvas(FigureCanvasAgg):
         for ax in self.figure.axes:
             for child in ax.get_children():
                 child.set_animated(id(child) not in background)
+            for axis in (ax.xaxis, ax.yaxis):
+                if axis.get_animated() and not axis.label.get_text() \
+                        and id(axis) not in self._labels_pinned:
+                    # matplotlib places an axis' own label beside the tick labels at every
+                    # draw, measuring each of them (a quarter of the axis' draw); the views
+                    # label their axes with axis_label instead, so this one is empty: pinned
+                    axis.set_label_coords(0.5, 0.5)
+                    self._labels_pinned.add(id(axis))
 
-    def _out_of_date(self, renderer) -> bool:
+    def _layout_artists(self):
+        """Background artists whose size the layout makes room for (outside the axes)."""
+        fig = self.figure
+        out = [*fig.texts, *fig.legends, *self.labels]
+        for ax in fig.axes:
+            out.append(ax.title)
+            if ax.get_legend() is not None:
+                out.append(ax.get_legend())
+        return out
+
+    def _out_of_date(self, renderer):
+        """``None`` (the background is up to date), ``"draw"`` (draw it again: an artist
+        inside the axes or an axis changed) or ``"layout"`` (lay the figure out first)."""
         if self._background is None or self._key != (renderer.width, renderer.height,
                                                      self.figure.dpi):
-            return True
-        if any(a.stale for a in self._background_artists()):
-            return True
+            return "layout"
+        if any(a.stale for a in self._layout_artists()):
+            return "layout"
         digit = _text_size(renderer, "0", mpl.font_manager.FontProperties(
             size=mpl.rcParams["ytick.labelsize"]), self._metrics)[0]
-        return _needs_new_layout(self._room, tick_label_reach(self.figure, renderer,
-                                                              self._metrics), digit)
+        if _needs_new_layout(self._room, tick_label_reach(self.figure, renderer,
+                                                          self._metrics), digit):
+            return "layout"
+        # the tick labels fit the layout's room (checked above): an axis with new limits,
+        # or a patch inside the axes, needs the pixels drawn again, not a new layout
+        return "draw" if any(a.stale for a in self._background_artists()) else None
 
-    def draw_background(self) -> None:
-        """Solve the layout and draw the background again (the next :meth:`draw` uses it)."""
+    def draw_background(self, layout: bool = True) -> None:
+        """Solve the layout (unless ``layout=False``) and draw the background again (the
+        next :meth:`draw` uses it)."""
         fig = self.figure
         renderer = self.get_renderer()
         self._mark_moving()
-        self._room = fit_layout(fig, self.labels, renderer)
+        if layout or self._room is None:
+            self._room = fit_layout(fig, self.labels, renderer)
+            self.layouts += 1
         renderer.clear()
         fig.draw(renderer)  # the animated (moving) artists are left out
         for artist in self._background_artists():
@@ -249,8 +319,9 @@ class LiveCanvas(FigureCanvasAgg):
         renderer = self.renderer = self.get_renderer()
         for ax in fig.axes:
             ax.get_xlim(), ax.get_ylim()  # apply pending autoscaling before measuring ticks
-        if self._out_of_date(renderer):
-            self.draw_background()
+        stale = self._out_of_date(renderer)
+        if stale:
+            self.draw_background(layout=stale == "layout")
         else:
             self._mark_moving()  # children added since the last background are moving
         self.restore_region(self._background)

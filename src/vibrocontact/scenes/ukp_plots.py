@@ -9,13 +9,15 @@ from __future__ import annotations
 
 import inspect
 import math
+from collections import OrderedDict
+from dataclasses import dataclass, replace
 
 import numpy as np
 from matplotlib.ticker import MaxNLocator
 
 from .. import ContactSolverError, friction_laws
 from ..display import Choice, Slider
-from .live_canvas import TICK_BINS, LiveCanvas, axis_label, fit_layout
+from .live_canvas import TICK_BINS, LiveCanvas, axis_label, fit_caller_figure, round_limits
 from .ukp import (
     DEFAULT_DAMPING,
     DEFAULT_ELEMENTS,
@@ -118,11 +120,19 @@ def _timeline_axes(ax, xlabel: bool = True):
     return bars
 
 
-def _set_timeline(bars, run: UKPRun):
+def _timeline_verts(run: UKPRun) -> dict:
+    """The stick/slip rectangles of both ends, per ``(end, state code)``."""
+    verts = {}
     for y, end in _TIMELINE_ROWS:
         states = run.left_state if end == "left" else run.right_state
         for code in (STICK, SLIP):
-            bars[end, code].set_verts(_state_bars(run, states, code, y))
+            verts[end, code] = _state_bars(run, states, code, y)
+    return verts
+
+
+def _set_timeline(bars, run: UKPRun):
+    for key, verts in _timeline_verts(run).items():
+        bars[key].set_verts(verts)
 
 
 def plot_timeline(run: UKPRun, ax=None):
@@ -371,11 +381,11 @@ REPLAY_CONTROLS = dict(
     force_ratio=Slider(0.0, 2.5, 0.05, "F\u0303 / k<sub>f</sub>F<sub>N</sub>"),
     omega=Slider(0.5, 1.5, 0.01, "\u03c9\u0303 (drive)"),
     periods=Slider(0, 20, 1, "burst (periods)"),
-    alpha=Slider(0.0, 1.0, 0.05, "\u03b1 (F<sub>N</sub> modulation)"),
-    gamma=Slider(0.0, 100.0, 5.0, "\u03b3 (friction law)", ".0f"),
+    alpha=Slider(0.0, 1.0, 0.05, "\u03b1<sub>N</sub> (F<sub>N</sub> modulation)"),
+    gamma=Slider(0.0, 100.0, 5.0, "\u03b3<sub>V</sub> (friction law)", ".0f"),
     damping=Slider(0.02, 0.3, 0.01, "\u03bc\u0303 (damping)"),
     damping_form=Choice(["mass", "stiffness"], "C \u221d"),
-    velocity_scale=Slider(0.001, 0.1, 0.01, "s (m/s per unit)", ".2g", log=True))
+    velocity_scale=Slider(0.001, 0.1, 0.01, "velocity unit (m/s)", ".2g", log=True))
 
 
 def _simulate_replay(elements, kf_fn, force_ratio, omega, periods, alpha, gamma, damping,
@@ -403,6 +413,45 @@ def time_range(t_end: float) -> tuple[float, float]:
     return 0.0, float(f"{math.ceil(t_end / step - 1e-9) * step:.12g}")
 
 
+#: Runs a :class:`ReplayView` keeps, most recent first (only what it shows: about 0.4 MB a
+#: run at the defaults): a slider moved back to a value it had costs the render only.
+REPLAY_KEPT_RUNS = 32
+
+
+@dataclass(frozen=True)
+class ShownRun:
+    """What the replay shows of one :class:`UKPRun` (the rest of the run is not kept).
+
+    ``t``: the times shown (a breakdown's runaway part is left out); ``end_displacement``,
+    ``end_velocity``: ``U~_N``, ``U'~_N``; ``mean_velocity``: ten times the mean velocity (as
+    plotted); ``stop``: ``(T_max, psi_max)`` or ``None``; ``bars``: the stick/slip rectangles
+    per ``(end, state)``; ``burst_duration``; ``t_end``: the run's last time; ``text``: the
+    text line of the run.
+    """
+
+    t: np.ndarray
+    end_displacement: np.ndarray
+    end_velocity: np.ndarray
+    mean_velocity: np.ndarray
+    stop: tuple | None
+    bars: dict
+    burst_duration: float
+    t_end: float
+    text: str
+
+    @classmethod
+    def of(cls, run: UKPRun) -> ShownRun:
+        # a breakdown runs away to huge speeds: only the part before it is shown
+        shown = np.abs(run.right_velocity) < 1e3
+        bars = _timeline_verts(run)
+        stop = (run.t_max, run.psi_max) if run.started and np.isfinite(run.t_max) else None
+        return cls(t=run.t[shown], end_displacement=run.right_displacement[shown],
+                   end_velocity=run.right_velocity[shown],
+                   mean_velocity=10 * run.mean_velocity[shown], stop=stop, bars=bars,
+                   burst_duration=float(run.burst_duration), t_end=float(run.t[-1]),
+                   text=_replay_text(run))
+
+
 class ReplayView:
     """The replay's figure, drawn once and updated in place: the chapter's live widget.
 
@@ -415,10 +464,15 @@ class ReplayView:
         interact(ReplayView(), **REPLAY_CONTROLS)
 
     Its canvas is a :class:`~vibrocontact.scenes.live_canvas.LiveCanvas`: the layout, the
-    legends, the axis labels and the timeline's row labels are drawn once, and a move redraws
-    the curves, bars, ticks and grid only. Given a ``figure`` (e.g. a pyplot one, as
-    :func:`replay` does), the view draws into it with the same layout and leaves its canvas
-    alone. ``simulate`` and ``draw`` are the two halves of a call (for timing them apart).
+    legends, the axis labels, the timeline's row labels and both axes' ticks and grid are
+    drawn once, and a move redraws the curves and bars only (and the background when the
+    round limits of an axis change, see :func:`time_range` and
+    :func:`~vibrocontact.scenes.live_canvas.round_limits`). Given a ``figure`` (e.g. a pyplot
+    one, as :func:`replay` does), the view draws into it with the same layout and leaves its
+    canvas alone. ``simulate`` and ``draw`` are the two halves of a call (for timing them apart).
+    The view keeps what it showed of the last :data:`REPLAY_KEPT_RUNS` runs, so a slider
+    moved back to an earlier value is drawn without simulating again (``kept_runs_used``
+    counts those moves; the text line then says that the run was kept).
     """
 
     def __init__(self, figure=None):
@@ -443,22 +497,44 @@ class ReplayView:
         self.bars = _timeline_axes(ax2, xlabel=False)
         self.labels = [axis_label(ax, "y", "right end"), axis_label(ax2, "x", TIME_LABEL)]
         ax.yaxis.set_major_locator(MaxNLocator(TICK_BINS))
-        # the time axis runs from 0 to a round time after the run's end (time_range), the
-        # same for most moves: set by draw only when it changes, so that both time axes stay
-        # in the canvas' background
+        # the time axis runs from 0 to a round time after the run's end (time_range), and
+        # the value axis between two of its ticks (round_limits): the same for most moves,
+        # set by draw only when they change, so that these axes stay in the canvas'
+        # background
         for axes in self.axes:
             axes.set_autoscalex_on(False)
+        ax.set_autoscaley_on(False)
         # the timeline's rows ("right end", "left end") never move: part of the background
-        self.canvas = LiveCanvas(figure, static=[self.burst, ax.xaxis, ax2.xaxis, ax2.yaxis],
-                                 labels=self.labels) if live \
+        self.canvas = LiveCanvas(figure, static=[self.burst, ax.xaxis, ax.yaxis, ax2.xaxis,
+                                                 ax2.yaxis], labels=self.labels) if live \
             else None
+        self._kept = OrderedDict()
+        self.kept_runs_used = 0
 
     def simulate(self, **values):
-        """The scene's run at ``values`` (those of :func:`replay`), or a message string."""
-        return _simulate_replay(**{**_REPLAY_DEFAULTS, **values})
+        """What the view shows of the scene's run at ``values`` (those of :func:`replay`): a
+        :class:`ShownRun`, or a message string; a run kept from an earlier call is reused."""
+        values = {**_REPLAY_DEFAULTS, **values}
+        key = tuple(sorted(values.items()))
+        if key in self._kept:
+            self._kept.move_to_end(key)
+            self.kept_runs_used += 1
+            shown = self._kept[key]
+            if isinstance(shown, ShownRun):
+                return replace(shown, text=f"{shown.text}, kept from an earlier move")
+            return shown
+        run = _simulate_replay(**values)
+        shown = run if isinstance(run, str) else ShownRun.of(run)
+        self._kept[key] = shown
+        if len(self._kept) > REPLAY_KEPT_RUNS:
+            self._kept.popitem(last=False)
+        return shown
 
     def draw(self, run) -> None:
-        """Show ``run`` (a :class:`UKPRun`, or a message string: empty axes with the text)."""
+        """Show ``run`` (a :class:`UKPRun` or :class:`ShownRun`, or a message string: empty
+        axes with the text)."""
+        if isinstance(run, UKPRun):
+            run = ShownRun.of(run)
         lines = (self.end_displacement, self.end_velocity, self.mean_velocity, self.stop)
         ax = self.axes[0]
         if isinstance(run, str):
@@ -476,36 +552,37 @@ class ReplayView:
             if not self.burst.get_visible() or self.burst.get_width() != run.burst_duration:
                 self.burst.set_visible(run.burst_duration > 0)
                 self.burst.set_width(run.burst_duration)
-            # a breakdown runs away to huge speeds: draw only the part before it
-            shown = np.abs(run.right_velocity) < 1e3
-            t = run.t[shown]
-            self.end_displacement.set_data(t, run.right_displacement[shown])
-            self.end_velocity.set_data(t, run.right_velocity[shown])
-            self.mean_velocity.set_data(t, 10 * run.mean_velocity[shown])
-            if run.started and np.isfinite(run.t_max):
-                self.stop.set_data([run.t_max], [run.psi_max])
+            self.end_displacement.set_data(run.t, run.end_displacement)
+            self.end_velocity.set_data(run.t, run.end_velocity)
+            self.mean_velocity.set_data(run.t, run.mean_velocity)
+            if run.stop is not None:
+                self.stop.set_data([run.stop[0]], [run.stop[1]])
             else:
                 self.stop.set_data([], [])
-            _set_timeline(self.bars, run)
-            span = time_range(float(run.t[-1]))
+            for key, bar in self.bars.items():
+                bar.set_verts(run.bars[key])
+            span = time_range(run.t_end)
             if ax.get_xlim() != span:
                 ax.set_xlim(span)  # shared by the timeline
-            ax.relim()
-            ax.autoscale_view()
+            lows, highs = zip(*[(y.min(), y.max()) for y in (
+                run.end_displacement, run.end_velocity, run.mean_velocity)])
+            values = round_limits(min(lows), max(highs))
+            if ax.get_ylim() != values:
+                ax.set_ylim(values)
         if self.canvas is None:  # a figure of the caller's: lay it out for its next draw
-            renderer = getattr(self.figure.canvas, "get_renderer", None)
-            if renderer is not None:
-                fit_layout(self.figure, self.labels, renderer())
+            fit_caller_figure(self.figure, self.labels)
 
     def __call__(self, elements: int = DEFAULT_ELEMENTS, kf_fn: float = PAPER_KF_FN,
                  force_ratio: float = 0.5, omega: float = 1.0, periods: int = 5,
                  alpha: float = 0.0, gamma: float = 0.0, damping: float = DEFAULT_DAMPING,
                  damping_form: str = "mass",
                  velocity_scale: float = DEFAULT_VELOCITY_SCALE) -> str:
-        run = _simulate_replay(elements, kf_fn, force_ratio, omega, periods, alpha, gamma,
-                               damping, damping_form, velocity_scale)
-        self.draw(run)
-        return run if isinstance(run, str) else _replay_text(run)
+        shown = self.simulate(elements=elements, kf_fn=kf_fn, force_ratio=force_ratio,
+                              omega=omega, periods=periods, alpha=alpha, gamma=gamma,
+                              damping=damping, damping_form=damping_form,
+                              velocity_scale=velocity_scale)
+        self.draw(shown)
+        return shown if isinstance(shown, str) else shown.text
 
 
 _REPLAY_DEFAULTS = {name: p.default

@@ -18,7 +18,7 @@ from matplotlib.ticker import MaxNLocator
 
 from ..display import Slider
 from ..integrate import ContactSolverError
-from .live_canvas import TICK_BINS, LiveCanvas, axis_label, fit_layout
+from .live_canvas import TICK_BINS, LiveCanvas, axis_label, fit_caller_figure
 from .vibromotor import ENERGY_TOLERANCE, LENGTH, quiet_run, run_checks, vibromotor
 
 STATE_NAMES = {0: "open", 1: "stick", 2: "slip"}
@@ -116,7 +116,7 @@ VIEW_CONTROLS = dict(
     kf=Slider(0.1, 1.0, 0.05, "k<sub>f</sub> (friction)"),
     elements=Slider(0, 12, 1, "elements (0: 2 springs)"),
     mass_ratio=Slider(0.25, 4.0, 0.25, "m<sub>0</sub>/m (link)"),
-    ks_over_kl=Slider(0.002, 0.1, 0.002, "k<sub>s</sub>/k<sub>l</sub>"))
+    ks_over_kl=Slider(0.002, 0.1, 0.002, "k<sub>b</sub>/k<sub>l</sub>"))
 
 
 def _simulate_view(fy_ratio, phi_deg, kf, elements, mass_ratio, ks_over_kl):
@@ -260,9 +260,7 @@ class SceneView:
                 ax.relim()
                 ax.autoscale_view()
         if self.canvas is None:  # a figure of the caller's: lay it out for its next draw
-            renderer = getattr(self.figure.canvas, "get_renderer", None)
-            if renderer is not None:
-                fit_layout(self.figure, self.labels, renderer())
+            fit_caller_figure(self.figure, self.labels)
 
     def _set_title(self, text: str) -> None:
         # the legend is part of the kept background: touch it only when the model changes
