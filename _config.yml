@@ -2,6 +2,7 @@
 # point at a CDN or a launch service (Binder, Thebe, Colab, repository buttons).
 title: "Contact, friction and impact in elastic structures"
 author: "The vibrocontact authors, after R. Barauskas (Vibrotechnika 67, 1992)"
+copyright: "2026"
 
 # Only files in _toc.yml are built; the rest of the repository is not a book.
 only_build_toc_files: true

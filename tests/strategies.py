@@ -527,3 +527,17 @@ def frictional_fan_reproducer() -> System:
                   np.array([0.184, -0.242, -0.14, -0.31]), np.array([1.7064496881956766,
                       -0.12543808803593265, -0.04968666187730855, 0.39823608997459903]), 0.02, 38)
 
+
+
+def breakdown_between_walls_reproducer() -> System:
+    """A point between two frictionless walls of one position (a channel of zero width) on a
+    belt with law (20) at gamma = 16: at the first step's slip speed the falling branch gives
+    a friction impulse of about 8e5 and the wall an equal normal impulse, so the velocity after
+    the step is a difference of terms of size 8e6 (its round-off about 4e-9). Found by the
+    continuous-friction property when its tolerance on the normal velocity of a closed pair
+    ignored the size of the impulses."""
+    wall = [PairSpec(np.array([s]), None, 0.0, 0.0, 0.0, None) for s in (1.0, -1.0)]
+    belt = PairSpec(None, np.array([1.0]), 0.0, 0.89, 0.89, 0.04, surface_velocity=0.09,
+                    friction_gamma=16.0)
+    return System(np.array([[0.11]]), np.zeros((1, 1)), np.zeros((1, 1)), None, (),
+                  wall + [belt], np.zeros(1), np.array([-1.784]), 0.05, 20)

@@ -34,7 +34,8 @@ from vibrocontact import _kernel
 # fix shows as XPASS); their counterexamples are printed by hypothesis when they run.
 KNOWN_DEFECT = ("known defect of the step's contact solve (LCP fall-back), found by this property and left open: see CHANGELOG, 'Known defects'")
 
-from strategies import (System, awkward_systems, channel_reproducer, frictional_fan_reproducer,
+from strategies import (System, awkward_systems, breakdown_between_walls_reproducer,
+                        channel_reproducer, frictional_fan_reproducer,
                         redundant_walls_reproducer, systems, thin_wedge_apex_reproducer,
                         wedge_reproducer)
 
@@ -77,7 +78,13 @@ def check_invariants(system, res, max_iterations=DEFAULT_CAP) -> list[str]:
     if out:
         return out
     scale_u = 1.0 + np.abs(u).max()
-    scale_v = 1.0 + np.abs(v).max()
+    # a velocity is v^- plus M^-1 times the step's impulses: its round-off is relative to the
+    # largest of those terms (law (20)'s breakdown can make them far larger than v itself)
+    impulses = (np.abs(res.normal_impulse).max(initial=0)
+                + np.abs(res.tangent_impulse).max(initial=0))
+    rows = [np.abs(r).sum() for p in contacts for r in (p.normal, p.tangent) if r is not None]
+    scale_v = (1.0 + np.abs(v).max()
+               + np.abs(np.linalg.inv(system.M)).max() * impulses * max(rows, default=0.0))
     fscale = 1e-300 + np.abs(res.normal_force).max(initial=0) + np.abs(res.tangent_force).max(
         initial=0)
     tolf = RTOL * fscale
@@ -172,6 +179,7 @@ def test_contact_laws_dense_rows(system):
 
 
 @CI
+@example(breakdown_between_walls_reproducer())
 @given(systems(sparse_rows=True, gamma=True))
 def test_contact_laws_with_the_continuous_friction_part(system):
     res = run_or_reject(system)

@@ -141,3 +141,12 @@ def test_frame_markdown_without_siconos_says_so():
                  errors=[0.1, 0.02], dts=[1e-3, 5e-4])
     text = D.frame_markdown(study, {"constraint": 2.1})
     assert "not installed" in text and "| 2.10 |" in text
+
+
+def test_frame_markdown_says_when_the_error_is_not_monotone():
+    study = dict(reference=dict(rebound=1e-3, final_position=0.2), siconos_reference=None,
+                 dts=[1e-3, 5e-4, 2.5e-4])
+    falling = D.frame_markdown({**study, "errors": [0.1, 0.03, 0.01]}, {"constraint": 1.6})
+    bumpy = D.frame_markdown({**study, "errors": [0.1, 0.12, 0.01]}, {"constraint": 1.6})
+    assert "monotonically" not in falling
+    assert "does not fall monotonically" in bumpy and "1.2e-01 at 0.5 ms" in bumpy

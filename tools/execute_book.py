@@ -6,9 +6,12 @@ Sphinx build then reads (myst-nb's "cache" execution mode).
 Every notebook of ``_toc.yml`` runs afresh, each in its own kernel in its own folder (as
 myst-nb runs it), on ``--jobs`` processes (default: the machine's cores, or
 ``$VIBROCONTACT_BOOK_JOBS``); CACHE_DIR is emptied first, so no output of an earlier build is
-ever reused. The notebooks that took longest at the previous build start first (their
-durations, kept in ``CACHE_DIR/../execution-times.json``, only order the queue). Prints the
-time of each notebook; exits 1, with the error, if any notebook fails.
+ever reused. The longest notebooks start first, so that the last one to finish is a short
+one: the order comes from the durations of the previous build on this machine (kept in
+``CACHE_DIR/../execution-times.json``) or, on a fresh clone, from :data:`TYPICAL_SECONDS`,
+and the notebooks of :data:`READ_BACK` come last; durations only order the queue, nothing
+else is read back. Prints the time of each notebook;
+exits 1, with the error, if any notebook fails.
 """
 from __future__ import annotations
 
@@ -25,6 +28,15 @@ import nbformat
 import yaml
 
 ROOT = Path(__file__).resolve().parents[1]
+
+#: Seconds of the notebooks that take longest (one at a time, warm numba cache, 2-core
+#: machine), to order the queue on a fresh clone. A notebook not listed counts as short.
+TYPICAL_SECONDS = {"speed_accuracy.ipynb": 32.0, "ukp.ipynb": 20.0, "vibromotor.ipynb": 12.0,
+                   "multi_contact.ipynb": 7.0, "gn22_derived.ipynb": 6.0,
+                   "eddy_current_losses.ipynb": 5.5}
+#: Notebooks that read the scene chapters' sweeps back from the sweep cache: queued last, so
+#: that they find them computed instead of computing them while the chapters wait on them.
+READ_BACK = ("verdicts.ipynb",)
 
 
 def toc_notebooks(root: Path = ROOT) -> list[Path]:
@@ -79,7 +91,9 @@ def main(argv=None) -> int:
         previous = json.loads(times_file.read_text())
     except (OSError, ValueError):
         previous = {}
-    queue = sorted(notebooks, key=lambda p: -float(previous.get(p.name, 0.0)))
+    expected = {**TYPICAL_SECONDS, **previous}
+    queue = sorted(notebooks, key=lambda p: (p.name in READ_BACK,
+                                             -float(expected.get(p.name, 0.0))))
     print(f"== executing {len(queue)} notebooks on {args.jobs} process(es)", flush=True)
     start = time.perf_counter()
     times, failures = {}, []

@@ -338,8 +338,8 @@ def figure_png(fig) -> bytes:
     ``fig.savefig`` draws a figure that has a layout engine twice (once to lay it out, once
     to render; ``bbox_inches="tight"`` adds a third pass to measure), so this draws the
     figure once on its Agg canvas (which runs the layout engine in the same pass) and
-    encodes the pixels with Pillow. A figure without an Agg canvas (one made with
-    ``matplotlib.figure.Figure``) gets one.
+    encodes the pixels with Pillow (RGB if the figure is opaque, else RGBA). A figure
+    without an Agg canvas (one made with ``matplotlib.figure.Figure``) gets one.
     """
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from PIL import Image as PILImage
@@ -347,7 +347,12 @@ def figure_png(fig) -> bytes:
     canvas = fig.canvas if isinstance(fig.canvas, FigureCanvasAgg) else FigureCanvasAgg(fig)
     canvas.draw()
     size = canvas.get_width_height(physical=True)
-    pixels = PILImage.frombuffer("RGBA", size, canvas.buffer_rgba(), "raw", "RGBA", 0, 1)
+    rgba = canvas.buffer_rgba()
+    pixels = PILImage.frombuffer("RGBA", size, rgba, "raw", "RGBA", 0, 1)
+    if np.asarray(rgba)[..., 3].min() == 255:
+        # an opaque figure (the usual case) loses nothing without its alpha channel, and a
+        # quarter fewer bytes to filter and compress make the encoding about a fifth cheaper
+        pixels = pixels.convert("RGB")
     buffer = io.BytesIO()
     pixels.save(buffer, format="png", compress_level=PNG_COMPRESS_LEVEL)
     return buffer.getvalue()
@@ -984,6 +989,13 @@ def frame_markdown(study: Mapping, orders: Mapping) -> str:
                 f"{study['errors'][-1]:.1e} (ours, {1e3 * study['dts'][-1]:g} ms) and "
                 f"{study['siconos_errors'][-1]:.1e} (Siconos, "
                 f"{1e3 * study['siconos_dts'][-1]:g} ms).")
+    errors = np.asarray(study["errors"], float)
+    if errors.size > 2 and np.any(np.diff(errors) >= 0):
+        listed = ", ".join(f"{e:.1e} at {1e3 * dt:g} ms" for e, dt in zip(errors, study["dts"]))
+        note += (f" Our error does not fall monotonically ({listed}): the landing's "
+                 "events (pairs closing, sticking, opening) fall in other steps as the step "
+                 "shrinks, so the observed order is a fit over a range that is not yet "
+                 "asymptotic, not a measured rate.")
     return "\n".join(lines) + "\n\n" + note
 
 
@@ -1186,7 +1198,9 @@ def plot_biased_losses(results: Mapping, B_dc: float, shown=(0.5, 1.6)):
                   label=f"diffusion in the sheet, $x = {x_value}$")
     ax_p.set_xlabel(r"time $t/T$ (last computed period)")
     ax_p.set_ylabel(r"$p(t)\,/\,P_{(15)}(B_a)$")
-    ax_p.legend(fontsize=9)
+    # below the axes: inside, the legend would hide the peaks it labels
+    ax_p.legend(fontsize=9, loc="upper center", bbox_to_anchor=(0.5, -0.22), ncol=2,
+                frameon=False)
     return fig
 
 
