@@ -52,7 +52,8 @@ wall = np.zeros(21)
 wall[0] = -1.0  # u_0 >= -0.01
 model = vc.Model(M, K)
 args = (model, [vc.Contact(normal=wall, gap=0.01)], np.zeros(21), np.full(21, -1.0))
-vc.integrate(*args, 20 * DT, DT, **save)  # loads the compiled loop from numba's cache
+# loads the compiled loop from numba's cache (every step saved: a t_eval may lie beyond it)
+vc.integrate(*args, 20 * DT, DT)
 before = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
 tracemalloc.start()
 t0 = time.perf_counter()

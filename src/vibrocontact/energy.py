@@ -132,7 +132,7 @@ def natural_energy(problem) -> float:
     force = max(force, float(np.abs(problem.fn_grid).max(initial=0.0) * problem.kf.max(initial=0.0)))
     k = float(problem.Ks[0].max(initial=0.0))
     m = float(problem.Ms[0].min(initial=1.0))
-    duration = float(problem.t[-1]) if problem.t.size else 0.0
+    duration = problem.t_end  # not problem.t: that allocates the whole grid
     return (force * force / k if k > 0 else 0.0) + (force * duration) ** 2 / m
 
 
