@@ -187,3 +187,10 @@ def test_spring_dashpot_cycles_work_ordering_and_parallelogram():
     assert work["damped"] > work["saturated"]      # the dashpot adds dissipation
     stiff = fls.spring_dashpot_cycles(kf_fn=1.0, k_contact=1000.0, amplitude=0.5)
     assert abs(stiff["work"]["saturated"] - 2.0) < 0.01
+
+
+def test_arctan_slope_takes_a_float_or_an_array_of_alphas():
+    alphas = np.array([1.0, 10.0, 1e5])
+    slopes = fl.arctan_slope(2.0, alphas)
+    assert slopes.shape == (3,) and np.allclose(slopes, 2 * 2.0 * alphas / np.pi, rtol=1e-15)
+    assert isinstance(fl.arctan_slope(2.0, 10.0), float)

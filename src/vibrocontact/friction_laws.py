@@ -57,7 +57,8 @@ def arctan_slope(kf_fn, alpha):
     Near zero slip the law acts as a linear damper of this coefficient (N s/m): the
     stiffness-like quantity that limits an explicit step to ``dt < 2 m / c``.
     """
-    return kf_fn * float(arctan_shape_slopes(alpha, 0.0))
+    slope = kf_fn * arctan_shape_slopes(alpha, 0.0)  # a float, or an array for an array alpha
+    return float(slope) if np.ndim(slope) == 0 else slope
 
 
 def arctan_friction_derivative(v, kf_fn, alpha):
