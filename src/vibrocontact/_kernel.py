@@ -33,9 +33,10 @@ import numpy as np
 from numba import njit
 
 from . import contact_lcp
+from .contact_laws import sliding_coefficient  # law (20), its one definition (inlined)
 from .contact_lcp import solve_contact
+from .contact_states import OPEN, SLIP, STICK
 
-OPEN, STICK, SLIP = 0, 1, 2
 NORMAL, PRESCRIBED = 0, 1
 
 
@@ -105,21 +106,6 @@ def keep_step(step, row, plan, keep, U, ST, SN, STI, ITERS, ext, ext_step, pair_
     else:
         kept = row < keep.shape[0] and keep[row] == step
     return row + 1 if kept else row
-
-
-@njit(cache=True, error_model="numpy", _nrt=False, inline="always")
-def sliding_coefficient(kf, gamma, ca, cb, cbeta, v):
-    """Friction coefficient of a slipping pair with the continuous part of (20).
-
-    ``k_f (1 + gamma (1 - a e^{beta|v|} - b e^{-beta|v|}))``: the Coulomb part (kept as a
-    constraint while sticking) plus the continuous function of slip speed of eq. (13)/(20).
-    """
-    if gamma == 0.0:
-        return kf
-    x = cbeta * abs(v)
-    if x > 700.0:
-        return -np.inf  # the falling branch without bound: reported as a breakdown
-    return kf * (1.0 + gamma * (1.0 - ca * np.exp(x) - cb * np.exp(-x)))
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)

@@ -38,7 +38,8 @@ so the function can be called from kernels compiled without numba's reference co
 import numpy as np
 from numba import njit
 
-OPEN, STICK, SLIP = 0, 1, 2
+from .contact_states import OPEN, SLIP, STICK
+
 #: status codes of :func:`solve_contact` and :func:`lemke`
 SOLVED, RAY, PIVOT_CAP = 0, 1, 2
 #: normal modes (nmode) and friction modes (tmode) of a pair in :func:`solve_contact`

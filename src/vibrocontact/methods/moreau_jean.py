@@ -44,8 +44,7 @@ from ..contact_lcp import solve_contact, workspace as lcp_workspace
 from ..problem import NORMAL, Problem, band, check_scalar, reject_continuous_part
 from ..result import ContactSolverError, Result, allocate, build_result
 from ..energy import check_energy
-
-OPEN, STICK, SLIP = 0, 1, 2
+from ..contact_states import OPEN, SLIP, STICK
 
 
 @njit(cache=True)

@@ -42,8 +42,9 @@ from ..problem import NORMAL, Problem, band, check_scalar, reject_continuous_par
 from ..result import ContactSolverError, Result, allocate, build_result
 from .constraint import check_newmark
 from ..energy import check_energy
+from ..contact_laws import arctan_shape, arctan_shape_slope
+from ..contact_states import OPEN, SLIP, STICK
 
-OPEN, STICK, SLIP = 0, 1, 2
 LAW_SPRING, LAW_ARCTAN = 0, 1  # tangential law codes of the compiled loop
 RESET_SATURATED, RESET_ZERO = 0, 1
 
@@ -122,9 +123,9 @@ def contact_forces(x, w, t1, kind, has_t, kf, gap, wsurf, fn1, law, alpha, kN, c
             continue
         vs = w[rt] - wsurf[j]
         if law == LAW_ARCTAN:
-            shape = (2.0 / math.pi) * math.atan(alpha * vs)  # (3')
+            shape = arctan_shape(alpha, vs)  # (3')
             phi[rt] = -kf[j] * fn * shape
-            Jw[rt, rt] = -kf[j] * fn * (2.0 / math.pi) * alpha / (1.0 + (alpha * vs) ** 2)
+            Jw[rt, rt] = -kf[j] * fn * arctan_shape_slope(alpha, vs)
             Jx[rt, rn] = -kf[j] * shape * dfn_dx
             Jw[rt, rn] = -kf[j] * shape * dfn_dw
         else:
