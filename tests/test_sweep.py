@@ -526,3 +526,26 @@ def test_a_killed_write_leaves_no_entry_and_its_temporary_is_cleaned(tmp_path):
     young.write_bytes(b"half")
     sweep(value, {"x": [1.0]}, cache_dir=cache, progress=False)
     assert not stale.exists() and young.exists()
+
+
+@pytest.mark.parametrize("building, shown", [("", True), ("1", False)])
+def test_progress_none_shows_a_bar_except_in_the_book_build(monkeypatch, tmp_path, building,
+                                                            shown):
+    import tqdm.auto
+
+    seen = []
+
+    class Bar:
+        def __init__(self, *args, disable=False, **kwargs):
+            seen.append(not disable)
+
+        def update(self, *args):
+            pass
+
+        def close(self):
+            pass
+
+    monkeypatch.setenv("VIBROCONTACT_BOOK_BUILD", building)
+    monkeypatch.setattr(tqdm.auto, "tqdm", Bar)
+    sweep_module.sweep(lambda x: x, {"x": [1.0]}, use_cache=False, progress=None)
+    assert seen == [shown]

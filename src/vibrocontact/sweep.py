@@ -570,7 +570,7 @@ class SweepResult:
 
 def sweep(fn: Callable[..., Any], grid, *, cache_dir: str | os.PathLike | None = None,
           use_cache: bool = True, refresh: bool = False, n_jobs: int | None = None,
-          backend=None, progress: bool = True, desc: str | None = None,
+          backend=None, progress: bool | None = True, desc: str | None = None,
           version: str | None = None, salt: str = "") -> SweepResult:
     """Evaluate ``fn(**point)`` for every point of ``grid`` (see :func:`grid_points`).
 
@@ -589,7 +589,8 @@ def sweep(fn: Callable[..., Any], grid, *, cache_dir: str | os.PathLike | None =
         workers only compute and this process reads and stores the cache (so remote workers
         need no access to it). ``"dask"`` needs an open ``dask.distributed.Client``; ``"ray"``
         needs ``ray.util.joblib.register_ray()`` first.
-    progress : tqdm bar (``tqdm.auto``: a widget in Jupyter, text elsewhere).
+    progress : tqdm bar (``tqdm.auto``: a widget in Jupyter, text elsewhere); ``None``: a bar
+        except in the static book build (:func:`vibrocontact.studies.progress.show`).
     version, salt : extra parts of the cache key (default version ``vibrocontact.__version__``).
         The function's source and the package's source are part of the key already.
 
@@ -643,6 +644,9 @@ def sweep(fn: Callable[..., Any], grid, *, cache_dir: str | os.PathLike | None =
                     continue
         todo.append(i)
     label = desc or f"sweep {getattr(getattr(fn, 'func', fn), '__name__', 'fn')}"
+    if progress is None:
+        from .studies.progress import show
+        progress = show(None)
     bar = tqdm(total=len(points), initial=hits, desc=label, disable=not progress, leave=False)
     misses = 0
     context = contextlib.ExitStack()

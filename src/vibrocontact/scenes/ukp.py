@@ -424,14 +424,15 @@ def try_ukp(**parameters):
         return None
 
 
-def sweep(name: str, values, progress: bool = False, **parameters):
+def sweep(name: str, values, progress: bool | None = None, **parameters):
     """Run :func:`ukp` for each value of the parameter ``name``; the rest from ``parameters``.
 
     Cached through :func:`sweep_grid` (the package's :func:`vibrocontact.sweep.sweep`).
     Returns a dict of arrays: ``values``, ``psi_max``, ``t_max``, ``final_displacement``,
     ``rest_time``, ``at_rest`` (bool), ``wall_time`` (s), ``forced_stick_steps`` (see
     :class:`UKPRun`), ``failed`` (bool: the integrator gave up; nan entries). ``progress``:
-    a progress bar (the studies layer decides when: :func:`vibrocontact.studies.progress.show`).
+    a progress bar (``None``: as :func:`vibrocontact.sweep.sweep` decides, a bar except in the
+    static book build).
     """
     values = list(values)
     data = sweep_grid({name: values}, progress, desc=f"UKP sweep over {name}", **parameters)
@@ -485,7 +486,7 @@ def step_point(elements: int = DEFAULT_ELEMENTS, steps_per_period: int = DEFAULT
                 forced_stick_steps=int(run.forced_stick_steps), failed=0)
 
 
-def sweep_grid(grid: dict, progress: bool = False, desc: str = "UKP sweep",
+def sweep_grid(grid: dict, progress: bool | None = None, desc: str = "UKP sweep",
                **fixed) -> dict:
     """:func:`step_point` over the Cartesian ``grid`` (``{name: values}``, the last name
     varying fastest) through the package's cached :func:`vibrocontact.sweep.sweep`.
@@ -499,7 +500,7 @@ def sweep_grid(grid: dict, progress: bool = False, desc: str = "UKP sweep",
     names = list(grid)
     axes = [list(grid[k]) for k in names]
     points = [dict(zip(names, combo), **fixed) for combo in itertools.product(*axes)]
-    result = cached_sweep(step_point, points, progress=bool(progress), desc=desc)
+    result = cached_sweep(step_point, points, progress=progress, desc=desc)
     shape = tuple(len(a) for a in axes)
     out = {name: np.asarray(a) for name, a in zip(names, axes)}
     for key in result.values[0]:
@@ -533,7 +534,7 @@ def coarsest_converged(errors, tolerance: float):
 
 
 def time_convergence(elements=FIG2_ELEMENTS + (DEFAULT_ELEMENTS,), ladder=TIME_LADDER,
-                     tolerance: float = RESOLUTION_TOLERANCE, progress: bool = False,
+                     tolerance: float = RESOLUTION_TOLERANCE, progress: bool | None = None,
                      **parameters) -> dict:
     """psi_max, T_max and the mean-velocity minimum against the time step, per model.
 
@@ -596,7 +597,7 @@ def map_steps_per_period(study: dict | None = None) -> int:
 def element_convergence(elements=(1, 2, 3, 4, 6, 8, 10, 12, 16, 20, 24, 32, 40),
                         reference_elements=(48, 64, 80),
                         steps_per_period=(DEFAULT_STEPS_PER_PERIOD,),
-                        tolerance: float = ELEMENT_TOLERANCE, progress: bool = False,
+                        tolerance: float = ELEMENT_TOLERANCE, progress: bool | None = None,
                         **parameters) -> dict:
     """psi_max against the number of elements, and the smallest model the scene needs.
 
@@ -651,7 +652,7 @@ DAMPING_FORMS = ("mass", "stiffness", "rayleigh")
 
 
 def damping_map(dampings=MAP_DAMPINGS, elements=MAP_ELEMENTS, forms=DAMPING_FORMS,
-                steps_per_period: int = MAP_STEPS_PER_PERIOD, progress: bool = False,
+                steps_per_period: int = MAP_STEPS_PER_PERIOD, progress: bool | None = None,
                 **parameters) -> dict:
     """psi_max against (damping value mu~, elements) for each damping shape.
 
@@ -699,7 +700,7 @@ MAP_KF_FN_OMEGA = (0.005, 0.01, 0.019, 0.03, 0.05)
 def friction_frequency_map(kf_fns=MAP_KF_FN_OMEGA, omegas=MAP_OMEGAS,
                            elements=(1, DEFAULT_ELEMENTS),
                            steps_per_period: int = MAP_STEPS_PER_PERIOD,
-                           progress: bool = False, **parameters) -> dict:
+                           progress: bool | None = None, **parameters) -> dict:
     """psi_max against (k_f F_N, omega~) for each model of ``elements`` (pull F = k_f F_N/2).
 
     Returns ``{"kf_fns", "omegas", "elements", "steps_per_period", elements_value: {key:

@@ -409,7 +409,7 @@ def quiet_run(**kwargs):
     return run, contact
 
 
-def integrator_map(phis_deg, elements, steps=500, progress: bool = False,
+def integrator_map(phis_deg, elements, steps=500, progress: bool | None = None,
                    **scene) -> dict:
     """Try the scene for every contact angle [deg] and model size; what does the integrator do?
 
@@ -440,7 +440,7 @@ def integrator_map(phis_deg, elements, steps=500, progress: bool = False,
 
     points = [dict(scene, elements=int(n), phi=math.radians(float(phi)), steps=int(steps))
               for phi in phis for n in sizes]
-    results = sweep(link_point, points, progress=bool(progress),
+    results = sweep(link_point, points, progress=progress,
                     desc=f"vibromotor map, {int(steps)} steps").values
     for k, point in enumerate(results):
         i, j = divmod(k, sizes.size)
@@ -670,7 +670,7 @@ def link_point(**scene) -> dict:
 
 
 def steps_convergence(ladder=STEPS_LADDER, span: float = DEFAULT_SPAN,
-                      tolerance: float = RESOLUTION_TOLERANCE, progress: bool = False,
+                      tolerance: float = RESOLUTION_TOLERANCE, progress: bool | None = None,
                       **scene) -> dict:
     """Link step (and ``psi_p``) against the number of steps over ``span`` periods.
 
@@ -685,7 +685,7 @@ def steps_convergence(ladder=STEPS_LADDER, span: float = DEFAULT_SPAN,
     from .ukp import coarsest_converged, observed_orders
 
     points = [dict(scene, steps=int(n), span=float(span)) for n in ladder]
-    runs = sweep(link_point, points, progress=bool(progress),
+    runs = sweep(link_point, points, progress=progress,
                  desc="vibromotor time-step convergence").values
     x = np.array([r["link_step"] for r in runs])
     err = np.abs(x - x[-1]) / abs(x[-1])
