@@ -266,7 +266,6 @@ def test_passive_frictionless_energy_never_rises_at_any_step(system):
 @example(channel_reproducer(nsteps=200))
 @example(frictional_fan_reproducer())
 @given(awkward_systems(friction=True))
-@pytest.mark.xfail(reason=KNOWN_DEFECT, strict=False)
 def test_passive_frictional_energy_never_rises_without_a_state_change(system):
     """With friction (k_s > k_f, prescribed-force pairs), every step: where no pair changes
     state the energy balance cannot rise beyond round-off; where one does, a rise is bounded by
