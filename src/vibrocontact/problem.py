@@ -401,7 +401,9 @@ def prepare(model, contacts, u0, v0, t_end, dt, penetration_tolerance=1e-9, save
                 f"(sqrt(r M^-1 r^T mean(diag M)), accepted {ROW_SCALE[0]:g}..{ROW_SCALE[1]:g}): "
                 "scale the row, and the pair's gap, normal_force and surface_velocity with it")
 
-    t = np.arange(nsteps + 1) * dt if prescribed or load_mode_of(load) else None
+    # the grid's times only where something is tabulated on it
+    tabulated = prescribed or isinstance(load, SeparableLoad) or callable(load)
+    t = np.arange(nsteps + 1) * dt if tabulated else None
     fn_grid = np.zeros((nsteps + 1 if prescribed else 1, c))
     if prescribed:
         for j, pair in enumerate(contacts):
@@ -430,11 +432,6 @@ def prepare(model, contacts, u0, v0, t_end, dt, penetration_tolerance=1e-9, save
                       p, Ms, Cs, Ks, Lm, has_damping, penetration_tolerance, order, plan)
     problem.initially_closed()  # raises on initial penetration
     return problem
-
-
-def load_mode_of(load) -> int:
-    """0 no load, 1 a callable tabulated on the grid, 2 a separable load."""
-    return 2 if isinstance(load, SeparableLoad) else 1 if callable(load) else 0
 
 
 def _reordered(model: Model) -> Model:

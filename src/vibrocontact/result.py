@@ -276,10 +276,9 @@ class RunArrays:
     anchor: np.ndarray
 
     def series(self) -> tuple:
-        """The per-row arrays the loops store into, in their order (``u`` .. ``iterations``)."""
-        return (self.u, self.v, self.a, self.state, self.slip_sign, self.normal_force,
-                self.tangent_force, self.normal_impulse, self.tangent_impulse, self.lambda0,
-                self.lambda1, self.iterations)
+        """The per-row arrays the loops store into, in their order (``u`` .. ``iterations``:
+        :data:`SAVED_FIELDS` without the times, which the loops do not store)."""
+        return tuple(getattr(self, name) for name in SAVED_FIELDS if name != "t")
 
     def reductions(self) -> tuple:
         return (self.extremes, self.extreme_steps, self.pair_totals, self.pair_counts,
