@@ -70,11 +70,37 @@ def _free_port() -> int:
         return s.getsockname()[1]
 
 
-def _can_import_package(account: pwd.struct_passwd, env: dict) -> bool:
-    probe = subprocess.run([sys.executable, "-c", "import vibrocontact, jupyterlab"],
-                           user=account.pw_uid, group=account.pw_gid, extra_groups=[],
-                           env=env, cwd="/", capture_output=True, timeout=300)
-    return probe.returncode == 0
+def _closed_directory(account: pwd.struct_passwd, path: Path) -> Path | None:
+    """The first directory above ``path`` that ``account`` may not enter (no x bit for it)."""
+    for directory in reversed(path.parents):
+        info = directory.stat()
+        if info.st_uid == account.pw_uid:
+            bit = 0o100
+        elif info.st_gid == account.pw_gid:
+            bit = 0o010
+        else:
+            bit = 0o001
+        if not info.st_mode & bit:
+            return directory
+    return None
+
+
+def _cannot_import_package(account: pwd.struct_passwd, env: dict) -> str | None:
+    """Why ``account`` cannot import the package and JupyterLab from this venv (None: it can)."""
+    closed = _closed_directory(account, Path(sys.executable).absolute())
+    if closed is not None:  # e.g. a clone made inside a private (0700) directory
+        return (f"{account.pw_name} cannot enter {closed} (mode {closed.stat().st_mode & 0o777:o}),"
+                f" above this venv's {sys.executable}: clone the repository where other users"
+                f" can reach it, or `chmod o+x {closed}`")
+    try:
+        probe = subprocess.run([sys.executable, "-c", "import vibrocontact, jupyterlab"],
+                               user=account.pw_uid, group=account.pw_gid, extra_groups=[],
+                               env=env, cwd="/", capture_output=True, text=True, timeout=300)
+    except OSError as error:
+        return f"{account.pw_name} cannot run {sys.executable}: {error}"
+    if probe.returncode != 0:
+        return f"{account.pw_name} cannot import the package: {probe.stderr.strip()[-500:]}"
+    return None
 
 
 def _unprivileged_account(home: Path, env: dict):
@@ -89,16 +115,21 @@ def _unprivileged_account(home: Path, env: dict):
             subprocess.run(["useradd", "--system", "--no-create-home", "--home-dir",
                             "/nonexistent", "--shell", "/usr/sbin/nologin", TEST_USER],
                            check=False, capture_output=True)
+    reasons = []
     for name in (TEST_USER, "nobody"):
         try:
             account = pwd.getpwnam(name)
         except KeyError:
+            reasons.append(f"no user {name}")
             continue
         _chown_tree(home, account)
-        if _can_import_package(account, env):
+        reason = _cannot_import_package(account, env)
+        if reason is None:
             return account, f"as the unprivileged user {name} (uid {account.pw_uid})"
+        reasons.append(reason)
     _chown_tree(home, pwd.getpwuid(0))
-    return "root", "as root with --allow-root: no unprivileged user could run the package"
+    return "root", ("as root with --allow-root: no unprivileged user could run the package ("
+                    + "; ".join(reasons) + ")")
 
 
 def _copy_numba_cache(target: Path) -> None:
