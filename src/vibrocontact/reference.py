@@ -595,54 +595,14 @@ def event_driven(model: Model, contacts: Sequence[Contact], u0, v0, t_end: float
     modes = _Modes(P)
     watch = dict(watch or {})
     start = time.perf_counter()
-    # scales for the default tolerances: from the initial state and the forces at t = 0
-    a_free = np.linalg.solve(P.M, P.load(0.0) - P.C @ v - P.K @ u)
-    force_scale = max(np.abs(P.M @ a_free).max(), np.abs(P.prescribed_fn(0.0)).max(initial=0.0),
-                      np.abs(P.K @ u).max(), np.abs(P.load(0.0)).max(), 1e-300)
-    acc_scale = max(np.abs(a_free).max(), force_scale / np.abs(np.diag(P.M)).max(),
-                    np.abs(v).max() / t_end)
-    force_scale = max(force_scale, acc_scale * np.abs(np.diag(P.M)).max())
-    u_scale = max(np.abs(u).max(), np.abs(v).max() * t_end, acc_scale * t_end ** 2, 1e-300)
-    vscale = max(np.abs(v).max(), acc_scale * t_end, u_scale / t_end, 1e-300)
-    if atol is None:
-        atol_vec = rtol * np.concatenate([np.full(n, u_scale), np.full(n, vscale)])
-    else:
-        atol_vec = atol
-    tol_v = 1e-9 * vscale
-    tol_f = 1e-9 * force_scale
-    gap_tol = 1e-13 * u_scale
-    tol_a = 1e-9 * acc_scale
-
-    state = np.zeros(c, np.int64)
-    sign = np.ones(c)
+    atol_vec, tol_v, tol_f, gap_tol, tol_a = _tolerances(P, u, v, t_end, rtol, atol)
     events: list = []
     t = 0.0
 
     def log(t, j, kind, before, after):
         events.append(dict(t=t, pair=j, kind=kind, state_before=before, state_after=after))
 
-    # initial mode: touching pairs closed, touching and approaching pairs impact at t = 0
-    vs = P.tangent @ v - P.wsurf
-    impacting = []
-    for j in range(c):
-        if P.is_normal[j]:
-            g = P.normal[j] @ u - P.gap[j]
-            if g > 1e-9 * max(np.abs(u).max(), 1.0):
-                raise ValueError(f"contacts[{j}] starts penetrated by {g:.3g}")
-            if g >= -1e-12 * max(np.abs(u).max(), 1.0):
-                if P.normal[j] @ v > tol_v:
-                    impacting.append(j)
-                else:
-                    state[j] = STICK
-        else:
-            state[j] = STICK
-        if state[j] != OPEN and P.has_friction[j] and abs(vs[j]) > tol_v:
-            state[j], sign[j] = SLIP, (1.0 if vs[j] > 0 else -1.0)
-        if state[j] != OPEN and not P.has_friction[j]:
-            state[j] = SLIP
-    if impacting:
-        v = _apply_impact(P, t, v, state, sign, impacting, tol_v, log)
-    state, sign = _settle(P, modes, t, u, v, state, sign, tol_f, tol_v, log, tol_a)
+    state, sign, v = _initial_mode(P, modes, u, v, tol_v, tol_f, tol_a, log)
 
     out_t, out_y, out_state, out_sign = [], [], [], []
 
@@ -682,30 +642,7 @@ def event_driven(model: Model, contacts: Sequence[Contact], u0, v0, t_end: float
         def rhs(tt, y):
             return np.concatenate([y[n:], solved(tt, y)[0]])
 
-        ev_funcs, ev_info = [], []
-        for j in range(c):
-            if P.is_normal[j] and st[j] == OPEN:
-                # offset by a round-off length: a pair that has just released (n @ a = 0 there)
-                # must not "hit" the obstacle again through round-off
-                f = (lambda tt, y, j=j: P.normal[j] @ y[:n] - P.gap[j] - gap_tol)
-                f.direction = 1.0
-                ev_funcs.append(f)
-                ev_info.append((j, "impact"))
-            if P.is_normal[j] and st[j] != OPEN:
-                f = (lambda tt, y, j=j: solved(tt, y)[1][j])
-                f.direction = -1.0
-                ev_funcs.append(f)
-                ev_info.append((j, "release"))
-            if st[j] == STICK and P.has_friction[j]:
-                f = (lambda tt, y, j=j: P.ks[j] * solved(tt, y)[1][j] - abs(solved(tt, y)[2][j]))
-                f.direction = -1.0
-                ev_funcs.append(f)
-                ev_info.append((j, "breakaway"))
-            if st[j] == SLIP and P.has_friction[j]:
-                f = (lambda tt, y, j=j: sg[j] * (P.tangent[j] @ y[n:] - P.wsurf[j]))
-                f.direction = -1.0
-                ev_funcs.append(f)
-                ev_info.append((j, "slip-zero"))
+        ev_funcs, ev_info = _switching_events(P, st, sg, solved, gap_tol)
         n_switch = len(ev_funcs)
         names = list(watch)
         for name in names:
@@ -754,16 +691,105 @@ def event_driven(model: Model, contacts: Sequence[Contact], u0, v0, t_end: float
             status, message = 1, "stopped: the structure came to rest"
             break
 
-    T = np.concatenate(out_t)
-    Y = np.concatenate(out_y, axis=1)
-    ST = np.concatenate(out_state).astype(np.int64)
-    SG = np.concatenate(out_sign)
+    res = _reference_result(P, modes, np.concatenate(out_t), np.concatenate(out_y, axis=1),
+                            np.concatenate(out_state).astype(np.int64),
+                            np.concatenate(out_sign), status, message, events, watch_hits)
+    res.stats = dict(method=f"event-driven:{method}", nfev=int(nfev), events=len(events),
+                     segments=segments, wall_time=time.perf_counter() - start, rtol=rtol)
+    return res
+
+
+def _tolerances(P, u, v, t_end, rtol, atol):
+    """``(atol_vec, tol_v, tol_f, gap_tol, tol_a)`` of :func:`event_driven`: the absolute
+    tolerance of ``solve_ivp`` and the switching tolerances (velocity, force, gap,
+    acceleration), scaled from the initial state and the forces at t = 0."""
+    n = P.n
+    a_free = np.linalg.solve(P.M, P.load(0.0) - P.C @ v - P.K @ u)
+    force_scale = max(np.abs(P.M @ a_free).max(), np.abs(P.prescribed_fn(0.0)).max(initial=0.0),
+                      np.abs(P.K @ u).max(), np.abs(P.load(0.0)).max(), 1e-300)
+    acc_scale = max(np.abs(a_free).max(), force_scale / np.abs(np.diag(P.M)).max(),
+                    np.abs(v).max() / t_end)
+    force_scale = max(force_scale, acc_scale * np.abs(np.diag(P.M)).max())
+    u_scale = max(np.abs(u).max(), np.abs(v).max() * t_end, acc_scale * t_end ** 2, 1e-300)
+    vscale = max(np.abs(v).max(), acc_scale * t_end, u_scale / t_end, 1e-300)
+    if atol is None:
+        atol_vec = rtol * np.concatenate([np.full(n, u_scale), np.full(n, vscale)])
+    else:
+        atol_vec = atol
+    return atol_vec, 1e-9 * vscale, 1e-9 * force_scale, 1e-13 * u_scale, 1e-9 * acc_scale
+
+
+def _initial_mode(P, modes, u, v, tol_v, tol_f, tol_a, log):
+    """``(state, sign, v)`` at t = 0: touching pairs closed, touching and approaching pairs
+    impact (``v`` after the impact), then the mode made consistent (:func:`_settle`)."""
+    c = P.c
+    state = np.zeros(c, np.int64)
+    sign = np.ones(c)
+    vs = P.tangent @ v - P.wsurf
+    impacting = []
+    for j in range(c):
+        if P.is_normal[j]:
+            g = P.normal[j] @ u - P.gap[j]
+            if g > 1e-9 * max(np.abs(u).max(), 1.0):
+                raise ValueError(f"contacts[{j}] starts penetrated by {g:.3g}")
+            if g >= -1e-12 * max(np.abs(u).max(), 1.0):
+                if P.normal[j] @ v > tol_v:
+                    impacting.append(j)
+                else:
+                    state[j] = STICK
+        else:
+            state[j] = STICK
+        if state[j] != OPEN and P.has_friction[j] and abs(vs[j]) > tol_v:
+            state[j], sign[j] = SLIP, (1.0 if vs[j] > 0 else -1.0)
+        if state[j] != OPEN and not P.has_friction[j]:
+            state[j] = SLIP
+    if impacting:
+        v = _apply_impact(P, 0.0, v, state, sign, impacting, tol_v, log)
+    state, sign = _settle(P, modes, 0.0, u, v, state, sign, tol_f, tol_v, log, tol_a)
+    return state, sign, v
+
+
+def _switching_events(P, st, sg, solved, gap_tol):
+    """``(functions, info)``: the terminal events of a smooth piece in mode ``st``/``sg`` for
+    ``solve_ivp``, with ``(pair, kind)`` of each; ``solved(t, y)`` gives the mode's
+    ``(a, F_N, F_T, ...)``."""
+    n = P.n
+    ev_funcs, ev_info = [], []
+    for j in range(P.c):
+        if P.is_normal[j] and st[j] == OPEN:
+            # offset by a round-off length: a pair that has just released (n @ a = 0 there)
+            # must not "hit" the obstacle again through round-off
+            f = (lambda tt, y, j=j: P.normal[j] @ y[:n] - P.gap[j] - gap_tol)
+            f.direction = 1.0
+            ev_funcs.append(f)
+            ev_info.append((j, "impact"))
+        if P.is_normal[j] and st[j] != OPEN:
+            f = (lambda tt, y, j=j: solved(tt, y)[1][j])
+            f.direction = -1.0
+            ev_funcs.append(f)
+            ev_info.append((j, "release"))
+        if st[j] == STICK and P.has_friction[j]:
+            f = (lambda tt, y, j=j: P.ks[j] * solved(tt, y)[1][j] - abs(solved(tt, y)[2][j]))
+            f.direction = -1.0
+            ev_funcs.append(f)
+            ev_info.append((j, "breakaway"))
+        if st[j] == SLIP and P.has_friction[j]:
+            f = (lambda tt, y, j=j: sg[j] * (P.tangent[j] @ y[n:] - P.wsurf[j]))
+            f.direction = -1.0
+            ev_funcs.append(f)
+            ev_info.append((j, "slip-zero"))
+    return ev_funcs, ev_info
+
+
+def _reference_result(P, modes, T, Y, ST, SG, status, message, events, watch_hits):
+    """The :class:`ReferenceResult` of the recorded times ``T`` and states ``Y`` (u over v), with
+    accelerations and forces of each recorded mode and the impulses of the impacts."""
+    n, c = P.n, P.c
     U, V = Y[:n].T.copy(), Y[n:].T.copy()
     A = np.zeros_like(U)
     FN, FT = np.zeros((T.size, c)), np.zeros((T.size, c))
     for k in range(T.size):
         A[k], FN[k], FT[k], _ = modes.solve(T[k], U[k], V[k], ST[k], SG[k])
-    wall = time.perf_counter() - start
     nan = np.full((T.size, c, 2), np.nan)
     res = ReferenceResult(t=T, u=U, v=V, a=A, state=ST, slip_sign=SG, normal_force=FN,
                           tangent_force=FT, normal_impulse=_impulses(T, FN),
@@ -783,8 +809,6 @@ def event_driven(model: Model, contacts: Sequence[Contact], u0, v0, t_end: float
                     res.normal_impulse[k, j] += s[0]
                     if P.has_friction[j]:
                         res.tangent_impulse[k, j] += s[1]
-    res.stats = dict(method=f"event-driven:{method}", nfev=int(nfev), events=len(events),
-                     segments=segments, wall_time=wall, rtol=rtol)
     return res
 
 
