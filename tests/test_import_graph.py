@@ -96,3 +96,110 @@ def test_scenes_import_no_display_code_and_run_no_progress_bar_of_their_own():
         assert not {"vibrocontact.display", "vibrocontact._paths"} & top_level_imports(path)
         for word in ("tqdm", "building_book", "from ..display", "from .. import display"):
             assert word not in text, f"scenes/{name} mentions {word!r}"
+
+
+#: The package's layers, bottom first, and the one rule each obeys. A module imports only
+#: from its own layer and the layers below it (lazy imports and ``importlib.import_module``
+#: included), and no module uses a third-party library that its layer forbids. The README's
+#: architecture picture shows the same list; a new module must be placed here.
+LAYERS = {
+    "figures": ("draw given arrays; import nothing of the package",
+                {"plotting", "scenes.live_canvas"}),
+    "core": ("numerics of one step and of the physics; no plotting, no bars, no widgets",
+             {"_paths", "contact_laws", "contact_states", "contact_lcp", "_kernel", "model",
+              "problem", "result", "energy", "newmark", "exact", "fe", "geometry",
+              "transducer", "eddy", "friction_laws", "derived", "reference", "siconos_peer"}),
+    "methods": ("a family's compiled loop and options, from the core",
+                {"methods", "methods.arctan", "methods.constraint", "methods.moreau_jean",
+                 "methods.penalty"}),
+    "entry": ("integrate(), the one entry point (and what warms its cache)",
+              {"", "integrate", "warmup"}),
+    "sweeps": ("cached parameter sweeps; the one place that decides whether a bar shows",
+               {"sweep"}),
+    "scenes": ("build a model and run it; no drawing, no bars, no look at the build switch",
+               {"scenes", "scenes.ukp", "scenes.vibromotor", "scenes.frame_landing",
+                "test_problems", "verification"}),
+    "studies": ("loops over runs that the chapters show; figures, no widgets",
+                {"studies", "studies.friction_law_steps", "studies.gn22_claims",
+                 "studies.multi_contact_runs", "studies.paper_step", "studies.speed_timing",
+                 "studies.stability_maps", "studies.ukp_breakdown", "studies.ukp_runs",
+                 "studies.verification_runs", "studies.vibromotor_runs", "work_precision",
+                 "multi_contact", "verdicts"}),
+    "book helpers": ("widgets, animations and the scenes' figures, for the chapters",
+                     {"display", "schematics", "scenes.ukp_plots", "scenes.vibromotor_plots"}),
+}
+#: Third-party libraries of display and progress, and the lowest layer that may use each.
+LIBRARY_FLOOR = {"matplotlib": "figures", "tqdm": "sweeps", "ipywidgets": "book helpers",
+                 "IPython": "book helpers"}
+
+
+def _layer_of() -> dict[str, int]:
+    rank = {}
+    for level, (_, modules) in enumerate(LAYERS.values()):
+        for m in modules:
+            full = f"vibrocontact.{m}" if m else "vibrocontact"
+            assert full not in rank, f"{full} is in two layers"
+            rank[full] = level
+    return rank
+
+
+def _imports_by_name(path: Path) -> set[str]:
+    """Modules named in ``importlib.import_module("vibrocontact...")`` calls of ``path``."""
+    found = set()
+    for node in ast.walk(ast.parse(path.read_text())):
+        if (isinstance(node, ast.Call) and getattr(node.func, "attr", None) == "import_module"
+                and node.args and isinstance(node.args[0], ast.Constant)
+                and str(node.args[0].value).startswith("vibrocontact")):
+            found.add(node.args[0].value)
+    return found
+
+
+def _libraries(path: Path) -> set[str]:
+    found = set()
+    for node in ast.walk(ast.parse(path.read_text())):
+        if isinstance(node, ast.Import):
+            found |= {a.name.split(".")[0] for a in node.names}
+        elif isinstance(node, ast.ImportFrom) and not node.level and node.module:
+            found.add(node.module.split(".")[0])
+    return found
+
+
+def test_every_module_imports_only_from_its_layer_and_below():
+    rank = _layer_of()
+    names = list(LAYERS)
+    modules = {module_name(p): p for p in PACKAGE.rglob("*.py")}
+    assert set(modules) == set(rank), ("modules not placed in a layer (or placed but gone): "
+                                       f"{sorted(set(modules) ^ set(rank))}")
+    upward = []
+    for m, path in modules.items():
+        targets = {t for t in top_level_imports(path) | _imports_by_name(path) if t in modules}
+        upward += [f"{m} ({names[rank[m]]}) imports {t} ({names[rank[t]]})"
+                   for t in sorted(targets) if rank[t] > rank[m]]
+        for library, floor in LIBRARY_FLOOR.items():
+            if library in _libraries(path) and rank[m] < names.index(floor):
+                upward.append(f"{m} ({names[rank[m]]}) uses {library} (from {floor} up)")
+    assert not upward, "\n".join(upward)
+
+
+def test_the_layer_check_finds_a_planted_upward_import(tmp_path):
+    planted = tmp_path / "probe.py"
+    planted.write_text("import importlib\nX = importlib.import_module('vibrocontact.display')\n"
+                       "def f():\n    import matplotlib.pyplot\n")
+    assert _imports_by_name(planted) == {"vibrocontact.display"}
+    assert "matplotlib" in _libraries(planted)
+
+
+#: The longest a function of the package may be (lines, docstring included).
+LONGEST_FUNCTION = 200
+
+
+def test_no_function_of_the_package_is_longer_than_the_limit():
+    long = []
+    for path in PACKAGE.rglob("*.py"):
+        for node in ast.walk(ast.parse(path.read_text())):
+            if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef)):
+                length = node.end_lineno - node.lineno + 1
+                if length > LONGEST_FUNCTION:
+                    long.append(f"{path.relative_to(PACKAGE)}:{node.lineno} {node.name} "
+                                f"({length} lines)")
+    assert not long, "\n".join(long)

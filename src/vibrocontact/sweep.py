@@ -568,6 +568,16 @@ class SweepResult:
         return iter(zip(self.params, self.values))
 
 
+def show_progress(progress: bool | None) -> bool:
+    """``progress`` itself, or for ``None`` a bar except in the static book build (a tqdm bar
+    there is a widget with no kernel behind it: an empty box). The one place that reads the
+    book-build switch for bars: the scenes take a plain flag and never look at it."""
+    if progress is not None:
+        return bool(progress)
+    from ._paths import building_book
+    return not building_book()
+
+
 def sweep(fn: Callable[..., Any], grid, *, cache_dir: str | os.PathLike | None = None,
           use_cache: bool = True, refresh: bool = False, n_jobs: int | None = None,
           backend=None, progress: bool | None = True, desc: str | None = None,
@@ -590,7 +600,7 @@ def sweep(fn: Callable[..., Any], grid, *, cache_dir: str | os.PathLike | None =
         need no access to it). ``"dask"`` needs an open ``dask.distributed.Client``; ``"ray"``
         needs ``ray.util.joblib.register_ray()`` first.
     progress : tqdm bar (``tqdm.auto``: a widget in Jupyter, text elsewhere); ``None``: a bar
-        except in the static book build (:func:`vibrocontact.studies.progress.show`).
+        except in the static book build (:func:`show_progress`).
     version, salt : extra parts of the cache key (default version ``vibrocontact.__version__``).
         The function's source and the package's source are part of the key already.
 
@@ -644,9 +654,7 @@ def sweep(fn: Callable[..., Any], grid, *, cache_dir: str | os.PathLike | None =
                     continue
         todo.append(i)
     label = desc or f"sweep {getattr(getattr(fn, 'func', fn), '__name__', 'fn')}"
-    if progress is None:
-        from .studies.progress import show
-        progress = show(None)
+    progress = show_progress(progress)
     bar = tqdm(total=len(points), initial=hits, desc=label, disable=not progress, leave=False)
     misses = 0
     context = contextlib.ExitStack()

@@ -29,7 +29,7 @@ from . import eddy, transducer
 ukp = importlib.import_module("vibrocontact.scenes.ukp")
 vm = importlib.import_module("vibrocontact.scenes.vibromotor")
 breakdown = importlib.import_module("vibrocontact.studies.ukp_breakdown")
-show_progress = importlib.import_module("vibrocontact.studies.progress").show
+show_progress = importlib.import_module("vibrocontact.sweep").show_progress
 
 #: A relative change below this counts as "little" / "hardly matters".
 LITTLE = 0.05

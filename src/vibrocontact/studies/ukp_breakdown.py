@@ -8,8 +8,8 @@ import math
 from tqdm.auto import tqdm
 
 from ..scenes.ukp import step_point
+from ..sweep import show_progress
 from ..sweep import sweep as cached_sweep
-from .progress import show
 
 
 def breakdown_gamma(gammas=tuple(range(0, 201, 10)), tolerance: float = 1.0,
@@ -22,7 +22,7 @@ def breakdown_gamma(gammas=tuple(range(0, 201, 10)), tolerance: float = 1.0,
     ``tolerance``. (Scanning first matters: at large gamma the rising branch of (20) can brake
     the feet so hard that they never reach the falling branch, so "at rest" is not monotonic
     in gamma.) Other parameters go to :func:`vibrocontact.scenes.ukp.ukp`; ``progress``: a bar
-    over the grid scan (``None``: :func:`vibrocontact.studies.progress.show`). Returns
+    over the grid scan (``None``: :func:`vibrocontact.sweep.show_progress`). Returns
     ``(gamma, tried)`` with ``tried`` the ``(gamma, at_rest)`` pairs run (``at_rest`` None
     where the integrator failed on every retry: that value is skipped, and bisection stops at
     it); ``gamma`` is nan if every grid value that ran comes to rest.
@@ -37,7 +37,7 @@ def breakdown_gamma(gammas=tuple(range(0, 201, 10)), tolerance: float = 1.0,
     tried = []
     low = high = None
     with tqdm(total=len(gammas), desc="breakdown threshold",
-              disable=not show(progress), leave=False) as bar:
+              disable=not show_progress(progress), leave=False) as bar:
         for g in gammas:
             ok = rests(g)
             tried.append((g, ok))
