@@ -282,6 +282,38 @@ def test_figure_png_drops_the_alpha_channel_only_of_an_opaque_figure(facecolor, 
     assert np.array_equal(np.asarray(image.convert("RGBA")), drawn)
 
 
+def test_encode_png_round_trips_rgb_and_rgba_and_refuses_other_arrays():
+    import io
+
+    from PIL import Image as PILImage
+
+    rng = np.random.default_rng(3)
+    for channels, mode in ((3, "RGB"), (4, "RGBA")):
+        pixels = rng.integers(0, 256, size=(7, 5, channels), dtype=np.uint8)
+        image = PILImage.open(io.BytesIO(vd.encode_png(pixels)))
+        assert image.mode == mode and image.size == (5, 7)
+        assert np.array_equal(np.asarray(image), pixels)
+    for bad in (np.zeros((4, 4, 3)), np.zeros((4, 4), np.uint8), np.zeros((4, 4, 2), np.uint8)):
+        with pytest.raises(ValueError, match="pixels must be"):
+            vd.encode_png(bad)
+
+
+def test_encode_png_of_a_plot_is_about_as_small_as_a_filtering_encoders():
+    import io
+
+    from matplotlib.figure import Figure
+    from PIL import Image as PILImage
+
+    fig = Figure(figsize=(6.0, 3.0))
+    fig.subplots().plot(np.linspace(0, 10, 2000), np.sin(np.linspace(0, 10, 2000) ** 1.5))
+    png = vd.figure_png(fig)
+    rgb = np.asarray(fig.canvas.buffer_rgba())[..., :3]
+    filtered = io.BytesIO()
+    PILImage.fromarray(np.ascontiguousarray(rgb)).save(filtered, format="png", compress_level=1)
+    # unfiltered rows cost a little size (kB), not a multiple
+    assert len(png) < 1.5 * len(filtered.getvalue())
+
+
 def test_slider_labels_formats_and_continuous_update(live, shown):
     def func(a=0.0059478868928860805, n=3, phi=0.0, mode="x"):
         return "ok"

@@ -23,9 +23,10 @@ from __future__ import annotations
 
 import base64
 import inspect
-import io
 import math
 import re
+import struct
+import zlib
 from collections.abc import Callable, Mapping, Sequence
 from numbers import Real
 from typing import Any, NamedTuple
@@ -44,6 +45,7 @@ __all__ = [
     "animation_html",
     "building_book",
     "default_values",
+    "encode_png",
     "figure_png",
     "interact",
     "relayout_if_needed",
@@ -338,28 +340,48 @@ def figure_png(fig) -> bytes:
     ``fig.savefig`` draws a figure that has a layout engine twice (once to lay it out, once
     to render; ``bbox_inches="tight"`` adds a third pass to measure), so this draws the
     figure once on its Agg canvas (which runs the layout engine in the same pass) and
-    encodes the pixels with Pillow (RGB if the figure is opaque, else RGBA). A figure
-    without an Agg canvas (one made with ``matplotlib.figure.Figure``) gets one.
+    encodes the pixels (:func:`encode_png`: RGB if the figure is opaque, else RGBA). A
+    figure without an Agg canvas (one made with ``matplotlib.figure.Figure``) gets one.
     """
     from matplotlib.backends.backend_agg import FigureCanvasAgg
-    from PIL import Image as PILImage
 
     canvas = fig.canvas if isinstance(fig.canvas, FigureCanvasAgg) else FigureCanvasAgg(fig)
     canvas.draw()
-    size = canvas.get_width_height(physical=True)
-    rgba = canvas.buffer_rgba()
-    pixels = PILImage.frombuffer("RGBA", size, rgba, "raw", "RGBA", 0, 1)
-    if np.asarray(rgba)[..., 3].min() == 255:
-        # an opaque figure (the usual case) loses nothing without its alpha channel, and a
-        # quarter fewer bytes to filter and compress make the encoding about a fifth cheaper
-        pixels = pixels.convert("RGB")
-    buffer = io.BytesIO()
-    pixels.save(buffer, format="png", compress_level=PNG_COMPRESS_LEVEL)
-    return buffer.getvalue()
+    rgba = np.asarray(canvas.buffer_rgba())
+    # an opaque figure (the usual case) loses nothing without its alpha channel, and a
+    # quarter fewer bytes to compress
+    return encode_png(rgba[..., :3] if rgba[..., 3].min() == 255 else rgba)
 
 
-#: zlib level of :func:`figure_png` (1: fast; line plots compress well at any level).
+#: zlib level of :func:`encode_png` (1: fast; line plots compress well at any level).
 PNG_COMPRESS_LEVEL = 1
+
+
+def _png_chunk(kind: bytes, data: bytes) -> bytes:
+    return (struct.pack(">I", len(data)) + kind + data
+            + struct.pack(">I", zlib.crc32(kind + data) & 0xFFFFFFFF))
+
+
+def encode_png(pixels) -> bytes:
+    """PNG bytes of ``pixels``, an ``(height, width, 3 or 4)`` array of 8-bit RGB(A).
+
+    Every row is stored unfiltered (PNG filter type 0) and the whole compressed at zlib level
+    :data:`PNG_COMPRESS_LEVEL`. A general encoder (Pillow's) tries the five PNG filters on
+    every row and keeps the best, which costs about three times the rest of the encoding;
+    on a plot (flat colours, thin lines) the unfiltered rows compress to about the same size
+    (within ~15 %), so a live view's move saves several ms per image for a few kB more.
+    """
+    pixels = np.asarray(pixels)
+    if pixels.dtype != np.uint8 or pixels.ndim != 3 or pixels.shape[2] not in (3, 4):
+        raise ValueError("pixels must be an (height, width, 3 or 4) array of uint8, got "
+                         f"{pixels.dtype} of shape {pixels.shape}")
+    height, width, channels = pixels.shape
+    rows = np.zeros((height, 1 + width * channels), np.uint8)  # column 0: filter type 0
+    rows[:, 1:] = pixels.reshape(height, width * channels)
+    header = struct.pack(">IIBBBBB", width, height, 8, 2 if channels == 3 else 6, 0, 0, 0)
+    return (b"\x89PNG\r\n\x1a\n" + _png_chunk(b"IHDR", header)
+            + _png_chunk(b"IDAT", zlib.compress(rows.tobytes(), PNG_COMPRESS_LEVEL))
+            + _png_chunk(b"IEND", b""))
 
 
 def layout_signature(fig) -> tuple:
