@@ -18,7 +18,7 @@ from matplotlib.ticker import MaxNLocator
 
 from ..display import Slider
 from ..integrate import ContactSolverError
-from .live_canvas import TICK_BINS, LiveCanvas, axis_label, fit_caller_figure
+from .live_canvas import TICK_BINS, LiveCanvas, axis_label, fit_caller_figure, round_limits
 from .vibromotor import ENERGY_TOLERANCE, LENGTH, quiet_run, run_checks, vibromotor
 
 STATE_NAMES = {0: "open", 1: "stick", 2: "slip"}
@@ -193,8 +193,11 @@ class SceneView:
         interact(SceneView(), **VIEW_CONTROLS)
 
     Its canvas is a :class:`~vibrocontact.scenes.live_canvas.LiveCanvas`: the layout, the
-    legends (above the panels; the top one is titled with the model) and the axis labels are
-    drawn once, and a move redraws the curves, ticks and grid only. Given a ``figure``, the
+    legends (above the panels; the top one is titled with the model), the axis labels and
+    both axes' ticks and grid are drawn once, and a move redraws the curves only (and the
+    background when an axis gets new limits: the run's span in time, and values between two
+    ticks, :func:`~vibrocontact.scenes.live_canvas.round_limits`, which stay the same while a
+    slider moves a little). Given a ``figure``, the
     view draws into it with the same layout and leaves its canvas alone. ``simulate`` and
     ``draw`` are the two halves of a call (for timing them apart).
     """
@@ -227,11 +230,14 @@ class SceneView:
                        axis_label(bottom, "x", r"$\bar t = t/T$")]
         for ax in self.axes:
             ax.yaxis.set_major_locator(MaxNLocator(TICK_BINS))
-            # the time axis spans the run, the same at (almost) every move: set by draw only
-            # when it changes, so that it stays in the canvas' background
+            # the time axis spans the run, the value axes lie between two of their ticks
+            # (round_limits): the same at most moves, set by draw only when they change, so
+            # that the axes stay in the canvas' background
             ax.set_autoscalex_on(False)
-        self.canvas = LiveCanvas(figure, static=[top.xaxis, bottom.xaxis],
-                                 labels=self.labels) if live else None
+            ax.set_autoscaley_on(False)
+        self.canvas = LiveCanvas(figure, static=[top.xaxis, top.yaxis, bottom.xaxis,
+                                                 bottom.yaxis], labels=self.labels) \
+            if live else None
 
     def simulate(self, **values):
         """``(run, summary)`` at ``values`` (those of :func:`scene_view`)."""
@@ -256,9 +262,14 @@ class SceneView:
             span = (float(run.t[0]), float(run.t[-1]))
             if self.axes[0].get_xlim() != span:
                 self.axes[0].set_xlim(span)  # shared by both panels
-            for ax in self.axes:
-                ax.relim()
-                ax.autoscale_view()
+            top = (run.u_normal, run.u_tangent, run.u_link)
+            bottom = (run.s_normal, run.s_tangent)
+            for ax, series in zip(self.axes, (top, bottom)):
+                values = np.concatenate(series)
+                values = values[np.isfinite(values)]
+                limits = round_limits(values.min(), values.max()) if values.size else (-1.0, 1.0)
+                if ax.get_ylim() != limits:
+                    ax.set_ylim(limits)
         if self.canvas is None:  # a figure of the caller's: lay it out for its next draw
             fit_caller_figure(self.figure, self.labels)
 
