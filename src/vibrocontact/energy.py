@@ -74,8 +74,10 @@ def balance_growth(balance: np.ndarray, scale: float) -> float:
     # first window shows in it, measured from the lowest envelope before it
     w = max(1, k // 4)
     if w > 1:
-        from numpy.lib.stride_tricks import sliding_window_view
-        env = sliding_window_view(balance, w).max(axis=1)
+        # the maximum over every window balance[i:i + w] (O(k), not O(k w): a window of a
+        # quarter of a 10^4-step run costs more than the run's other checks together)
+        from scipy.ndimage import maximum_filter1d
+        env = maximum_filter1d(balance, w)[w // 2: w // 2 + k - w + 1]
     else:
         env = balance
     rise = float((env - np.minimum.accumulate(env)).max())

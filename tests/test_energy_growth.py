@@ -1,0 +1,31 @@
+"""The energy growth measure: its envelope is the maximum over every trailing window."""
+
+import numpy as np
+import pytest
+
+from vibrocontact.energy import balance_growth
+
+
+def _growth_by_definition(balance, scale):
+    """``max_k (B_k - min_{i<=k} B_i)`` of the envelope ``B_k = max(balance[k:k + w])``,
+    ``w = k/4``, each window's maximum taken one by one."""
+    k = balance.size
+    w = max(1, k // 4)
+    env = np.array([balance[i:i + w].max() for i in range(k - w + 1)])
+    rise = float((env - np.minimum.accumulate(env)).max())
+    if rise > 0.0:
+        return rise / scale
+    return float(np.diff(env).max() / scale) if env.size > 1 else 0.0
+
+
+@pytest.mark.parametrize("size", [2, 3, 7, 8, 9, 40, 41, 1001])
+@pytest.mark.parametrize("shape", ["walk", "falling", "jump"])
+def test_balance_growth_equals_its_definition(size, shape):
+    rng = np.random.default_rng(size)
+    if shape == "walk":
+        balance = np.cumsum(rng.standard_normal(size))
+    elif shape == "falling":  # no rise at all: the largest fall per step of the envelope
+        balance = -np.cumsum(rng.random(size))
+    else:  # flat, then energy created late in the run
+        balance = np.where(np.arange(size) > 0.8 * size, 1.0, 0.0)
+    assert balance_growth(balance, 2.0) == _growth_by_definition(balance, 2.0)
