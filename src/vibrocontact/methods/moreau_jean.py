@@ -40,6 +40,8 @@ import scipy.linalg as sla
 from numba import njit
 
 from .._kernel import band_cho_solve, band_matvec_add, keep_step, ready
+from ..loop_parts import (add_columns, largest_speed, load_at, loop_sizes, project_rows,
+                          rest_count)
 from ..contact_lcp import solve_contact, workspace as lcp_workspace
 from ..problem import NORMAL, Problem, band, check_scalar, reject_continuous_part
 from ..result import ContactSolverError, Result, allocate, build_result
@@ -58,13 +60,10 @@ def run_moreau_jean(Lw, Ms, Cs, Ks, has_damping, rows, Yw, D, kind, has_t, kf, k
     5 non-finite. ``counts``: [contact solves, Lemke pivots, re-solves with k_s at a stop].
     The kept steps are stored as in the constraint loop (:func:`vibrocontact._kernel.keep_step`;
     ``L0``, ``L1`` are not written: this method has no multipliers)."""
-    rest_count = 0
-    vpeak = 0.0
-    nsteps = plan[0]
-    n = U.shape[1]
-    c = kind.shape[0]
-    fn_last = fn_grid.shape[0] - 1  # one row when no pair has a prescribed force
+    nsteps, n, c, fn_last = loop_sizes(plan, U, kind, fn_grid)
     m2 = 2 * c
+    resting = 0  # consecutive steps at rest
+    vpeak = 0.0
     u = u0.copy()
     v = v0.copy()
     U[0] = u
@@ -78,6 +77,7 @@ def run_moreau_jean(Lw, Ms, Cs, Ks, has_damping, rows, Yw, D, kind, has_t, kf, k
     Rn = np.zeros(n)
     R1 = np.zeros(n)
     yfree = np.zeros(m2)
+    vnew = np.zeros(n)
     yold = np.zeros(m2)
     ru = np.zeros(m2)
     p = np.zeros(m2)
@@ -105,33 +105,12 @@ def run_moreau_jean(Lw, Ms, Cs, Ks, has_damping, rows, Yw, D, kind, has_t, kf, k
             band_matvec_add(Cs, v, -h * (1.0 - theta), rhs)
         band_matvec_add(Ks, tmp, -h, rhs)
         if load_mode != 0:
+            load_at(k, load_mode, load_grid, load_vecs, load_sig, Rn)
+            load_at(k + 1, load_mode, load_grid, load_vecs, load_sig, R1)
             for i in range(n):
-                if load_mode == 1:
-                    Rn[i] = load_grid[k, i]
-                    R1[i] = load_grid[k + 1, i]
-                else:
-                    s0 = 0.0
-                    s1 = 0.0
-                    for q in range(load_vecs.shape[1]):
-                        s0 += load_vecs[i, q] * load_sig[k, q]
-                        s1 += load_vecs[i, q] * load_sig[k + 1, q]
-                    Rn[i] = s0
-                    R1[i] = s1
                 rhs[i] += h * ((1.0 - theta) * Rn[i] + theta * R1[i])
         band_cho_solve(Lw, rhs, vfree)
-        for r in range(m2):
-            s0 = 0.0
-            s1 = 0.0
-            s2 = 0.0
-            for i in range(n):
-                wr = rows[r, i]
-                if wr != 0.0:
-                    s0 += wr * vfree[i]
-                    s1 += wr * v[i]
-                    s2 += wr * u[i]
-            yfree[r] = s0
-            yold[r] = s1
-            ru[r] = s2
+        project_rows(rows, m2, vfree, v, u, yfree, yold, ru)
         for j in range(c):
             if kind[j] == NORMAL:
                 active[j] = gap[j] - (ru[2 * j] + 0.5 * h * yold[2 * j]) <= 0.0
@@ -178,10 +157,9 @@ def run_moreau_jean(Lw, Ms, Cs, Ks, has_damping, rows, Yw, D, kind, has_t, kf, k
             sg_prev[j] = sg[j]
         ITERS[row] = sweeps
         finite = True
+        add_columns(vfree, Yw, p, m2, vnew)
         for i in range(n):
-            vn = vfree[i]
-            for r in range(m2):
-                vn += Yw[i, r] * p[r]
+            vn = vnew[i]
             A[row, i] = (vn - v[i]) / h  # mean acceleration over the step
             u[i] += h * ((1.0 - theta) * v[i] + theta * vn)
             v[i] = vn
@@ -214,17 +192,11 @@ def run_moreau_jean(Lw, Ms, Cs, Ks, has_damping, rows, Yw, D, kind, has_t, kf, k
         cur = row
         row = keep_step(k + 1, row, plan, keep, U, ST, SN, STI, ITERS, ext, ext_step, pair_tot,
                         pair_cnt, iter_hist)
-        vmax = 0.0
-        for i in range(n):
-            vmax = max(vmax, abs(v[i]))
+        vmax = largest_speed(v)
         vpeak = max(vpeak, vmax)
         if (k + 1) * h >= rest_from:
-            resting = vmax <= (rest_tol if rest_tol > 0.0 else 1e-6 * vpeak)
-            for j in range(c):
-                if ST[cur, j] == SLIP and has_t[j] and kf[j] > 0.0:
-                    resting = False
-            rest_count = rest_count + 1 if resting else 0
-            if rest_count >= 3:
+            resting = rest_count(resting, vmax, vpeak, rest_tol, ST[cur], has_t, kf, SLIP)
+            if resting >= 3:
                 return 1, k + 1
     return 0, nsteps
 

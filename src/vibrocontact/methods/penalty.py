@@ -38,6 +38,8 @@ import scipy.linalg as sla
 from numba import njit
 
 from .._kernel import band_cho_solve, band_matvec_add, keep_step
+from ..loop_parts import (add_columns, largest_speed, load_at, loop_sizes, project_rows,
+                          rest_count)
 from ..problem import NORMAL, Problem, band, check_scalar, reject_continuous_part
 from ..result import ContactSolverError, Result, allocate, build_result
 from .constraint import check_newmark
@@ -169,13 +171,10 @@ def run_force_laws(Lfac, Ms, Cs, Ks, has_damping, rows, Y, DA, kind, has_t, kf, 
     The kept steps are stored as in the constraint loop (:func:`vibrocontact._kernel.keep_step`;
     ``L0``, ``L1`` are not written: this family has no multipliers).
     """
-    rest_count = 0
-    vpeak = 0.0
-    nsteps = plan[0]
-    n = U.shape[1]
-    c = kind.shape[0]
-    fn_last = fn_grid.shape[0] - 1  # one row when no pair has a prescribed force
+    nsteps, n, c, fn_last = loop_sizes(plan, U, kind, fn_grid)
     m2 = 2 * c
+    resting = 0  # consecutive steps at rest
+    vpeak = 0.0
     b0 = 0.5 * beta0 * dt * dt
     b1 = beta1 * dt
     # every array of the loop is a row of the workspace (zeros, from force_workspace)
@@ -203,15 +202,8 @@ def run_force_laws(Lfac, Ms, Cs, Ks, has_damping, rows, Y, DA, kind, has_t, kf, 
     for k in range(nsteps):
         fk = min(k + 1, fn_last)
         t1 = (k + 1) * dt
-        if load_mode == 1:
-            for i in range(n):
-                R[i] = load_grid[k + 1, i]
-        elif load_mode == 2:
-            for i in range(n):
-                s = 0.0
-                for q in range(load_vecs.shape[1]):
-                    s += load_vecs[i, q] * load_sig[k + 1, q]
-                R[i] = s
+        if load_mode != 0:
+            load_at(k + 1, load_mode, load_grid, load_vecs, load_sig, R)
         for i in range(n):
             q0[i] = u[i] + dt * v[i] + 0.5 * dt * dt * a[i]
             q1[i] = v[i] + dt * a[i]
@@ -221,19 +213,7 @@ def run_force_laws(Lfac, Ms, Cs, Ks, has_damping, rows, Y, DA, kind, has_t, kf, 
             band_matvec_add(Cs, q1, -1.0, G)
         band_matvec_add(Ks, q0, -1.0, G)
         band_cho_solve(Lfac, G, d0)
-        for r in range(m2):
-            s0 = 0.0
-            s1 = 0.0
-            s2 = 0.0
-            for i in range(n):
-                wr = rows[r, i]
-                if wr != 0.0:
-                    s0 += wr * d0[i]
-                    s1 += wr * q0[i]
-                    s2 += wr * q1[i]
-            rfree[r] = s0
-            rq0[r] = s1
-            rq1[r] = s2
+        project_rows(rows, m2, d0, q0, q1, rfree, rq0, rq1)
         # Newton on phi = F(x(phi), w(phi)), warm-started from the forces at t_n
         converged = False
         it = 0
@@ -287,10 +267,9 @@ def run_force_laws(Lfac, Ms, Cs, Ks, has_damping, rows, Y, DA, kind, has_t, kf, 
             return 3, k + 1
         ITERS[row] = it
         finite = True
+        add_columns(d0, Y, phi, m2, G)  # G, free after the solve: the step's increment
         for i in range(n):
-            dd = d0[i]
-            for r in range(m2):
-                dd += Y[i, r] * phi[r]
+            dd = G[i]
             u[i] = q0[i] + b0 * dd
             v[i] = q1[i] + b1 * dd
             a[i] = a[i] + dd
@@ -329,17 +308,11 @@ def run_force_laws(Lfac, Ms, Cs, Ks, has_damping, rows, Y, DA, kind, has_t, kf, 
                         pair_cnt, iter_hist)
         for r in range(m2):
             phi_prev[r] = phi[r]
-        vmax = 0.0
-        for i in range(n):
-            vmax = max(vmax, abs(v[i]))
+        vmax = largest_speed(v)
         vpeak = max(vpeak, vmax)
         if t1 >= rest_from:
-            resting = vmax <= (rest_tol if rest_tol > 0.0 else 1e-6 * vpeak)
-            for j in range(c):
-                if ST[cur, j] == SLIP and has_t[j] and kf[j] > 0.0:
-                    resting = False
-            rest_count = rest_count + 1 if resting else 0
-            if rest_count >= 3:
+            resting = rest_count(resting, vmax, vpeak, rest_tol, ST[cur], has_t, kf, SLIP)
+            if resting >= 3:
                 return 1, k + 1
     return 0, nsteps
 
