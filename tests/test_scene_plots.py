@@ -271,21 +271,32 @@ def test_the_background_is_kept_while_nothing_in_it_changes(view_class, controls
     assert np.array_equal(_rgba(png), _full_draw(view.figure))
 
 
-def test_new_limits_of_an_axis_redraw_the_background_without_a_new_layout():
+@pytest.mark.parametrize("view_class, controls, func, slider", VIEWS)
+def test_new_limits_of_an_axis_redraw_only_the_axes_over_the_kept_base(view_class, controls,
+                                                                       func, slider):
     """An axis of the background set to new limits whose tick labels fit the layout's room
-    is drawn again without solving the layout; a legend that changes lays the figure out."""
-    view = ukp_plots.ReplayView()
+    is drawn again over the kept base (no new layout, legends and labels not drawn again);
+    a patch inside the axes draws the whole background; a legend that changes lays the
+    figure out. Each time the image equals the full drawing."""
+    view = view_class()
     view()
     vd.figure_png(view.figure)
-    draws, layouts = view.canvas.background_draws, view.canvas.layouts
-    lo, hi = view.axes[0].get_ylim()
-    view.axes[0].set_ylim(lo, hi + 0.5)  # the same tick label widths, one tick more
+    canvas = view.canvas
+    draws, axes, layouts = canvas.background_draws, canvas.axes_draws, canvas.layouts
+    for ax in view.axes:
+        lo, hi = ax.get_ylim()
+        ax.set_ylim(lo, hi + 0.25 * (hi - lo))  # the same tick label widths, more ticks
+        png = vd.figure_png(view.figure)
+        assert np.array_equal(_rgba(png), _full_draw(view.figure))
+    assert (canvas.background_draws, canvas.axes_draws, canvas.layouts) == \
+        (draws, axes + 2, layouts)
+    view.axes[0].patch.set_facecolor("0.97")
     png = vd.figure_png(view.figure)
-    assert (view.canvas.background_draws, view.canvas.layouts) == (draws + 1, layouts)
+    assert (canvas.background_draws, canvas.layouts) == (draws + 1, layouts)
     assert np.array_equal(_rgba(png), _full_draw(view.figure))
     view.axes[0].get_legend().set_title("changed")
     png = vd.figure_png(view.figure)
-    assert (view.canvas.background_draws, view.canvas.layouts) == (draws + 2, layouts + 1)
+    assert (canvas.background_draws, canvas.layouts) == (draws + 2, layouts + 1)
     assert np.array_equal(_rgba(png), _full_draw(view.figure))
 
 

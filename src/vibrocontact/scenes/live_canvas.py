@@ -21,8 +21,11 @@ out of date, and the layout solved again before only when it must be: the layout
 figure's size or dpi changed, an artist the layout makes room for (a legend, a title, an axis
 label) changed (matplotlib marks it ``stale``), or the tick labels reach out of the axes
 further than the layout made room for (or, at the y axis, a digit less far, which would leave
-a gap before the axis label); the pixels alone when another background artist changed (an
-axis set to new limits, a patch inside the axes). A saved figure
+a gap before the axis label); the pixels alone when another background artist changed (a
+patch inside the axes). The background is kept in two layers: the *base* (all of it but the
+axes of the background: their ticks, tick labels and grid) and the axes drawn over it; an
+axis set to new limits draws the axes again over the kept base (about half the cost of the
+whole background: legends, axis labels and faces are not drawn again). A saved figure
 (``savefig``) is always drawn in full. The image equals a full draw of the same figure
 (tests/test_scene_plots.py compares the pixels).
 
@@ -225,10 +228,11 @@ class LiveCanvas(FigureCanvasAgg):
     """Agg canvas of a live view's figure: background drawn once, moving artists redrawn.
 
     ``static`` are artists of the background besides the figure and axes faces, legends and
-    titles (e.g. the axis labels of :func:`axis_label`, or an axis whose ticks never change);
-    ``labels`` are the axis labels that :func:`fit_layout` places. ``background_draws`` and
-    ``moving_draws`` count the two kinds of draw, ``layouts`` the background draws that
-    solved the layout first (for tests and the benchmark).
+    titles (e.g. the axis labels of :func:`axis_label`, or an axis whose ticks change only
+    with its limits); ``labels`` are the axis labels that :func:`fit_layout` places.
+    ``background_draws`` and ``moving_draws`` count the two kinds of draw, ``axes_draws`` the
+    times only the background's axes were drawn again over the base, ``layouts`` the
+    background draws that solved the layout first (for tests and the benchmark).
     """
 
     def __init__(self, figure, static=(), labels=()):
@@ -236,11 +240,13 @@ class LiveCanvas(FigureCanvasAgg):
         self.labels = list(labels)
         self.static = list(static) + self.labels
         self._background = None
+        self._base = None  # the background without its axes (see _tick_layers)
         self._key = None
         self._room = None
         self._metrics = {}
         self._labels_pinned = set()
         self.background_draws = 0
+        self.axes_draws = 0
         self.layouts = 0
         self.moving_draws = 0
 
@@ -251,6 +257,16 @@ class LiveCanvas(FigureCanvasAgg):
             out += [ax.patch, ax.title]
             if ax.get_legend() is not None:
                 out.append(ax.get_legend())
+        return out
+
+    def _tick_layers(self):
+        """The axes (``XAxis``, ``YAxis``) of the background, in the order a full draw draws
+        them: drawn over the base when only they changed."""
+        static = {id(a) for a in self.static}
+        out = []
+        for ax in sorted(self.figure.axes, key=lambda a: a.get_zorder()):
+            out += [axis for axis in sorted((ax.xaxis, ax.yaxis), key=lambda a: a.get_zorder())
+                    if id(axis) in static]
         return out
 
     def _mark_moving(self) -> None:
@@ -278,8 +294,9 @@ class LiveCanvas(FigureCanvasAgg):
         return out
 
     def _out_of_date(self, renderer):
-        """``None`` (the background is up to date), ``"draw"`` (draw it again: an artist
-        inside the axes or an axis changed) or ``"layout"`` (lay the figure out first)."""
+        """``None`` (the background is up to date), ``"axes"`` (only axes of the background
+        changed: draw them again over the base), ``"draw"`` (draw it again: another artist
+        inside the axes changed) or ``"layout"`` (lay the figure out first)."""
         if self._background is None or self._key != (renderer.width, renderer.height,
                                                      self.figure.dpi):
             return "layout"
@@ -292,7 +309,10 @@ class LiveCanvas(FigureCanvasAgg):
             return "layout"
         # the tick labels fit the layout's room (checked above): an axis with new limits,
         # or a patch inside the axes, needs the pixels drawn again, not a new layout
-        return "draw" if any(a.stale for a in self._background_artists()) else None
+        stale = {id(a) for a in self._background_artists() if a.stale}
+        if not stale:
+            return None
+        return "axes" if stale <= {id(a) for a in self._tick_layers()} else "draw"
 
     def draw_background(self, layout: bool = True) -> None:
         """Solve the layout (unless ``layout=False``) and draw the background again (the
@@ -304,14 +324,37 @@ class LiveCanvas(FigureCanvasAgg):
             self._room = fit_layout(fig, self.labels, renderer)
             self.layouts += 1
         renderer.clear()
-        fig.draw(renderer)  # the animated (moving) artists are left out
+        layers = self._tick_layers()
+        for axis in layers:  # left out of the base, drawn over it
+            axis.set_animated(True)
+        try:
+            fig.draw(renderer)  # the animated (moving) artists are left out
+        finally:
+            for axis in layers:
+                axis.set_animated(False)
+        self._base = self.copy_from_bbox(fig.bbox)
+        self._draw_tick_layers(renderer, layers)
         for artist in self._background_artists():
             # drawn into the kept buffer (an empty text is skipped by its draw and would
             # otherwise stay stale): a change from now on marks it stale again
             artist.stale = False
-        self._background = self.copy_from_bbox(fig.bbox)
         self._key = (renderer.width, renderer.height, fig.dpi)
         self.background_draws += 1
+
+    def _draw_tick_layers(self, renderer, layers) -> None:
+        """Draw the background's axes over the base (in the buffer) and keep the result as
+        the background."""
+        for axis in layers:
+            axis.draw(renderer)
+            axis.stale = False
+        self._background = self.copy_from_bbox(self.figure.bbox)
+
+    def draw_tick_layers(self) -> None:
+        """Draw the background's axes again over the kept base (after new limits)."""
+        renderer = self.get_renderer()
+        self.restore_region(self._base)
+        self._draw_tick_layers(renderer, self._tick_layers())
+        self.axes_draws += 1
 
     def draw(self) -> None:
         """Render the figure: the kept background, then the moving artists over it."""
@@ -320,7 +363,10 @@ class LiveCanvas(FigureCanvasAgg):
         for ax in fig.axes:
             ax.get_xlim(), ax.get_ylim()  # apply pending autoscaling before measuring ticks
         stale = self._out_of_date(renderer)
-        if stale:
+        if stale == "axes":
+            self._mark_moving()
+            self.draw_tick_layers()
+        elif stale:
             self.draw_background(layout=stale == "layout")
         else:
             self._mark_moving()  # children added since the last background are moving
