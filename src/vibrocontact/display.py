@@ -377,7 +377,9 @@ def encode_png(pixels) -> bytes:
                          f"{pixels.dtype} of shape {pixels.shape}")
     height, width, channels = pixels.shape
     rows = np.zeros((height, 1 + width * channels), np.uint8)  # column 0: filter type 0
-    rows[:, 1:] = pixels.reshape(height, width * channels)
+    target = rows[:, 1:]
+    target.shape = (height, width, channels)  # a view (no copy), or an error
+    target[...] = pixels  # one copy, also of a strided array (RGB out of the RGBA buffer)
     header = struct.pack(">IIBBBBB", width, height, 8, 2 if channels == 3 else 6, 0, 0, 0)
     return (b"\x89PNG\r\n\x1a\n" + _png_chunk(b"IHDR", header)
             + _png_chunk(b"IDAT", zlib.compress(rows.tobytes(), PNG_COMPRESS_LEVEL))
