@@ -1,5 +1,6 @@
 """The scenes' live views: sliders that start on their grid, figures drawn once and updated."""
 
+import base64
 import io
 import math
 
@@ -396,3 +397,45 @@ def test_animation_resolves_the_drive_period_and_stays_small():
     assert len(html.data.encode()) / 10 * frames < 4 * 2**20
     with pytest.raises(ValueError, match="frames_per_period"):
         ukp_plots.animate_step(run, frames_per_period=1)
+
+
+def test_saved_animation_draws_the_static_parts_once_and_shows_the_same_frames(monkeypatch):
+    """A saved frame is the full figure redrawn (up to a few pixels where a moving line
+    crosses a spine) although only the moving artists are drawn per frame; afterwards
+    the figure is as it was."""
+    from matplotlib.text import Text
+
+    from vibrocontact.scenes.ukp import ukp
+
+    run = ukp(elements=2)
+    anim = ukp_plots.animate_step(run, frames=6, dpi=40)
+    fig = anim._fig
+    visible = [a.get_visible() for ax in fig.axes for a in ax.get_children()]
+    engine = fig.get_layout_engine()
+    drawn = []  # the visible texts drawn, and "frame" where a frame's artists were updated
+    draw_text, draw_frame = Text.draw, anim._func
+    monkeypatch.setattr(Text, "draw", lambda self, r: (
+        self.get_visible() and self.get_text() and drawn.append(self), draw_text(self, r))[1])
+    anim._func = lambda k: (drawn.append("frame"), draw_frame(k))[1]
+    html = anim.to_jshtml()
+    monkeypatch.undo()
+    anim._func = draw_frame
+    label = fig.axes[0].texts[-1]  # the time and displacement line, the one moving text
+    first_frame = drawn.index("frame")
+    assert len(drawn[:first_frame]) > 20  # ticks, labels, legend: drawn before the frames
+    in_frames = [t for t in drawn[first_frame:] if t != "frame"]
+    assert set(in_frames) == {label} and len(in_frames) >= 6
+    assert [a.get_visible() for ax in fig.axes for a in ax.get_children()] == visible
+    assert fig.get_layout_engine() is engine
+    saved = [np.asarray(Image.open(io.BytesIO(base64.b64decode(
+        chunk.split('"')[0].replace("\\\n", ""))))) for chunk in
+        html.split("data:image/png;base64,")[1:]]
+    assert len(saved) == 6
+    for k, frame in enumerate(saved):  # the same frame by matplotlib's full redraw
+        anim._func(k)
+        buffer = io.BytesIO()
+        fig.savefig(buffer, format="png", dpi=fig.dpi)
+        full = np.asarray(Image.open(buffer))
+        assert frame.shape == full.shape
+        differ = np.abs(frame.astype(int) - full.astype(int)).max(axis=-1) > 0
+        assert differ.sum() < 1e-3 * differ.size, k

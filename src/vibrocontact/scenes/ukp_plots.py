@@ -13,6 +13,9 @@ from collections import OrderedDict
 from dataclasses import dataclass, replace
 
 import numpy as np
+from matplotlib import rcParams
+from matplotlib.animation import FuncAnimation
+from matplotlib.artist import Artist
 from matplotlib.ticker import MaxNLocator
 
 from .. import ContactSolverError, friction_laws
@@ -304,10 +307,11 @@ def animate_step(run: UKPRun, frames: int | None = None, rod_length: float = 6.0
     against each other but the rod's length is not); each node sits at ``x_i + u_i(t)``.
     Below it, the envelope: the right end ``U~_N`` and the rod displacement over the whole
     run (grey), the animated stretch shaded, and the part shown so far in colour. Embed with
-    :func:`vibrocontact.display.animation_html` (which closes the figure).
+    :func:`vibrocontact.display.animation_html` (which closes the figure). Saving draws
+    the figure's static parts (axes, ticks, labels, the envelope) once, as one image
+    behind the moving artists, and keeps its layout fixed while the frames are drawn.
     """
     plt = _plt()
-    from matplotlib.animation import FuncAnimation
 
     period = 2 * math.pi / run.parameters["omega"]
     if frames is None:
@@ -367,7 +371,79 @@ def animate_step(run: UKPRun, frames: int | None = None, rod_length: float = 6.0
         label.set_text(f"t = {run.t[i]:5.1f} ({phase})   U = {run.displacement[i]:.3f}")
         return rod, nodes, ends, trace, trace_end, label
 
-    return FuncAnimation(fig, draw, frames=len(idx), interval=interval_ms, blit=False)
+    return _BackdropAnimation(fig, draw, (rod, nodes, ends, trace, trace_end, label),
+                              frames=len(idx), interval=interval_ms)
+
+
+class _BackdropAnimation(FuncAnimation):
+    """A ``FuncAnimation`` (``blit=False``) of ``func`` that, when saved, renders every artist
+    of ``fig`` but ``moving`` once (at the saving dpi) and shows that image behind the moving
+    artists in every frame, with the layout solved once. A frame then draws only the moving
+    artists: text and tick layout, which cost most of a full redraw (0.1-0.3 s a frame),
+    happen once. After the save the figure is as before."""
+
+    def __init__(self, fig, func, moving, **kwargs):
+        super().__init__(fig, func, blit=False, **kwargs)
+        self.moving = tuple(moving)
+
+    def save(self, filename, writer=None, fps=None, dpi=None, *args, **kwargs):
+        # the dpi FuncAnimation.save itself would use
+        dpi = rcParams["savefig.dpi"] if dpi is None else dpi
+        dpi = self._fig.dpi if dpi == "figure" else float(dpi)
+        restore = _draw_backdrop(self._fig, self.moving, dpi)
+        try:
+            return super().save(filename, writer, fps, dpi, *args, **kwargs)
+        finally:
+            restore()
+
+
+class _Pixels(Artist):
+    """An RGBA image (``uint8``, rows top to bottom, the canvas' size) copied onto the canvas
+    as it is: a figure image without the resampling (about 40 ms a frame at 600 x 340)."""
+    zorder = -1
+
+    def __init__(self, pixels: np.ndarray):
+        super().__init__()
+        # the renderer takes the rows bottom to top, and a writable array
+        self.pixels = np.array(pixels[::-1], np.uint8)
+
+    def draw(self, renderer):
+        gc = renderer.new_gc()
+        renderer.draw_image(gc, 0, 0, self.pixels)
+        gc.restore()
+
+
+def _draw_backdrop(fig, moving, dpi: float):
+    """Render ``fig`` without the ``moving`` artists at ``dpi`` into an image placed behind
+    them (:class:`_Pixels`, pixel for pixel at that dpi); hide the artists it shows and fix
+    the layout. Returns the function that undoes all of it."""
+    import io
+
+    shown = {id(a) for a in moving}
+    was_visible = [(a, a.get_visible()) for a in moving]
+    for a in moving:
+        a.set_visible(False)
+    buffer = io.BytesIO()
+    fig.savefig(buffer, format="rgba", dpi=dpi)  # the layout engine places the axes here
+    for a, visible in was_visible:
+        a.set_visible(visible)
+    height = int(fig.get_figheight() * dpi)  # as Agg sizes its canvas
+    pixels = np.frombuffer(buffer.getvalue(), np.uint8).reshape(height, -1, 4)
+    engine = fig.get_layout_engine()
+    fig.set_layout_engine("none")  # the axes stay where the render above put them
+    static = [a for ax in fig.axes for a in ax.get_children()
+              if id(a) not in shown and a.get_visible()]
+    for a in static:
+        a.set_visible(False)
+    image = fig.add_artist(_Pixels(pixels))
+
+    def restore():
+        image.remove()
+        for a in static:
+            a.set_visible(True)
+        fig.set_layout_engine(engine)
+
+    return restore
 
 
 # ------------------------------------------------------------------ widget
