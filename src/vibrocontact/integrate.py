@@ -5,6 +5,7 @@ import inspect
 
 import numpy as np
 
+from .driver import Family
 from .methods import METHODS
 from .model import _integer, _is_number, _real, _real_array, _type_name
 from .problem import prepare
@@ -39,7 +40,8 @@ def integrate(model, contacts, u0, v0, t_end, dt, *, method: str = "constraint",
         than half of the machine's memory is refused before anything is allocated, with the
         size it needs (see :func:`vibrocontact.problem.check_run_size` and
         :func:`vibrocontact.problem.run_bytes`).
-    method : ``"constraint"`` (default); see ``vibrocontact.methods.METHODS`` for the others.
+    method : ``"constraint"`` (default); see ``vibrocontact.methods.METHODS`` for the others; or
+        a :class:`vibrocontact.driver.Family` (a family of one's own, run by the same driver).
     penetration_tolerance : allowed initial penetration ``n @ u0 - gap`` (length units, >= 0).
     save_every : integer k >= 1: save every k-th step and the last one (default: every step).
     t_eval : strictly increasing times in ``[0, t_end]``: save only the grid steps nearest to
@@ -120,12 +122,15 @@ def integrate(model, contacts, u0, v0, t_end, dt, *, method: str = "constraint",
     ...
     TypeError: method='constraint' has no option 'beta'; its options are beta0, beta1, ...
     """
-    if not isinstance(method, str):
-        raise TypeError(f"method must be a string, one of {', '.join(map(repr, METHODS))}; "
-                        f"got {method!r} ({_type_name(method)})")
-    if method not in METHODS:
+    if isinstance(method, Family):
+        runner, method = method, method.name
+    elif not isinstance(method, str):
+        raise TypeError(f"method must be a string, one of {', '.join(map(repr, METHODS))}, or "
+                        f"a vibrocontact.driver.Family; got {method!r} ({_type_name(method)})")
+    elif method not in METHODS:
         raise ValueError(f"unknown method {method!r}; available: {', '.join(map(repr, METHODS))}")
-    runner = METHODS[method]
+    else:
+        runner = METHODS[method]
     options = check_options(method, runner, options)
     problem = prepare(model, contacts, u0, v0, t_end, dt, penetration_tolerance, save_every,
                       t_eval)
@@ -217,7 +222,10 @@ runner checks it)."""
 
 
 def method_options(runner) -> list[str]:
-    """Names of a method runner's options: its keyword parameters after the problem."""
+    """Names of a method's options: a :class:`~vibrocontact.driver.Family`'s, or a plain
+    runner's keyword parameters after the problem."""
+    if isinstance(runner, Family):
+        return runner.options()
     params = list(inspect.signature(runner).parameters.values())[1:]
     return [p.name for p in params if p.kind in (p.KEYWORD_ONLY, p.POSITIONAL_OR_KEYWORD)]
 
@@ -226,7 +234,8 @@ def check_options(method: str, runner, options: dict) -> dict:
     """Refuse options the method does not have (TypeError listing its options); check the type
     and range of the known ones (:data:`OPTION_CHECKS`); return them converted (floats, ints)."""
     names = method_options(runner)
-    takes_any = any(p.kind == p.VAR_KEYWORD for p in inspect.signature(runner).parameters.values())
+    takes_any = not isinstance(runner, Family) and any(
+        p.kind == p.VAR_KEYWORD for p in inspect.signature(runner).parameters.values())
     unknown = [k for k in options if k not in names]
     if unknown and not takes_any:
         s = "s" if len(unknown) > 1 else ""

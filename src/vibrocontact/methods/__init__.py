@@ -1,5 +1,8 @@
 """The method families behind ``integrate(..., method=...)``: name -> runner(problem, **options).
 
+Each family is a :class:`vibrocontact.driver.Family` (its name and its set-up), run by the one
+driver, :func:`vibrocontact.driver.drive`; adding a family is a module and a line below.
+
 * ``"constraint"``: family 1, the paper's method (GN22 + Lagrange multipliers + active set).
 * ``"coulomb-plus"``: family 4, the same runner; the continuous friction part (13)/(20) is set on
   each pair with ``Contact(friction_gamma=...)``.

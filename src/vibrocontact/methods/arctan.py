@@ -21,16 +21,15 @@ import math
 
 import numpy as np
 
+from ..driver import Family, Prepared
 from ..problem import NORMAL, Problem, check_scalar
-from ..result import Result
-from .penalty import LAW_ARCTAN, RESET_SATURATED, run_forces
+from .penalty import LAW_ARCTAN, RESET_SATURATED, forces_setup
 
 
-def run(problem: Problem, *, alpha: float = 1e3, beta0: float = 0.5, beta1: float = 0.5,
-        normal_stiffness=None, normal_damping=0.0, newton_tol: float = 1e-10,
-        newton_max: int = 30, stick_velocity: float | None = None,
-        energy_tolerance: float = 1e-2, stop_at_rest: float | None = None,
-        rest_velocity: float | None = None) -> Result:
+def setup(problem: Problem, rest, *, alpha: float = 1e3, beta0: float = 0.5,
+          beta1: float = 0.5, normal_stiffness=None, normal_damping=0.0,
+          newton_tol: float = 1e-10, newton_max: int = 30,
+          stick_velocity: float | None = None) -> Prepared:
     """Family 2: GN22 + regularised friction (3'), each step by Newton's method.
 
     Options
@@ -45,9 +44,9 @@ def run(problem: Problem, *, alpha: float = 1e3, beta0: float = 0.5, beta1: floa
     stick_velocity : the regularised law has no true stick; a pair is *reported* sticking
         (state 1) while its slip speed is below this (default ``1/alpha``, where (3') gives half
         the Coulomb force). It does not change the dynamics.
-    energy_tolerance : see :func:`vibrocontact.energy.check_energy`.
-    stop_at_rest, rest_velocity : as for ``"constraint"`` (a creeping pair counts as slipping
-        while its speed exceeds ``stick_velocity``).
+    energy_tolerance, stop_at_rest, rest_velocity : the driver's (:mod:`vibrocontact.driver`), as
+        for ``"constraint"`` (a creeping pair counts as slipping while its speed exceeds
+        ``stick_velocity``).
 
     Raises ContactSolverError (naming the step) when Newton does not converge.
     """
@@ -61,12 +60,15 @@ def run(problem: Problem, *, alpha: float = 1e3, beta0: float = 0.5, beta1: floa
         normal_stiffness = 0.0
     stick_velocity = 1.0 / alpha if stick_velocity is None else check_scalar("stick_velocity",
                                                                              stick_velocity)
-    return run_forces(problem, method="arctan", law=LAW_ARCTAN, beta0=beta0, beta1=beta1,
-                      alpha=alpha, normal_stiffness=normal_stiffness,
-                      normal_damping=normal_damping, tangent_stiffness=0.0, tangent_damping=0.0,
-                      reset=RESET_SATURATED, newton_tol=newton_tol, newton_max=newton_max,
-                      stick_velocity=stick_velocity, energy_tolerance=energy_tolerance,
-                      stop_at_rest=stop_at_rest, rest_velocity=rest_velocity)
+    return forces_setup(problem, rest, method="arctan", law=LAW_ARCTAN, beta0=beta0,
+                        beta1=beta1, alpha=alpha, normal_stiffness=normal_stiffness,
+                        normal_damping=normal_damping, tangent_stiffness=0.0,
+                        tangent_damping=0.0, reset=RESET_SATURATED, newton_tol=newton_tol,
+                        newton_max=newton_max, stick_velocity=stick_velocity)
+
+
+FAMILY = Family("arctan", setup)
+run = FAMILY  # the family's runner: run(problem, **options) -> Result
 
 
 def creep_speed(push: float, kf_fn: float, alpha: float) -> float:

@@ -32,21 +32,19 @@ again with ``k_s`` for it, so a slip that stops sticks while the holding force s
 """
 from __future__ import annotations
 
-import math
-import time
 
 import numpy as np
 import scipy.linalg as sla
 from numba import njit
 
-from .._kernel import band_cho_solve, band_matvec_add, keep_step, ready
+from .._kernel import band_cho_solve, band_matvec_add, keep_step
+from ..contact_lcp import solve_contact, workspace as lcp_workspace
+from ..contact_states import OPEN, SLIP, STICK
+from ..driver import Family, Prepared
 from ..loop_parts import (add_columns, largest_speed, load_at, loop_sizes, project_rows,
                           rest_count)
-from ..contact_lcp import solve_contact, workspace as lcp_workspace
 from ..problem import NORMAL, Problem, band, check_scalar, reject_continuous_part
-from ..result import ContactSolverError, Result, allocate, build_result
-from ..energy import check_energy
-from ..contact_states import OPEN, SLIP, STICK
+from ..result import ContactSolverError, allocate
 
 
 @njit(cache=True)
@@ -201,9 +199,8 @@ def run_moreau_jean(Lw, Ms, Cs, Ks, has_damping, rows, Yw, D, kind, has_t, kf, k
     return 0, nsteps
 
 
-def run(problem: Problem, *, theta: float = 0.5, restitution: float = 0.0,
-        tolerance: float = 1e-12, max_sweeps: int = 200, energy_tolerance: float = 1e-2,
-        stop_at_rest: float | None = None, rest_velocity: float | None = None) -> Result:
+def setup(problem: Problem, rest, *, theta: float = 0.5, restitution: float = 0.0,
+          tolerance: float = 1e-12, max_sweeps: int = 200) -> Prepared:
     """Family 5: Moreau-Jean time stepping (velocity-level theta method with impulses).
 
     Options
@@ -216,8 +213,8 @@ def run(problem: Problem, *, theta: float = 0.5, restitution: float = 0.0,
         Lemke's method now; ``tolerance`` is checked and unused). ``max_sweeps`` caps the Lemke
         pivots per step at ``max(max_sweeps, 50 (4 pairs + 1))``; the cap, or a problem Lemke
         cannot solve, raises ContactSolverError naming the step.
-    energy_tolerance : see :func:`vibrocontact.energy.check_energy`.
-    stop_at_rest, rest_velocity : as for ``"constraint"``.
+    energy_tolerance, stop_at_rest, rest_velocity : the driver's (:mod:`vibrocontact.driver`),
+        as for ``"constraint"``.
 
     Result: ``normal_impulse``/``tangent_impulse`` are the step impulses ``P_N``, ``P_T`` (the
     unknowns of the method); ``normal_force``/``tangent_force`` are their means ``P/h`` over the
@@ -229,7 +226,6 @@ def run(problem: Problem, *, theta: float = 0.5, restitution: float = 0.0,
     (= pivots), ``static_resolves`` (steps solved again with ``k_s`` at a stop),
     ``impulse_level_resolutions`` (always 0 here: the method works with impulses only).
     """
-    t_setup = time.perf_counter()
     P = problem
     reject_continuous_part(P, "moreau-jean")
     theta = check_scalar("theta", theta)
@@ -251,42 +247,35 @@ def run(problem: Problem, *, theta: float = 0.5, restitution: float = 0.0,
     rows = P.rows
     Yw = np.ascontiguousarray(sla.cho_solve_banded((Lw, True), rows.T)) if c else np.zeros((n, 0))
     D = rows @ Yw
-    plan = P.plan
     max_pivots = max(int(max_sweeps), 50 * (4 * c + 1))
-    store = allocate(plan, n, c, multipliers=False, max_iterations=2 * max_pivots)
+    store = allocate(P.plan, n, c, multipliers=False, max_iterations=2 * max_pivots)
     if c:
         closed = P.initially_closed()
         store.state[0] = np.where(closed & ((P.kind == NORMAL) | (P.fn_grid[0] > 0)), STICK, OPEN)
         store.normal_force[0] = P.fn_grid[0]
     if P.nsteps == 0:
         store.a[0] = P.solve_mass(P.load_at(0) - C @ P.v0 - K @ P.u0)
-    rest_from = np.inf if stop_at_rest is None else check_scalar("stop_at_rest", stop_at_rest)
-    rest_tol = -1.0 if rest_velocity is None else check_scalar("rest_velocity", rest_velocity)
     counts = np.zeros(4, np.int64)
     st_start = np.ascontiguousarray(store.state[0]) if c else np.zeros(0, np.int64)
-    args = tuple(np.ascontiguousarray(x) if isinstance(x, np.ndarray) else x for x in (
+    head = tuple(np.ascontiguousarray(x) if isinstance(x, np.ndarray) else x for x in (
         Lw, P.Ms, P.Cs, P.Ks, P.has_damping, rows, Yw, D, P.kind, P.has_t,
         P.kf, P.ks, P.gap, P.wsurf, P.fn_grid, P.load_grid, P.load_vecs, P.load_sig, P.load_mode,
-        h, theta, restitution, P.u0, P.v0, st_start, max_pivots, rest_from, rest_tol))
-    args = args + (*store.series(), *plan.kernel_arrays(), *store.reductions(), counts,
-                   *lcp_workspace(c))
-    kernel = ready(run_moreau_jean, *args)
-    setup_time = time.perf_counter() - t_setup
-    t_run = time.perf_counter()
-    status, last = kernel(*args)
-    wall = time.perf_counter() - t_run
-    where = f"step {last} (t = {last * h:.6g})"
-    if status == 3:
-        raise ContactSolverError(f"moreau-jean: the contact problem was not solved at {where} "
-                                 f"(Lemke's method ended on a ray or hit {max_pivots} pivots)")
-    if status == 5:
-        raise FloatingPointError(f"moreau-jean: the solution became non-finite at {where}")
-    pivots = store.iteration_total()
-    stats = dict(method="moreau-jean", steps=int(last), iterations=pivots,
-                 contact_solver_iterations=pivots, lemke_pivots=int(counts[1]),
-                 contact_solves=int(counts[0]), static_resolves=int(counts[2]),
-                 impulse_level_resolutions=0, wall_time=wall, setup_time=setup_time,
-                 us_per_step=1e6 * wall / max(last, 1), bandwidth=P.p)
-    return build_result(plan, store, last, status, stats, energy=lambda res: check_energy(
-        P, res, energy_tolerance, method="moreau-jean", stacklevel=6) if P.energy_judged
-        else math.nan)
+        h, theta, restitution, P.u0, P.v0, st_start, max_pivots, *rest))
+
+    def failure(status, where, more):
+        if status == 3:
+            return ContactSolverError(f"moreau-jean: the contact problem was not solved at "
+                                      f"{where} (Lemke's method ended on a ray or hit "
+                                      f"{max_pivots} pivots)")
+        return FloatingPointError(f"moreau-jean: the solution became non-finite at {where}")
+
+    def report(more):
+        return dict(contact_solver_iterations=store.iteration_total(),
+                    lemke_pivots=int(counts[1]), contact_solves=int(counts[0]),
+                    static_resolves=int(counts[2]), impulse_level_resolutions=0)
+
+    return Prepared(run_moreau_jean, head, store, (counts, *lcp_workspace(c)), failure, report)
+
+
+FAMILY = Family("moreau-jean", setup)
+run = FAMILY  # the family's runner: run(problem, **options) -> Result

@@ -30,22 +30,20 @@ iterate, a semi-smooth Newton; it converges in a few iterations or the step is r
 """
 from __future__ import annotations
 
-import math
-import time
 
 import numpy as np
 import scipy.linalg as sla
 from numba import njit
 
 from .._kernel import band_cho_solve, band_matvec_add, keep_step
+from ..contact_laws import arctan_shape, arctan_shape_slope
+from ..contact_states import OPEN, SLIP, STICK
+from ..driver import Family, Prepared
 from ..loop_parts import (add_columns, largest_speed, load_at, loop_sizes, project_rows,
                           rest_count)
 from ..problem import NORMAL, Problem, band, check_scalar, reject_continuous_part
-from ..result import ContactSolverError, Result, allocate, build_result
+from ..result import ContactSolverError, allocate
 from .constraint import check_newmark
-from ..energy import check_energy
-from ..contact_laws import arctan_shape, arctan_shape_slope
-from ..contact_states import OPEN, SLIP, STICK
 
 LAW_SPRING, LAW_ARCTAN = 0, 1  # tangential law codes of the compiled loop
 RESET_SATURATED, RESET_ZERO = 0, 1
@@ -317,16 +315,14 @@ def run_force_laws(Lfac, Ms, Cs, Ks, has_damping, rows, Y, DA, kind, has_t, kf, 
     return 0, nsteps
 
 
-def run_forces(problem: Problem, *, method: str, law: int, beta0: float, beta1: float,
-               alpha: float, normal_stiffness, normal_damping, tangent_stiffness,
-               tangent_damping, reset: int, newton_tol: float, newton_max: int,
-               stick_velocity: float, energy_tolerance: float, stop_at_rest=None,
-               rest_velocity=None) -> Result:
-    """Shared runner of families 2 and 3 (validated options in, Result out)."""
-    t_setup = time.perf_counter()
+def forces_setup(problem: Problem, rest, *, method: str, law: int, beta0: float, beta1: float,
+                 alpha: float, normal_stiffness, normal_damping, tangent_stiffness,
+                 tangent_damping, reset: int, newton_tol: float, newton_max: int,
+                 stick_velocity: float) -> Prepared:
+    """Shared set-up of families 2 and 3 (validated options in, the driver's Prepared out)."""
     P = problem
     reject_continuous_part(P, method)
-    beta0, beta1 = check_newmark(P, beta0, beta1, stacklevel=5)
+    beta0, beta1 = check_newmark(P, beta0, beta1, stacklevel=7)  # the caller of integrate
     newton_tol = check_scalar("newton_tol", newton_tol)
     if not newton_tol > 0:
         raise ValueError(f"newton_tol must be > 0, got {newton_tol}")
@@ -364,59 +360,49 @@ def run_forces(problem: Problem, *, method: str, law: int, beta0: float, beta1: 
                        np.zeros(c, np.bool_))
     a0 = P.solve_mass(P.load_at(0) - C @ P.v0 - K @ P.u0 + rows.T @ phi0)
 
-    plan = P.plan
-    store = allocate(plan, n, c, multipliers=False, max_iterations=int(newton_max),
+    store = allocate(P.plan, n, c, multipliers=False, max_iterations=int(newton_max),
                      anchors=True)
     if c:
         fn0 = np.where(P.kind == NORMAL, -phi0[0::2], P.fn_grid[0])
         store.state[0] = np.where(fn0 > 0, STICK, OPEN)
-    rest_from = math.inf if stop_at_rest is None else check_scalar("stop_at_rest", stop_at_rest)
-    rest_tol = -1.0 if rest_velocity is None else check_scalar("rest_velocity", rest_velocity)
-    scratch = force_workspace(n, c)
-    setup_time = time.perf_counter() - t_setup
+    head = (Lfac, P.Ms, P.Cs, P.Ks, P.has_damping, rows, Y, DA, P.kind, P.has_t, P.kf, P.gap,
+            P.wsurf, P.fn_grid, P.load_grid, P.load_vecs, P.load_sig, P.load_mode, dt, beta0,
+            beta1, P.u0, P.v0, a0, phi0, law, float(alpha), kN, cN, kT, cT, reset, anchor0,
+            newton_tol, int(newton_max), float(stick_velocity), *rest)
 
-    t_run = time.perf_counter()
-    status, last = run_force_laws(
-        Lfac, P.Ms, P.Cs, P.Ks, P.has_damping, rows, Y, DA, P.kind, P.has_t, P.kf, P.gap,
-        P.wsurf, P.fn_grid, P.load_grid, P.load_vecs, P.load_sig, P.load_mode, dt, beta0, beta1,
-        P.u0, P.v0, a0, phi0, law, float(alpha), kN, cN, kT, cT, reset, anchor0,
-        newton_tol, int(newton_max), float(stick_velocity), rest_from, rest_tol,
-        *store.series(), *plan.kernel_arrays(), *store.reductions(), store.anchor, *scratch)
-    wall = time.perf_counter() - t_run
-    where = f"step {last} (t = {last * dt:.6g})"
-    if status == 3:
-        raise ContactSolverError(
-            f"{method}: Newton did not converge in newton_max = {newton_max} iterations at "
-            f"{where} (dt = {dt:g}); the contact law is too stiff for this step: reduce dt"
-            + (f" or alpha (= {alpha:g})" if law == LAW_ARCTAN else " or the penalty stiffness"))
-    if status == 4:
-        raise ContactSolverError(f"{method}: singular Newton matrix at {where}")
-    if status == 5:
-        raise FloatingPointError(f"{method}: the solution became non-finite at {where}")
+    def failure(status, where, more):
+        if status == 3:
+            return ContactSolverError(
+                f"{method}: Newton did not converge in newton_max = {newton_max} iterations at "
+                f"{where} (dt = {dt:g}); the contact law is too stiff for this step: reduce dt"
+                + (f" or alpha (= {alpha:g})" if law == LAW_ARCTAN else
+                   " or the penalty stiffness"))
+        if status == 4:
+            return ContactSolverError(f"{method}: singular Newton matrix at {where}")
+        return FloatingPointError(f"{method}: the solution became non-finite at {where}")
 
-    def energy(res):
+    def stored_energy(res):
         # stored energy of the contact springs: penalty 1/2 k_N p^2, tangential 1/2 k_T (s - s0)^2
-        if not P.energy_judged:
-            return math.nan
-        N1 = res.t.size
-        stored = np.zeros(N1)
+        stored = np.zeros(res.t.size)
         if c:
             pen = np.clip(res.u @ rows[0::2].T - P.gap, 0.0, None) * normal_pairs
             stored += 0.5 * (kN * pen**2).sum(axis=1)
             if law == LAW_SPRING:
                 s = res.u @ rows[1::2].T - np.outer(res.t, P.wsurf)
                 stick = res.state == STICK
-                stored += 0.5 * (kT * np.where(stick, s - store.anchor[:N1], 0.0) ** 2).sum(axis=1)
-        return check_energy(P, res, energy_tolerance, stored=stored, method=method, stacklevel=7)
+                anchors = store.anchor[:res.t.size]
+                stored += 0.5 * (kT * np.where(stick, s - anchors, 0.0) ** 2).sum(axis=1)
+        return stored
 
-    hist = store.iteration_counts
-    newton = store.iteration_total()
-    stats = dict(method=method, steps=int(last), iterations=newton, newton_iterations=newton,
-                 newton_max_per_step=int(np.nonzero(hist)[0].max(initial=0)),
-                 contact_solver_iterations=newton, lemke_pivots=0, impulse_level_resolutions=0,
-                 wall_time=wall, setup_time=setup_time, us_per_step=1e6 * wall / max(last, 1),
-                 bandwidth=P.p)
-    return build_result(plan, store, last, status, stats, energy=energy)
+    def report(more):
+        newton = store.iteration_total()
+        return dict(newton_iterations=newton,
+                    newton_max_per_step=int(np.nonzero(store.iteration_counts)[0].max(initial=0)),
+                    contact_solver_iterations=newton, lemke_pivots=0,
+                    impulse_level_resolutions=0)
+
+    return Prepared(run_force_laws, head, store, (store.anchor, *force_workspace(n, c)),
+                    failure, report, stored_energy)
 
 
 def _per_pair(name: str, value, c: int) -> np.ndarray:
@@ -429,11 +415,10 @@ def _per_pair(name: str, value, c: int) -> np.ndarray:
     return arr
 
 
-def run(problem: Problem, *, beta0: float = 0.5, beta1: float = 0.5,
-        normal_stiffness=None, normal_damping=0.0, tangent_stiffness=None,
-        tangent_damping=0.0, reset: str = "saturated", newton_tol: float = 1e-10,
-        newton_max: int = 30, energy_tolerance: float = 1e-2, stop_at_rest: float | None = None,
-        rest_velocity: float | None = None) -> Result:
+def setup(problem: Problem, rest, *, beta0: float = 0.5, beta1: float = 0.5,
+          normal_stiffness=None, normal_damping=0.0, tangent_stiffness=None,
+          tangent_damping=0.0, reset: str = "saturated", newton_tol: float = 1e-10,
+          newton_max: int = 30) -> Prepared:
     """Family 3: GN22 with penalty normal contact and the spring-dashpot friction law (6).
 
     Options
@@ -452,11 +437,12 @@ def run(problem: Problem, *, beta0: float = 0.5, beta1: float = 0.5,
         spring reloads from zero and the mean sliding force is below ``k_f F_N`` by an amount
         that depends on ``k_k dt |v|`` (see the book's chapter on the alternatives).
     newton_tol, newton_max : relative residual of the contact forces, and iteration cap.
-    energy_tolerance : relative growth of the mechanical energy (plus contact-spring energy,
-        minus the work of the loads) that triggers :class:`EnergyGrowthWarning`.
-    stop_at_rest, rest_velocity : as for ``"constraint"``: stop (status 1) once, after time
-        ``stop_at_rest``, every speed stays below ``rest_velocity`` (default 1e-6 of the peak
-        speed) for three steps and no pair slips.
+    energy_tolerance : the driver's (:mod:`vibrocontact.driver`): relative growth of the
+        mechanical energy (plus contact-spring energy, minus the work of the loads) that triggers
+        :class:`EnergyGrowthWarning`.
+    stop_at_rest, rest_velocity : the driver's, as for ``"constraint"``: stop (status 1) once,
+        after time ``stop_at_rest``, every speed stays below ``rest_velocity`` (default 1e-6 of
+        the peak speed) for three steps and no pair slips.
 
     Pair states: 0 open (no force), 1 stick (spring below the limit), 2 slip (saturated).
     Raises ContactSolverError when Newton fails, naming the step.
@@ -473,10 +459,13 @@ def run(problem: Problem, *, beta0: float = 0.5, beta1: float = 0.5,
         tangent_stiffness = 0.0
     if reset not in ("saturated", "zero"):
         raise ValueError(f"reset must be 'saturated' or 'zero', got {reset!r}")
-    return run_forces(problem, method="penalty", law=LAW_SPRING, beta0=beta0, beta1=beta1,
-                      alpha=0.0, normal_stiffness=normal_stiffness, normal_damping=normal_damping,
-                      tangent_stiffness=tangent_stiffness, tangent_damping=tangent_damping,
-                      reset=RESET_ZERO if reset == "zero" else RESET_SATURATED,
-                      newton_tol=newton_tol, newton_max=newton_max, stick_velocity=0.0,
-                      energy_tolerance=energy_tolerance, stop_at_rest=stop_at_rest,
-                      rest_velocity=rest_velocity)
+    return forces_setup(problem, rest, method="penalty", law=LAW_SPRING, beta0=beta0,
+                        beta1=beta1, alpha=0.0, normal_stiffness=normal_stiffness,
+                        normal_damping=normal_damping, tangent_stiffness=tangent_stiffness,
+                        tangent_damping=tangent_damping,
+                        reset=RESET_ZERO if reset == "zero" else RESET_SATURATED,
+                        newton_tol=newton_tol, newton_max=newton_max, stick_velocity=0.0)
+
+
+FAMILY = Family("penalty", setup)
+run = FAMILY  # the family's runner: run(problem, **options) -> Result

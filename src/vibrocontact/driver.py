@@ -1,0 +1,125 @@
+"""The one driver of a run: every method family goes through :func:`drive`.
+
+A family is a name and a set-up (:class:`Family`). The set-up checks the family's own options,
+builds what its compiled loop needs (factorisations, the row-space matrices, the storage of
+the saved rows) and hands it over as a :class:`Prepared`. The driver owns the rest, the same
+for every family:
+
+* the options every family has: ``energy_tolerance``, ``stop_at_rest``, ``rest_velocity``;
+* the compiled loop's call, laid out as ``loop(*head, *storage, *tail)`` with the storage of
+  :mod:`vibrocontact.result` in the middle, loaded from numba's cache before the timer starts;
+* the error mapping: a loop returns ``(status, last_step, *more)``; status 0 ran to the end,
+  1 stopped at rest, anything else is the family's failure, raised as the exception the
+  family names for it;
+* the common ``stats`` keys (``method``, ``steps``, ``iterations``, ``wall_time``,
+  ``setup_time``, ``us_per_step``, ``bandwidth``) and the family's own;
+* the energy ledger and its growth check (:func:`vibrocontact.energy.check_energy`) and the
+  :class:`~vibrocontact.result.Result`.
+
+Adding a family is one module that defines ``FAMILY = Family(name, setup)`` and one line in
+``vibrocontact.methods.METHODS``; ``integrate(method=...)`` also takes a :class:`Family`.
+"""
+from __future__ import annotations
+
+import inspect
+import math
+import time
+from dataclasses import dataclass
+from typing import Any, Callable
+
+from ._kernel import ready
+from .energy import check_energy
+from .problem import Problem, check_scalar
+from .result import Result, RunArrays, build_result
+
+#: The options that the driver itself takes, for every family.
+DRIVER_OPTIONS = ("energy_tolerance", "stop_at_rest", "rest_velocity")
+
+
+@dataclass
+class Prepared:
+    """What a family's set-up hands to the driver.
+
+    loop : the compiled time loop, called as ``loop(*head, *storage, *tail)`` where storage is
+        ``(*store.series(), *plan.kernel_arrays(), *store.reductions())``; it returns
+        ``(status, last_step, *more)``.
+    store : the saved rows (:func:`vibrocontact.result.allocate`).
+    failure : ``failure(status, where, more) -> Exception`` for a status >= 2 (``where`` names
+        the step and its time).
+    report : ``report(more) -> dict``: the family's own ``stats`` (it may also warn).
+    stored_energy : ``stored_energy(result) -> (rows,) array`` of energy held by contact
+        springs, for the energy ledger; None: none.
+    """
+
+    loop: Any
+    head: tuple
+    store: RunArrays
+    tail: tuple
+    failure: Callable[[int, str, tuple], Exception]
+    report: Callable[[tuple], dict]
+    stored_energy: Callable[[Result], Any] | None = None
+
+
+@dataclass(frozen=True)
+class Family:
+    """A method family: ``setup(problem, rest, **options) -> Prepared``.
+
+    ``rest`` is ``(rest_from, rest_tol)``: the time after which the loop may stop at rest
+    (``inf``: never) and the speed below which the structure counts as resting (<= 0: 1e-6 of
+    the peak speed). The set-up's keyword parameters are the family's options; with
+    :data:`DRIVER_OPTIONS` they are the options of ``integrate(..., method=family)``. Calling the
+    family runs it: ``family(problem, **options)``.
+    """
+
+    name: str
+    setup: Callable[..., Prepared]
+
+    def options(self) -> list[str]:
+        """The option names, the family's own first."""
+        params = list(inspect.signature(self.setup).parameters.values())[2:]
+        own = [p.name for p in params if p.kind in (p.KEYWORD_ONLY, p.POSITIONAL_OR_KEYWORD)]
+        return own + [o for o in DRIVER_OPTIONS if o not in own]
+
+    def __call__(self, problem: Problem, **options) -> Result:
+        return drive(self, problem, **options)
+
+
+#: Frames between the caller of ``integrate`` and a warning raised in the energy check
+#: (check_energy, the ledger, build_result, drive, Family.__call__, integrate).
+ENERGY_WARNING_LEVEL = 7
+
+
+def drive(family: Family, problem: Problem, *, energy_tolerance: float = 1e-2,
+          stop_at_rest: float | None = None, rest_velocity: float | None = None,
+          **options) -> Result:
+    """Run ``family`` on a prepared problem (see :func:`vibrocontact.integrate`)."""
+    t_setup = time.perf_counter()
+    energy_tolerance = check_scalar("energy_tolerance", energy_tolerance)
+    rest = (math.inf if stop_at_rest is None else check_scalar("stop_at_rest", stop_at_rest),
+            -1.0 if rest_velocity is None else check_scalar("rest_velocity", rest_velocity))
+    run = family.setup(problem, rest, **options)
+    plan, store = problem.plan, run.store
+    args = (*run.head, *store.series(), *plan.kernel_arrays(), *store.reductions(), *run.tail)
+    loop = ready(run.loop, *args)  # numba's cache loaded before the timer starts
+    setup_time = time.perf_counter() - t_setup
+    t_run = time.perf_counter()
+    out = loop(*args)
+    wall = time.perf_counter() - t_run
+    status, last, more = int(out[0]), int(out[1]), tuple(out[2:])
+    if status >= 2:
+        raise run.failure(status, f"step {last} (t = {last * problem.dt:.6g})", more)
+    iterations = store.iteration_total()
+    stats = dict(method=family.name, steps=last, iterations=iterations, wall_time=wall,
+                 setup_time=setup_time, us_per_step=1e6 * wall / max(last, 1),
+                 bandwidth=problem.p)
+    stats.update(run.report(more))
+
+    def energy(res):
+        if not problem.energy_judged:
+            return math.nan
+        stored = None if run.stored_energy is None else run.stored_energy(res)
+        return check_energy(problem, res, energy_tolerance, stored=stored, method=family.name,
+                            stacklevel=ENERGY_WARNING_LEVEL)
+
+    return build_result(plan, store, last, status, stats, energy=energy)
+
