@@ -31,6 +31,20 @@ def test_arctan_stable_dt_shrinks_like_one_over_alpha():
     assert np.all((groups > 3.0) & (groups < 10.0))
 
 
+def test_the_arctan_map_starts_where_every_alpha_works_and_smaller_steps_add_nothing():
+    """The chapter's arctan map starts at its second step of geomspace(1e-4, 0.3, 10): there,
+    and at the first, 1e-4, left out for its cost, every alpha of the map works, so the map
+    loses no failure and still shows where each alpha stops working."""
+    from vibrocontact.work_precision import STABILITY_MAPS
+
+    spec = STABILITY_MAPS["arctan"]
+    assert np.isclose(spec["dts"][0], np.geomspace(1e-4, 0.3, 10)[1])
+    for dt in (1e-4, spec["dts"][0]):
+        assert all(S.works(S.arctan_oscillator_case, dt, alpha=a) for a in spec["values"]), dt
+    largest = S.works(S.arctan_oscillator_case, spec["dts"][-1], alpha=spec["values"][-1])
+    assert not largest  # the map's other corner fails: the boundary lies inside the map
+
+
 def test_arctan_newton_fails_beyond_its_region_and_says_where():
     """Plain Newton warm-started from the last force: converges up to alpha dt k_f F_N ~ 14-15
     (measured 13.8, 14.3, 14.8 for alpha 1e3, 3e3, 1e4), fails beyond, at a slip reversal."""

@@ -978,8 +978,10 @@ def plot_stability_map(x, y, works, ax=None, xlabel="dt", ylabel="", line=None,
 #: The three maps of the chapter: (case in vibrocontact.studies.stability_maps, x = dt values,
 #: y = the other parameter's values, its keyword, theory line).
 STABILITY_MAPS = {
+    # dt from 2.4e-4: at 1e-4, the grid's step below, every alpha works as it does at 2.4e-4
+    # (tests/test_stability_regimes.py), and those runs cost as much as the other nine steps
     "arctan": dict(case="arctan_oscillator_case", key="alpha",
-                   dts=np.geomspace(1e-4, 0.3, 10), values=np.geomspace(1e1, 1e5, 7),
+                   dts=np.geomspace(1e-4, 0.3, 10)[1:], values=np.geomspace(1e1, 1e5, 7),
                    ylabel=r"$\alpha$ [1/velocity]"),
     "penalty": dict(case="penalty_bounce_case", key="stiffness",
                     dts=np.geomspace(1e-4, 0.3, 10), values=np.geomspace(1e2, 1e6, 7),
