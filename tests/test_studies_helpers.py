@@ -75,10 +75,17 @@ def test_per_step_text_with_and_without_siconos():
     assert "10–20x more per step" in with_
 
 
-def test_stability_slopes_text_reports_each_measured_slope():
-    text = S.stability_slopes_text({"arctan": {"slope": -1.02}, "penalty": {"slope": -0.48},
+def test_stability_slopes_text_reports_each_measured_slope_and_where_the_arctan_map_starts():
+    arctan = {"slope": -1.02, "dts": np.geomspace(1e-4, 0.3, 10)[1:],
+              "works": np.array([[True, True, False], [True, False, False]])}
+    text = S.stability_slopes_text({"arctan": arctan, "penalty": {"slope": -0.48},
                                     "explicit": {"slope": -0.99}})
     assert "-1.02" in text and "-0.48" in text and "-0.99" in text
+    assert "starts at $\\Delta t$ = 2.4e-04" in text and "step below, 1e-04" in text
+    arctan["works"][1, 0] = False
+    text = S.stability_slopes_text({"arctan": arctan, "penalty": {"slope": -0.48},
+                                    "explicit": {"slope": -0.99}})
+    assert "1 of its $\\alpha$ already fail" in text and "step below" not in text
 
 
 def test_cheapest_text_names_the_winners_and_the_papers_share():

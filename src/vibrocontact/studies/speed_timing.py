@@ -133,9 +133,19 @@ def per_step_text(scaling: dict) -> str:
 
 
 def stability_slopes_text(maps: dict) -> str:
-    """The measured slopes of the stability maps against their theory."""
+    """The measured slopes of the stability maps against their theory, and where the arctan
+    map starts (``maps["arctan"]``: ``dts`` and ``works``, values x dts, as
+    :func:`vibrocontact.work_precision.stability_map_data` returns them)."""
     s = {k: d["slope"] for k, d in maps.items()}
-    return ("Measured log–log slopes of the largest stable step: arctan "
+    arctan = maps["arctan"]
+    dts, first = arctan["dts"], arctan["works"][:, 0]
+    below = dts[0] ** 2 / dts[1]  # the step before the first of its geometric grid
+    start = (f"The arctan map starts at $\\Delta t$ = {dts[0]:.1e}, where "
+             + (f"every $\\alpha$ of the map works, as it does at the grid's step below, "
+                f"{below:.0e} (left out for its cost; the package's tests check it): the map "
+                "shows where each $\\alpha$ stops working. " if first.all() else
+                f"{np.count_nonzero(~first)} of its $\\alpha$ already fail. "))
+    return (start + "Measured log–log slopes of the largest stable step: arctan "
             f"{s['arctan']:.2f} against $\\alpha$ (theory −1), penalty {s['penalty']:.2f} "
             f"against $k_N$ (theory −1/2), explicit {s['explicit']:.2f} against the number "
             "of elements (theory −1). The explicit scheme and the stiff regularisations pay "
