@@ -27,7 +27,8 @@ import time
 from dataclasses import dataclass
 from typing import Any, Callable
 
-from ._kernel import ready
+import numpy as np
+
 from .energy import check_energy
 from .problem import Problem, check_scalar
 from .result import Result, RunArrays, build_result
@@ -123,3 +124,28 @@ def drive(family: Family, problem: Problem, *, energy_tolerance: float = 1e-2,
 
     return build_result(plan, store, last, status, stats, energy=energy)
 
+
+def _type_key(a):
+    """What numba's type of an argument depends on, cheaply: for an array its dtype, rank,
+    layout and flags (``numba.typeof`` costs about 50 us an array)."""
+    if isinstance(a, np.ndarray):
+        f = a.flags
+        return (a.dtype.str, a.ndim, f.c_contiguous, f.f_contiguous, f.writeable, f.aligned)
+    return type(a)
+
+
+_READY: set = set()
+
+
+def ready(loop, *args):
+    """Compile (or load from numba's cache) ``loop`` for these arguments' types now, so that a
+    timer started after this call measures the run, not the loading of the cache. Each type
+    combination is made ready once per process."""
+    if not hasattr(loop, "compile"):  # with NUMBA_DISABLE_JIT=1 a plain function
+        return loop
+    key = (id(loop), tuple(_type_key(a) for a in args))
+    if key not in _READY:
+        import numba
+        loop.compile(tuple(numba.typeof(a) for a in args))
+        _READY.add(key)
+    return loop

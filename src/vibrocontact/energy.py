@@ -12,14 +12,34 @@ import math
 import warnings
 
 import numpy as np
+from numba import njit
 
 from .result import EnergyGrowthWarning
+
+
 def band_quadratic(S: np.ndarray, X: np.ndarray) -> np.ndarray:
-    """``x^T A x`` for every row ``x`` of ``X`` with ``A`` symmetric in lower band storage ``S``."""
-    out = (S[0] * X * X).sum(axis=1)
-    for d in range(1, S.shape[0]):
-        out += 2.0 * (S[d, : X.shape[1] - d] * X[:, :-d] * X[:, d:]).sum(axis=1)
+    """``x^T A x`` for every row ``x`` of ``X`` with ``A`` symmetric in lower band storage ``S``
+    (``S[d, i] = A[i + d, i]``)."""
+    X = np.asarray(X, dtype=float)
+    out = np.empty(X.shape[0])
+    _band_quadratic_rows(np.asarray(S, dtype=float), X, out)
     return out
+
+
+@njit(cache=True, error_model="numpy", _nrt=False)
+def _band_quadratic_rows(S, X, out):
+    # one pass over the rows in compiled code: numpy's band-by-band products allocate
+    # temporaries of the whole history and were a sixth of a long run's call
+    rows, n = X.shape
+    p = S.shape[0]
+    for k in range(rows):
+        s = 0.0
+        for i in range(n):
+            xi = X[k, i]
+            s += S[0, i] * xi * xi
+            for d in range(1, min(p, n - i)):
+                s += 2.0 * S[d, i] * xi * X[k, i + d]
+        out[k] = s
 
 
 def mechanical_energy(problem, u: np.ndarray, v: np.ndarray) -> np.ndarray:
