@@ -284,11 +284,15 @@ def test_new_limits_of_an_axis_redraw_only_the_axes_over_the_kept_base(view_clas
     vd.figure_png(view.figure)
     canvas = view.canvas
     draws, axes, layouts = canvas.background_draws, canvas.axes_draws, canvas.layouts
+    redrawn = canvas.axes_redrawn
     for ax in view.axes:
         lo, hi = ax.get_ylim()
         ax.set_ylim(lo, hi + 0.25 * (hi - lo))  # the same tick label widths, more ticks
         png = vd.figure_png(view.figure)
         assert np.array_equal(_rgba(png), _full_draw(view.figure))
+        # the panels lie apart: only the two axes (x and y) of the one that changed
+        assert canvas.axes_redrawn == redrawn + 2
+        redrawn = canvas.axes_redrawn
     assert (canvas.background_draws, canvas.axes_draws, canvas.layouts) == \
         (draws, axes + 2, layouts)
     view.axes[0].patch.set_facecolor("0.97")
@@ -299,6 +303,30 @@ def test_new_limits_of_an_axis_redraw_only_the_axes_over_the_kept_base(view_clas
     png = vd.figure_png(view.figure)
     assert (canvas.background_draws, canvas.layouts) == (draws + 2, layouts + 1)
     assert np.array_equal(_rgba(png), _full_draw(view.figure))
+
+
+def test_a_live_canvas_with_overlapping_panels_draws_its_background_in_one_pass():
+    """Twin axes share a frame: what the later one draws in the background must keep its
+    place in the full order (after the earlier one's axes), not go under them; so the
+    background is drawn in one pass when an axis gets new limits."""
+    from matplotlib.figure import Figure
+
+    from vibrocontact.scenes.live_canvas import LiveCanvas
+
+    figure = Figure(figsize=(4.0, 3.0))
+    ax = figure.subplots()
+    twin = ax.twinx()
+    ax.plot([0, 1], [0, 1])
+    twin.plot([0, 1], [1, 0], color="tab:red")
+    for axes in (ax, twin):
+        axes.set_autoscale_on(False)
+    canvas = LiveCanvas(figure, static=[ax.xaxis, ax.yaxis, twin.yaxis])
+    vd.figure_png(figure)
+    twin.set_ylim(0.0, 2.0)
+    png = vd.figure_png(figure)
+    assert (canvas.axes_draws, canvas.background_draws) == (0, 2)
+    assert [t.get_text() for t in twin.get_yticklabels()][-1] == "2.00"
+    assert _grey(png).std() > 8
 
 
 @pytest.mark.parametrize("lo, hi", [(-0.57, 1.29), (0.0, 1.0), (-3e-4, 2e-4), (5.0, 5.0),

@@ -22,10 +22,15 @@ figure's size or dpi changed, an artist the layout makes room for (a legend, a t
 label) changed (matplotlib marks it ``stale``), or the tick labels reach out of the axes
 further than the layout made room for (or, at the y axis, a digit less far, which would leave
 a gap before the axis label); the pixels alone when another background artist changed (a
-patch inside the axes). The background is kept in two layers: the *base* (all of it but the
-axes of the background: their ticks, tick labels and grid) and the axes drawn over it; an
-axis set to new limits draws the axes again over the kept base (about half the cost of the
-whole background: legends, axis labels and faces are not drawn again). A saved figure
+patch inside the axes).
+
+The background is kept in two layers: the *base* (all of it but the axes named in ``static``:
+their ticks, tick labels and grid) and those axes drawn over it. An axis set to new limits
+draws again only the axes of its panel, over the base restored in a box around what they drew
+before and draw now (legends, axis labels, faces and the other panels are not drawn again:
+about a quarter of the whole background's cost). So no other background artist may lie over
+the tick labels of such an axis (the axis labels sit beside them), and the panels' frames must
+not overlap (else, e.g. for twin axes, the background is drawn in one pass). A saved figure
 (``savefig``) is always drawn in full. The image equals a full draw of the same figure
 (tests/test_scene_plots.py compares the pixels).
 
@@ -42,7 +47,7 @@ import numpy as np
 from matplotlib import cbook
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.layout_engine import ConstrainedLayoutEngine
-from matplotlib.ticker import MaxNLocator
+from matplotlib.ticker import MaxNLocator, NullLocator
 
 __all__ = ["LiveCanvas", "axis_label", "fit_layout", "fit_caller_figure", "round_limits",
            "tick_label_reach", "TICK_BINS"]
@@ -211,6 +216,11 @@ def fit_caller_figure(fig, labels=()) -> None:
         fit_layout(fig, labels, renderer())
 
 
+def _overlap(a, b) -> bool:
+    """Whether the boxes ``(x0, y0, x1, y1)`` ``a`` and ``b`` overlap."""
+    return a[0] < b[2] and b[0] < a[2] and a[1] < b[3] and b[1] < a[3]
+
+
 def _needs_new_layout(room: dict, reach: dict, slack: float) -> bool:
     if room.keys() != reach.keys():
         return True
@@ -240,13 +250,16 @@ class LiveCanvas(FigureCanvasAgg):
         self.labels = list(labels)
         self.static = list(static) + self.labels
         self._background = None
-        self._base = None  # the background without its axes (see _tick_layers)
+        self._base = None  # pixels of the background without its axes (see _tick_layers)
+        self._layer_boxes = {}  # id(axis) -> (x0, y0, x1, y1): where its last draw drew
+        self._reach = {}  # tick_label_reach at the last check
         self._key = None
         self._room = None
         self._metrics = {}
         self._labels_pinned = set()
         self.background_draws = 0
         self.axes_draws = 0
+        self.axes_redrawn = 0
         self.layouts = 0
         self.moving_draws = 0
 
@@ -261,7 +274,12 @@ class LiveCanvas(FigureCanvasAgg):
 
     def _tick_layers(self):
         """The axes (``XAxis``, ``YAxis``) of the background, in the order a full draw draws
-        them: drawn over the base when only they changed."""
+        them: drawn over the base when only they changed. None when two axes' frames overlap
+        (an inset, twin axes: the later one's face covers the earlier one's grid, so each
+        axis must be drawn in its place in the full order)."""
+        frames = [ax.bbox.extents for ax in self.figure.axes]
+        if any(_overlap(a, b) for i, a in enumerate(frames) for b in frames[i + 1:]):
+            return []
         static = {id(a) for a in self.static}
         out = []
         for ax in sorted(self.figure.axes, key=lambda a: a.get_zorder()):
@@ -304,8 +322,8 @@ class LiveCanvas(FigureCanvasAgg):
             return "layout"
         digit = _text_size(renderer, "0", mpl.font_manager.FontProperties(
             size=mpl.rcParams["ytick.labelsize"]), self._metrics)[0]
-        if _needs_new_layout(self._room, tick_label_reach(self.figure, renderer,
-                                                          self._metrics), digit):
+        self._reach = tick_label_reach(self.figure, renderer, self._metrics)
+        if _needs_new_layout(self._room, self._reach, digit):
             return "layout"
         # the tick labels fit the layout's room (checked above): an axis with new limits,
         # or a patch inside the axes, needs the pixels drawn again, not a new layout
@@ -323,6 +341,7 @@ class LiveCanvas(FigureCanvasAgg):
         if layout or self._room is None:
             self._room = fit_layout(fig, self.labels, renderer)
             self.layouts += 1
+        self._reach = tick_label_reach(fig, renderer, self._metrics)
         renderer.clear()
         layers = self._tick_layers()
         for axis in layers:  # left out of the base, drawn over it
@@ -332,7 +351,7 @@ class LiveCanvas(FigureCanvasAgg):
         finally:
             for axis in layers:
                 axis.set_animated(False)
-        self._base = self.copy_from_bbox(fig.bbox)
+        self._base = np.array(self.buffer_rgba())
         self._draw_tick_layers(renderer, layers)
         for artist in self._background_artists():
             # drawn into the kept buffer (an empty text is skipped by its draw and would
@@ -341,20 +360,68 @@ class LiveCanvas(FigureCanvasAgg):
         self._key = (renderer.width, renderer.height, fig.dpi)
         self.background_draws += 1
 
+    def _layer_box(self, axis, reach):
+        """``(x0, y0, x1, y1)``, display pixels: a box around all that ``axis`` draws (its
+        axes' frame, which its grid lines cross, its tick marks, and its tick labels as far as
+        ``reach``, :func:`tick_label_reach`, says); unbounded for an axis that draws more
+        (an offset text, minor ticks)."""
+        if axis.major.formatter.get_offset() or \
+                not isinstance(axis.get_minor_locator(), NullLocator):
+            return (-math.inf, -math.inf, math.inf, math.inf)
+        box = axis.axes.bbox
+        index = self.figure.axes.index(axis.axes)
+        name = "x" if axis is axis.axes.xaxis else "y"
+        left, right, bottom, top = (max(r, 0.0) for r in reach.get((index, name), (0.0,) * 4))
+        tick = max(mpl.rcParams["xtick.major.size"], mpl.rcParams["ytick.major.size"],
+                   axis.get_major_ticks(1)[0].get_tick_padding())  # points
+        pad = tick * self.figure.dpi / 72.0 + 3.0  # tick marks out of the frame, antialiasing
+        return (box.x0 - left - pad, box.y0 - bottom - pad, box.x1 + right + pad,
+                box.y1 + top + pad)
+
     def _draw_tick_layers(self, renderer, layers) -> None:
-        """Draw the background's axes over the base (in the buffer) and keep the result as
+        """Draw ``layers`` (axes of the background) over the buffer and keep the result as
         the background."""
         for axis in layers:
             axis.draw(renderer)
             axis.stale = False
+            self._layer_boxes[id(axis)] = self._layer_box(axis, self._reach)
         self._background = self.copy_from_bbox(self.figure.bbox)
 
     def draw_tick_layers(self) -> None:
-        """Draw the background's axes again over the kept base (after new limits)."""
+        """Draw the background's axes again over the kept base (after new limits).
+
+        Only the axes (``Axes``) whose axis changed are drawn again, over the base restored
+        in a box around what they drew before and draw now, when no other axes of the
+        background drew into that box; otherwise all of them, over the whole base."""
         renderer = self.get_renderer()
-        self.restore_region(self._base)
-        self._draw_tick_layers(renderer, self._tick_layers())
+        layers = self._tick_layers()
+        changed = {id(a.axes) for a in layers if a.stale}
+        again = [a for a in layers if id(a.axes) in changed]
+        kept = [a for a in layers if id(a.axes) not in changed]
+        boxes = []
+        for axis in again:
+            old = self._layer_boxes.get(id(axis))
+            if old is None:
+                boxes = None
+                break
+            new = self._layer_box(axis, self._reach)
+            boxes.append((min(old[0], new[0]), min(old[1], new[1]),
+                          max(old[2], new[2]), max(old[3], new[3])))
+        pixels = np.asarray(self.buffer_rgba())
+        if boxes is None or any(_overlap(b, self._layer_boxes.get(id(a)) or (-np.inf,) * 2
+                                         + (np.inf,) * 2) for b in boxes for a in kept):
+            pixels[...] = self._base
+            again = layers
+        else:
+            self.restore_region(self._background)
+            height = pixels.shape[0]
+            for x0, y0, x1, y1 in boxes:  # display y up, buffer rows down
+                rows = slice(max(0, height - math.ceil(y1)), max(0, height - math.floor(y0)))
+                cols = slice(max(0, math.floor(x0)), max(0, math.ceil(x1)))
+                pixels[rows, cols] = self._base[rows, cols]
+        self._draw_tick_layers(renderer, again)
         self.axes_draws += 1
+        self.axes_redrawn += len(again)
 
     def draw(self) -> None:
         """Render the figure: the kept background, then the moving artists over it."""
