@@ -53,14 +53,32 @@ def load_work(problem, u: np.ndarray) -> np.ndarray:
     For the trapezoidal rule this is the exact discrete energy input of a linear system.
     """
     k = u.shape[0]
-    if problem.load_mode == 0 or k < 2:
-        return np.zeros(k)
-    if problem.load_mode == 1:
-        R = problem.load_grid[:k]
-    else:
-        R = problem.load_sig[:k] @ problem.load_vecs.T
-    dw = (0.5 * (R[1:] + R[:-1]) * np.diff(u, axis=0)).sum(axis=1)
-    return np.concatenate(([0.0], np.cumsum(dw)))
+    out = np.zeros(k)
+    if problem.load_mode != 0 and k >= 2:
+        _load_work_rows(problem.load_mode, problem.load_grid, problem.load_vecs,
+                        problem.load_sig, np.asarray(u, dtype=float), out)
+    return out
+
+
+@njit(cache=True, error_model="numpy", _nrt=False)
+def _load_work_rows(load_mode, load_grid, load_vecs, load_sig, u, out):
+    # in compiled code: numpy formed the whole load history and its differences first
+    k, n = u.shape
+    work = 0.0
+    for s in range(1, k):
+        dw = 0.0
+        for i in range(n):
+            if load_mode == 1:
+                r0, r1 = load_grid[s - 1, i], load_grid[s, i]
+            else:
+                r0 = 0.0
+                r1 = 0.0
+                for q in range(load_vecs.shape[1]):
+                    r0 += load_vecs[i, q] * load_sig[s - 1, q]
+                    r1 += load_vecs[i, q] * load_sig[s, q]
+            dw += 0.5 * (r0 + r1) * (u[s, i] - u[s - 1, i])
+        work += dw
+        out[s] = work
 
 
 def _trivial_growth(balance: np.ndarray, scale: float) -> float | None:

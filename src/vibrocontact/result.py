@@ -297,13 +297,19 @@ def allocate(plan: SavePlan, n: int, pairs: int, multipliers: bool, max_iteratio
     one row per saved time only for a family that has them (``anchors=True``), else one row;
     ``iteration_counts`` with bins ``0..max_iterations`` and one for more)."""
     rows = plan.rows
-    fill = 0.0 if multipliers else math.nan
+
+    def multiplier_rows():
+        # zeros are pages never touched until written: a run stopped at rest long before its
+        # cap writes only its own rows
+        shape = (rows, 2 * pairs)
+        return np.zeros(shape) if multipliers else np.full(shape, math.nan)
+
     extremes = np.empty((2, n))
     extremes[0], extremes[1] = math.inf, -math.inf
     return RunArrays(
         *(np.zeros((rows, n)) for _ in range(3)), np.zeros((rows, pairs), np.int64),
         np.ones((rows, pairs)), *(np.zeros((rows, pairs)) for _ in range(4)),
-        *(np.full((rows, 2 * pairs), fill) for _ in range(2)), np.zeros(rows, np.int64),
+        multiplier_rows(), multiplier_rows(), np.zeros(rows, np.int64),
         extremes, np.zeros((2, n), np.int64), np.zeros((2, pairs)),
         np.zeros((2, pairs), np.int64), np.zeros(int(max_iterations) + 2, np.int64),
         np.zeros((rows if anchors else 1, pairs)))
