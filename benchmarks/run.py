@@ -7,7 +7,9 @@ left end, hitting a rigid wall at unit speed), our microseconds per step (median
 in this run), the cost per DOF relative to the 20-DOF case (linear cost keeps it near or below
 1), and Siconos' Moreau–Jean on the same bar (``vibrocontact/siconos_peer.py`` in a
 ``/usr/bin/python3`` subprocess, ``$VIBROCONTACT_SICONOS_PYTHON`` overrides; skipped with a
-message if Siconos is absent). Then the first-call costs of the compiled kernel: loading it from numba's on-disk cache and compiling it from scratch
+message if Siconos is absent). Then the share of a warm call spent outside the kernel's loop
+(set-up, storage, energy check, Result) for the UKP scene and the 21-DOF bar (target <= 20 %).
+Then the first-call costs of the compiled kernel: loading it from numba's on-disk cache and compiling it from scratch
 (each in a fresh interpreter), and the time of one widget update of each scene. Last, the
 work-precision ratios of the paper's method on the UKP step and the bar (contact duration and
 rebound) against the best LSODA setting (analytic Jacobian, lean right-hand side), the best
@@ -80,6 +82,49 @@ def siconos_cost(dofs: int, dt: float, t_end: float, repeat: int):
     if not data.get("available", True):
         return None, data.get("reason", "siconos unavailable")
     return 1e6 * data["time_per_step_s"], data.get("siconos_package_version", "")
+
+
+TARGET_OUTSIDE = 0.20  # of a call's time, outside the kernel's loop
+
+
+def outside_share(repeat: int) -> list[tuple[str, float, float]]:
+    """``(case, call ms, share outside the loop)``: medians over ``repeat`` warm calls of the
+    UKP scene's ``integrate`` call at its defaults (17 DOF) and of the 21-DOF bar's, against the
+    loop's own time (``stats["wall_time"]``). Outside: the set-up, the storage, the energy
+    check and the Result."""
+    import importlib
+
+    from vibrocontact import integrate
+
+    ukp = importlib.import_module("vibrocontact.scenes.ukp")
+    calls = []
+
+    def timed(*a, **k):
+        t = time.perf_counter()
+        res = integrate(*a, **k)
+        calls.append((time.perf_counter() - t, res.stats["wall_time"]))
+        return res
+
+    ukp.integrate = timed
+    try:
+        ukp.ukp()  # warm
+        calls.clear()
+        for _ in range(repeat):
+            ukp.ukp()
+    finally:
+        ukp.integrate = integrate
+    out = [("UKP scene call, 17 DOF", calls)]
+    model, contacts, u0, v0 = bar_problem(21)
+    for steps in (2000, 20000):
+        integrate(model, contacts, u0, v0, 0.01, 1e-3)
+        calls = []
+        for _ in range(repeat):
+            t = time.perf_counter()
+            res = integrate(model, contacts, u0, v0, steps * 1e-3, 1e-3)
+            calls.append((time.perf_counter() - t, res.stats["wall_time"]))
+        out.append((f"bar, 21 DOF, {steps} steps", calls))
+    return [(label, 1e3 * statistics.median(c for c, _ in calls),
+             statistics.median(1.0 - k / c for c, k in calls)) for label, calls in out]
 
 
 def first_call_cost(fresh_cache: bool) -> float:
@@ -203,6 +248,11 @@ def main(argv=None) -> int:
     print(f"target: <= {TARGET_US_AT_20:g} us/step at 20 DOF: {ours[20]:.2f} us ({verdict}); "
           f"cost per step 1000 DOF / 20 DOF = {ours[1000] / ours[20]:.1f} "
           f"(linear: {1000 / 20:.0f})")
+    print()
+    print(f"{'call':<28} {'ms':>8} {'outside the loop':>17}   target <= {TARGET_OUTSIDE:.0%}")
+    for label, ms, share in outside_share(repeat):
+        print(f"{label:<28} {ms:8.2f} {share:17.0%}   {'met' if share <= TARGET_OUTSIDE else 'NOT met'}")
+    print()
     print(f"first call (fresh interpreter): {first_call_cost(False):.2f} s with numba's cache, "
           f"{first_call_cost(True):.2f} s compiling from scratch")
     updates = widget_update_ms(3 if args.quick else 7)
