@@ -293,8 +293,7 @@ class LiveCanvas(FigureCanvasAgg):
             for child in ax.get_children():
                 child.set_animated(id(child) not in background)
             for axis in (ax.xaxis, ax.yaxis):
-                if axis.get_animated() and not axis.label.get_text() \
-                        and id(axis) not in self._labels_pinned:
+                if not axis.label.get_text() and id(axis) not in self._labels_pinned:
                     # matplotlib places an axis' own label beside the tick labels at every
                     # draw, measuring each of them (a quarter of the axis' draw); the views
                     # label their axes with axis_label instead, so this one is empty: pinned
