@@ -16,8 +16,8 @@ medians over the moves, in ms:
 * back, b.cpu: the whole callback (wall and CPU time) when the slider then goes back over
   the same positions: a view that keeps its recent runs (the UKP replay) draws them without
   simulating again; "-" for a view that keeps none;
-* bg/lay: how many of the moves had to draw the figure's background again / and solve its
-  layout before that.
+* bg/ax/lay: how many of the moves had to draw the figure's background again / draw only
+  its axes again over the kept base (an axis with new limits) / solve the layout first.
 
 Three reference columns show, in the same run, the render of earlier ways of drawing the
 same figure: "full": the same view drawing into a plain Agg figure, every artist drawn and
@@ -109,7 +109,8 @@ def measure_view(view_class, controls, slider, moves):
     live = vd.LiveControls(view, controls, defaults, continuous_update=False)
     widget = live.controls[slider]
     widget.value = positions[0]  # warm-up move
-    layouts = view.canvas.background_draws, view.canvas.layouts
+    canvas = view.canvas
+    layouts = canvas.background_draws, canvas.axes_draws, canvas.layouts
     totals, cpu = [], []
     for value in positions[1:]:
         t0, c0 = time.perf_counter(), time.process_time()
@@ -118,7 +119,8 @@ def measure_view(view_class, controls, slider, moves):
         cpu.append(time.process_time() - c0)
     assert live.calls == moves + 2, live.calls  # one draw on load, one per move
     assert live.output.outputs[0]["data"]["image/png"]
-    layouts = (view.canvas.background_draws - layouts[0], view.canvas.layouts - layouts[1])
+    layouts = (canvas.background_draws - layouts[0], canvas.axes_draws - layouts[1],
+               canvas.layouts - layouts[2])
     back, back_cpu = [], []
     kept = getattr(view, "kept_runs_used", None)
     if kept is not None:  # and back over the same positions
@@ -184,7 +186,7 @@ def main(argv=None) -> int:
           f"load average {load:.1f}")
     print()
     header = (f"{'scene':16} {'slider':12} {'simulate':>9} {'update':>7} {'render':>7} "
-              f"{'total':>7} {'cpu':>6} {'target':>7} {'back':>6} {'b.cpu':>6} {'bg/lay':>9} | "
+              f"{'total':>7} {'cpu':>6} {'target':>7} {'back':>6} {'b.cpu':>6} {'bg/ax/lay':>11} | "
               f"{'full':>6} {'new fig':>8} {'+tight':>7}")
     print(header)
     print("-" * len(header))
@@ -198,7 +200,7 @@ def main(argv=None) -> int:
         back_cpu = "-" if row["back"] is None else f"{row['back_cpu']:.1f}"
         print(f"{name:16} {slider:12} {row['simulate']:9.1f} {row['update']:7.1f} "
               f"{row['render']:7.1f} {row['total']:7.1f} {row['cpu']:6.1f} {verdict:>7} "
-              f"{back:>6} {back_cpu:>6} {'%d/%d' % row['layouts']:>4} of {args.moves:<2} | "
+              f"{back:>6} {back_cpu:>6} {'%d/%d/%d' % row['layouts']:>6} of {args.moves:<2} | "
               f"{full:6.1f} {plain:8.1f} {tight:7.1f}")
         print(f"{'':16} render: {full / row['render']:.1f}x cheaper than full, "
               f"{plain / row['render']:.1f}x than new fig, {tight / row['render']:.1f}x than "
