@@ -450,3 +450,24 @@ def test_every_corner_of_the_view_sliders_runs():
                                 "no trustworthy result")), (corner, text)
         outcomes.append(text.split(" ")[0])
     assert len(outcomes) == 2 ** len(names)
+
+
+def test_the_transducer_is_assembled_once_for_moves_of_the_load_and_the_link():
+    """A move of F_y, k_f or the link's mass reuses the transducer's matrices (read-only), and
+    the model is the one assembled from scratch."""
+    from vibrocontact.scenes.vibromotor import _damping_matrix, _first_modes, _transducer, setup
+
+    first, second = setup(fy_ratio=0.05), setup(fy_ratio=0.1, kf=0.8, mass_ratio=2.0)
+    n = first.model.M.shape[0] - 1
+    assert np.array_equal(first.model.K[:n, :n], second.model.K[:n, :n])
+    M, K, _, _ = transducer_matrices(first.params["elements"], first.params["ks_over_kl"])
+    omega_l, omega_b = _first_modes(M, K, first.params["elements"])
+    C = _damping_matrix(M, K, first.params["damping"], omega_l, omega_b)
+    assert np.array_equal(second.model.M[:n, :n], M) and np.array_equal(second.model.C[:n, :n], C)
+    assert second.model.M[n, n] == 2.0 * first.model.M[n, n]
+    assert (second.omega_longitudinal, second.omega_bending) == (omega_l, omega_b)
+    hits = _transducer.cache_info().hits
+    setup(fy_ratio=0.2)
+    assert _transducer.cache_info().hits == hits + 1
+    with pytest.raises(ValueError, match="read-only"):
+        _transducer(first.params["elements"], first.params["ks_over_kl"], 0.2)[0][0, 0] = 1.0

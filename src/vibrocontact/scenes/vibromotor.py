@@ -48,6 +48,7 @@ periods (the coarsest converged resolution, :func:`default_steps`), contact gap 
 """
 from __future__ import annotations
 
+import functools
 import math
 import time
 import warnings
@@ -138,6 +139,19 @@ def _damping_matrix(M, K, zeta, omega_l, omega_b):
     return fe.rayleigh_damping(M, K, (omega_l, zeta), (omega_b, zeta))
 
 
+@functools.lru_cache(maxsize=16)
+def _transducer(elements: int, ks_over_kl: float, damping: float):
+    """``(M, K, C, tip_u, tip_v, omega_l, omega_b)`` of the transducer alone, kept for the
+    last few parameter sets (read-only arrays): a slider of the load, the friction or the link
+    leaves them as they are, and their assembly and modes are a fifth of a 500-step run."""
+    M, K, tip_u, tip_v = transducer_matrices(elements, ks_over_kl)
+    omega_l, omega_b = _first_modes(M, K, elements)
+    C = _damping_matrix(M, K, damping, omega_l, omega_b)
+    for a in (M, K, C):
+        a.flags.writeable = False
+    return M, K, C, tip_u, tip_v, omega_l, omega_b
+
+
 @dataclass
 class VibromotorSetup:
     """The assembled scene (eq. 21) before the run.
@@ -198,9 +212,8 @@ def setup(elements: int = DEFAULT_ELEMENTS, fy_ratio: float = 0.075, kf: float =
         raise ValueError(f"kf and damping must be >= 0, got kf={kf!r}, damping={damping!r}")
     if not abs(phi) < math.pi / 2:
         raise ValueError(f"phi must lie in (-pi/2, pi/2) rad, got {phi!r}")
-    M_t, K_t, tip_u, tip_v = transducer_matrices(elements, ks_over_kl)
-    omega_l, omega_b = _first_modes(M_t, K_t, elements)
-    C_t = _damping_matrix(M_t, K_t, damping, omega_l, omega_b)
+    M_t, K_t, C_t, tip_u, tip_v, omega_l, omega_b = _transducer(elements, float(ks_over_kl),
+                                                                 float(damping))
     n = M_t.shape[0] + 1
     link = n - 1
 
