@@ -382,7 +382,7 @@ def encode_png(pixels) -> bytes:
     target[...] = pixels  # one copy, also of a strided array (RGB out of the RGBA buffer)
     header = struct.pack(">IIBBBBB", width, height, 8, 2 if channels == 3 else 6, 0, 0, 0)
     return (b"\x89PNG\r\n\x1a\n" + _png_chunk(b"IHDR", header)
-            + _png_chunk(b"IDAT", zlib.compress(rows.tobytes(), PNG_COMPRESS_LEVEL))
+            + _png_chunk(b"IDAT", zlib.compress(rows, PNG_COMPRESS_LEVEL))
             + _png_chunk(b"IEND", b""))
 
 
