@@ -10,7 +10,7 @@ ever reused. The longest notebooks start first, so that the last one to finish i
 one: the order comes from the durations of the previous build on this machine (kept in
 ``CACHE_DIR/../execution-times.json``) or, on a fresh clone, from :data:`TYPICAL_SECONDS`,
 and the notebooks of :data:`READ_BACK` come last; durations only order the queue, nothing
-else is read back. Prints the time of each notebook;
+else is read back. Prints the time of each notebook and of its slowest cells (by cell id);
 exits 1, with the error, if any notebook fails.
 """
 from __future__ import annotations
@@ -29,11 +29,12 @@ import yaml
 
 ROOT = Path(__file__).resolve().parents[1]
 
-#: Seconds of the notebooks that take longest (one at a time, warm numba cache, 2-core
-#: machine), to order the queue on a fresh clone. A notebook not listed counts as short.
-TYPICAL_SECONDS = {"speed_accuracy.ipynb": 32.0, "ukp.ipynb": 20.0, "vibromotor.ipynb": 12.0,
-                   "multi_contact.ipynb": 7.0, "gn22_derived.ipynb": 6.0,
-                   "eddy_current_losses.ipynb": 5.5}
+#: Seconds of the notebooks that take longest (one at a time, warm numba cache, empty sweep
+#: cache, a busy 2-core machine), to order the queue on a fresh clone. A notebook not listed
+#: counts as short.
+TYPICAL_SECONDS = {"speed_accuracy.ipynb": 49.0, "vibromotor.ipynb": 34.0, "ukp.ipynb": 33.0,
+                   "multi_contact.ipynb": 20.0, "gn22_derived.ipynb": 17.0,
+                   "eddy_current_losses.ipynb": 12.0}
 #: Notebooks that read the scene chapters' sweeps back from the sweep cache: queued last, so
 #: that they find them computed instead of computing them while the chapters wait on them.
 READ_BACK = ("verdicts.ipynb",)
@@ -58,15 +59,40 @@ def toc_notebooks(root: Path = ROOT) -> list[Path]:
     return [root / f"{f}.ipynb" for f in files if (root / f"{f}.ipynb").exists()]
 
 
-def execute(path: str, timeout: int) -> tuple[str, dict | None, float, str | None]:
-    """Run one notebook in its folder: (path, executed notebook or None, seconds, error)."""
+def cell_seconds(nb) -> dict[str, float]:
+    """Seconds of each executed code cell, by cell id, from the timing nbclient records
+    (``record_timing``: ``execution`` in the cell's metadata), which it then removes, so that
+    the notebook is cached as without it."""
+    from datetime import datetime
+
+    seconds = {}
+    for cell in nb.cells:
+        timing = cell.get("metadata", {}).pop("execution", None) or {}
+        start, end = timing.get("iopub.execute_input"), timing.get("shell.execute_reply")
+        if cell.get("cell_type") == "code" and start and end:
+            seconds[cell.get("id", "?")] = (datetime.fromisoformat(end.replace("Z", "+00:00"))
+                                            - datetime.fromisoformat(start.replace("Z", "+00:00"))
+                                            ).total_seconds()
+    return seconds
+
+
+def slowest_text(seconds: dict[str, float], count: int = 3, at_least: float = 1.0) -> str:
+    """The ``count`` slowest cells of at least ``at_least`` s, e.g. ``"a02e6617 18.6 s, ..."``."""
+    slow = sorted(((s, c) for c, s in seconds.items() if s >= at_least), reverse=True)[:count]
+    return ", ".join(f"{c} {s:.1f} s" for s, c in slow)
+
+
+def execute(path: str, timeout: int) -> tuple[str, dict | None, float, str | None, dict]:
+    """Run one notebook in its folder: (path, executed notebook or None, seconds, error,
+    seconds of each code cell)."""
     from jupyter_cache.executors.utils import single_nb_execution
     nb = nbformat.read(path, as_version=4)
     result = single_nb_execution(nb, cwd=str(Path(path).parent), timeout=timeout,
-                                 allow_errors=False, meta_override=True)
+                                 allow_errors=False, meta_override=True, record_timing=True)
+    cells = cell_seconds(nb)
     if result.err is not None:
-        return path, None, result.time, result.exc_string or repr(result.err)
-    return path, nb, result.time, None
+        return path, None, result.time, result.exc_string or repr(result.err), cells
+    return path, nb, result.time, None, cells
 
 
 def main(argv=None) -> int:
@@ -100,7 +126,7 @@ def main(argv=None) -> int:
     with concurrent.futures.ProcessPoolExecutor(max_workers=args.jobs) as pool:
         futures = [pool.submit(execute, str(p), timeout) for p in queue]
         for future in concurrent.futures.as_completed(futures):
-            path, nb, seconds, error = future.result()
+            path, nb, seconds, error, cells = future.result()
             rel = Path(path).relative_to(ROOT)
             times[Path(path).name] = round(seconds, 1)
             if error is not None:
@@ -111,7 +137,9 @@ def main(argv=None) -> int:
                 CacheBundleIn(nb, str(Path(path).resolve()),
                               data={"execution_seconds": seconds}),
                 check_validity=False, overwrite=True)
-            print(f"   {seconds:7.1f} s  {rel}", flush=True)
+            slowest = slowest_text(cells)
+            print(f"   {seconds:7.1f} s  {rel}" + (f"  (slowest cells: {slowest})" if slowest
+                                                   else ""), flush=True)
     wall = time.perf_counter() - start
     print(f"== notebooks executed in {wall:.1f} s wall "
           f"({sum(times.values()):.1f} s summed over notebooks)", flush=True)
