@@ -180,7 +180,7 @@ def solve_level(D, st, sg, kind, kf, base, target, g_known, g, wsf, wsi):
     """
     c = st.shape[0]
     rows_act = wsi[0]
-    m = 0
+    m = np.int64(0)  # not the literal 0 (a literal argument is one more compilation)
     for j in range(c):
         if kind[j] == NORMAL and st[j] != OPEN:
             rows_act[m] = 2 * j
@@ -479,7 +479,7 @@ def place_on_surfaces(c, n, kind, gap, rows, rnorm, Z, DM, Ms, Ks, R, R_prev, u_
     steps, as far as their energy balance allows.
     """
     rows_act = wsi[0]
-    m = 0
+    m = np.int64(0)  # not the literal 0 (a literal argument is one more compilation)
     for j in range(c):
         if kind[j] != NORMAL:
             continue
@@ -772,6 +772,571 @@ def workspace(n, c, max_iter):
             np.zeros(14, np.int64)) + contact_lcp.workspace(c)
 
 
+# The phases of a step (:func:`run`'s loop calls them in this order). They are inlined into
+# run by numba, so a step pays no call for them: as compiled functions of their own, with
+# their dozens of arrays passed in a few tuples, the calls doubled the cost of a step (2.8
+# against 1.4 us on 3 DOF) and saved no compile time (LLVM optimises every callee again in
+# the module of each caller, and the typing of run's loop is a small part of it). An
+# inlined call takes at most 30 arguments (beyond that Python passes them as *args, which
+# numba's inliner rejects), so the arrays past the first 28 come in one tuple, ``rest``.
+
+
+@njit(cache=True, error_model="numpy", _nrt=False, inline="always")
+def step_loads(k, load_mode, load_grid, load_vecs, load_sig, fn_grid, R, R_prev, fn1, n, c):
+    """The load at t_{n+1} (``R``) and at t_n (``R_prev``, for the work of the step in the
+    energy check), and the prescribed normal forces at t_{n+1} (``fn1``), of step ``k``."""
+    fn_last = fn_grid.shape[0] - 1  # one row when no pair has a prescribed force
+    if load_mode == 1:
+        for i in range(n):
+            R_prev[i] = load_grid[k, i]
+            R[i] = load_grid[k + 1, i]
+    elif load_mode == 2:
+        for i in range(n):
+            s = 0.0
+            s_prev = 0.0
+            for q in range(load_vecs.shape[1]):
+                s += load_vecs[i, q] * load_sig[k + 1, q]
+                s_prev += load_vecs[i, q] * load_sig[k, q]
+            R[i] = s
+            R_prev[i] = s_prev
+    else:
+        for i in range(n):
+            R[i] = 0.0
+    for j in range(c):
+        fn1[j] = fn_grid[min(k + 1, fn_last), j]
+
+
+@njit(cache=True, error_model="numpy", _nrt=False, inline="always")
+def predict(n, c, dt, b0, b1, events, has_damping, Lfac, Ms, Cs, Ks, rows, kind, has_t, kf, gap,
+            wsurf, cgamma, ca, cb, cbeta, a, u, v, G, dfree, R, q0, rest):
+    """The start of a step: predictors ``q0``, ``q1``, the free acceleration increment
+    ``dfree``, their projections on the rows, the targets of the rows, an impact's
+    tangential travel, and the warm start of the active set from the state at t_n.
+    Returns ``umax``, the size of the displacements (length) for the position tolerances."""
+    (q1, rfree, rq0, rq1, ra, rv, ru, g1_known, target, vtarget, sg_prev, fn_prev, sg, fn1,
+     kfe, kfe_n, tol_v, st_prev, st, graze) = rest
+    # predictors and the free acceleration increment: A' dfree = R - M a - C q1 - K q0
+    for i in range(n):
+        q0[i] = u[i] + dt * v[i] + 0.5 * dt * dt * a[i]
+        q1[i] = v[i] + dt * a[i]
+        G[i] = R[i]
+    band_matvec_add(Ms, a, -1.0, G)
+    if has_damping:
+        band_matvec_add(Cs, q1, -1.0, G)
+    band_matvec_add(Ks, q0, -1.0, G)
+    band_cho_solve(Lfac, G, dfree)
+    umax = 0.0
+    for i in range(n):
+        umax = max(umax, abs(u[i]), abs(q0[i] - u[i]))
+    for r in range(2 * c):
+        s0 = 0.0
+        s1 = 0.0
+        s2 = 0.0
+        s3 = 0.0
+        s4 = 0.0
+        s5 = 0.0
+        for i in range(n):
+            w_ri = rows[r, i]
+            if w_ri != 0.0:
+                s0 += w_ri * dfree[i]
+                s1 += w_ri * q0[i]
+                s2 += w_ri * q1[i]
+                s3 += w_ri * a[i]
+                s4 += w_ri * v[i]
+                s5 += w_ri * u[i]
+        rfree[r] = s0
+        rq0[r] = s1
+        rq1[r] = s2
+        ra[r] = s3
+        rv[r] = s4
+        ru[r] = s5
+    # targets of the constraint rows (in acceleration-increment units)
+    for j in range(c):
+        target[2 * j] = (gap[j] - rq0[2 * j]) / b0 if b0 > 0.0 else 0.0
+        target[2 * j + 1] = (wsurf[j] - rq1[2 * j + 1]) / b1
+        vtarget[2 * j] = 0.0
+        vtarget[2 * j + 1] = wsurf[j]
+        tol_v[j] = 1e-10 * (abs(wsurf[j]) + abs(rq1[2 * j + 1]) + 1e-300)
+    # a pair open at t_n that closes in this step, at theta*dt (free-flight gap linear in
+    # time): if it sticks, it keeps the tangential travel of the flight before the impact
+    for j in range(c):
+        if events and kind[j] == NORMAL and st_prev[j] == OPEN and b0 > 0.0:
+            free = rq0[2 * j] + b0 * rfree[2 * j]
+            gap_n = gap[j] - ru[2 * j]
+            theta = gap_n / (free - ru[2 * j]) if free > ru[2 * j] else 0.0
+            theta = min(max(theta, 0.0), 1.0)
+            target[2 * j + 1] = (ru[2 * j + 1] + theta * dt * rv[2 * j + 1]
+                                 + (1.0 - theta) * dt * wsurf[j] - rq0[2 * j + 1]) / b0
+    # warm start from the state at t_n; open pairs that would penetrate are closed
+    for j in range(c):
+        st[j] = st_prev[j]
+        sg[j] = sg_prev[j]
+        if kind[j] == PRESCRIBED:
+            if fn1[j] <= 0.0 and fn_prev[j] <= 0.0:
+                st[j] = OPEN
+            elif st[j] == OPEN:
+                st[j] = STICK if kf[j] > 0.0 else SLIP
+        elif st[j] != OPEN and not (has_t[j] and kf[j] > 0.0):
+            st[j] = SLIP
+    for r in range(2 * c):
+        g1_known[r] = 0.0
+    for j in range(c):
+        graze[j] = False
+        kfe[j] = sliding_coefficient(kf[j], cgamma[j], ca[j], cb[j], cbeta[j],
+                                     rv[2 * j + 1] - wsurf[j])
+        kfe_n[j] = kfe[j]
+    return umax
+
+
+@njit(cache=True, error_model="numpy", _nrt=False, inline="always")
+def active_set(umax, c, dt, b0, b1, gam, max_iter, paper_step, events, DA, DM, kind, has_t, kf, ks,
+               gap, wsurf, cgamma, ca, cb, cbeta, wsf, wsi, g2_prev, g0, g1, g_known, rfree, rest):
+    """The paper's active-set loop of a step (position level ``g0``, velocity jump ``g1``,
+    stick/slip judged on the step's impulses ``S``, with the event corrections). Returns
+    ``(passes, use_lcp)``: the passes made, and True when the loop cycled, stalled or met
+    contradictory constraints (the step's LCP then decides)."""
+    (rq0, rq1, rv, g1_known, target, vrow, vtarget, S, rnorm, sg_prev, fn_prev, sg, fn1, kfe,
+     kfe_n, tol_v, st_prev, st, st_vel, frictional, graze, hist_st, hist_sg, turned,
+     theta_turn) = rest
+    it = 0
+    converged = False
+    use_lcp = paper_step == 2  # 2: the LCP alone (a check of the fall-back)
+    if paper_step != 1 and events:
+        for jj in range(c):
+            turned[jj] = 0
+    while it < max_iter and not use_lcp:
+        for jj in range(c):
+            hist_st[it, jj] = st[jj]
+            hist_sg[it, jj] = sg[jj]
+        known_friction(st, sg, kind, kfe, fn1, g_known)
+        ok = solve_level(DA, st, sg, kind, kfe, rfree, target, g_known, g0, wsf, wsi)
+        if ok:
+            # velocity jump (plastic impact): V = V^- - M^-1 rows^T g1, rows V = vtarget on active rows
+            for r in range(2 * c):
+                s = 0.0
+                for rr in range(2 * c):
+                    s += DA[r, rr] * g0[rr]
+                vrow[r] = rq1[r] + b1 * (rfree[r] - s)
+            # a grazing pair (placed on its surface, yet the step's impulse would pull) is free at
+            # the velocity level, with the jump that makes its net impulse zero: it leaves
+            for j in range(c):
+                st_vel[j] = st[j]
+                if graze[j]:
+                    st_vel[j] = OPEN
+                    for r in (2 * j, 2 * j + 1):
+                        g1_known[r] = -dt * ((1.0 - gam) * g2_prev[r] + gam * g0[r])
+            ok = solve_level(DM, st_vel, sg, kind, kfe, vrow, vtarget, g1_known, g1, wsf, wsi)
+        if not ok:
+            # contradictory constraints for this state (e.g. a stick row and a closed
+            # normal row on one DOF): the step's LCP decides
+            use_lcp = True
+            break
+        for r in range(2 * c):
+            S[r] = dt * ((1.0 - gam) * g2_prev[r] + gam * g0[r]) + g1[r]
+        it += 1
+        # continuous friction part (13)/(20): fixed point on the end-of-step slip speed,
+        # settled for the current active set before that set is judged
+        moved = False
+        for j in range(c):
+            if st[j] != SLIP or cgamma[j] == 0.0 or graze[j]:
+                continue
+            s = 0.0
+            for rr in range(2 * c):
+                s += DM[2 * j + 1, rr] * g1[rr]
+            k_new = sliding_coefficient(kf[j], cgamma[j], ca[j], cb[j], cbeta[j],
+                                        vrow[2 * j + 1] - s - wsurf[j])
+            if abs(k_new - kfe[j]) > 1e-12 * (abs(kf[j]) + abs(k_new)):
+                kfe[j] = k_new
+                moved = True
+        if moved:
+            continue
+        changed = False
+        # normal set: release pulled pairs (lambda0 < 0 or S_N < 0), close penetrating ones
+        fscale = 1e-300
+        for r in range(2 * c):
+            fscale = max(fscale, abs(g0[r]), abs(g2_prev[r]))
+        for j in range(c):
+            if kind[j] != NORMAL:
+                continue
+            if st[j] != OPEN:
+                if g0[2 * j] < -1e-11 * fscale:
+                    st[j] = OPEN
+                    graze[j] = False
+                    changed = True
+                elif S[2 * j] < -1e-11 * fscale * dt and not graze[j]:
+                    # placed on the surface but pulled over the step (an impact followed
+                    # by a release inside the step): keep the position, zero the impulse
+                    graze[j] = True
+                    st[j] = SLIP
+                    sg[j] = 1.0
+                    kfe[j] = 0.0
+                    changed = True
+            else:
+                s = 0.0
+                for rr in range(2 * c):
+                    s += DA[2 * j, rr] * g0[rr]
+                pos = rq0[2 * j] + b0 * (rfree[2 * j] - s)
+                tol_x = 1e-10 * (abs(gap[j]) + umax * rnorm[2 * j]) + 1e-300
+                if pos - gap[j] > tol_x:
+                    st[j] = STICK if (has_t[j] and kf[j] > 0.0) else SLIP
+                    sg[j] = 1.0
+                    changed = True
+        if not changed:
+            # friction: stick while the impulse over the step stays in the cone k |S_N|
+            for j in range(c):
+                if st[j] == OPEN or graze[j] or not frictional[j]:
+                    continue
+                if kind[j] == NORMAL:
+                    sn = S[2 * j]
+                else:
+                    sn = dt * ((1.0 - gam) * fn_prev[j] + gam * fn1[j])
+                if st[j] == STICK:
+                    # a pair stuck at t_n holds up to k_s; a moving one can be stopped by the
+                    # friction impulse of the step: k_f at the stop, k_f(v_n) (eq. 20) before
+                    if st_prev[j] == STICK:
+                        kt = ks[j]
+                    elif turned[j] == 1:
+                        # the slip stopped at theta dt: kinetic friction before, static after
+                        kt = theta_turn[j] * kf[j] + (1.0 - theta_turn[j]) * ks[j]
+                    else:
+                        kt = max(kf[j], (1.0 - gam) * kfe_n[j] + gam * kf[j])
+                    st_imp = S[2 * j + 1]
+                    if abs(st_imp) > kt * abs(sn) + 1e-12 * (abs(st_imp) + 1e-300):
+                        changed = True
+                        if turned[j] == 1:
+                            # static friction cannot hold it after the stop: the slip
+                            # reverses at theta dt (the turning-point impulse below)
+                            turned[j] = 2
+                            st[j] = SLIP
+                            sg[j] = -sg_prev[j]
+                            g1_known[2 * j + 1] = (kf[j] * fn_prev[j] * dt * 2.0
+                                                   * sg_prev[j]
+                                                   * (theta_turn[j] - (1.0 - gam)))
+                            continue
+                        st[j] = SLIP
+                        sg[j] = 1.0 if st_imp > 0 else -1.0
+                        g1_known[2 * j + 1] = 0.0
+                        fn_end = g0[2 * j] if kind[j] == NORMAL else fn1[j]
+                        h0 = abs(g2_prev[2 * j + 1]) - ks[j] * fn_prev[j]
+                        h1 = abs(g0[2 * j + 1]) - ks[j] * fn_end
+                        if (events and st_prev[j] == STICK
+                                and h0 <= 1e-12 * ks[j] * fn_prev[j] and h1 > 0.0):
+                            # breakaway at theta*dt (holding force linear in time): the
+                            # friction impulse is the holding force's up to theta*dt and the
+                            # kinetic one after it, not the trapezoidal end-point average
+                            theta = min(max(-h0 / (h1 - h0), 0.0), 1.0)
+                            mu_n = g2_prev[2 * j + 1]
+                            exact_imp = (0.5 * theta * (mu_n + ks[j] * fn_end * sg[j])
+                                         + (1.0 - theta) * kf[j] * fn_end * sg[j])
+                            trap_imp = (1.0 - gam) * mu_n + gam * kf[j] * fn_end * sg[j]
+                            g1_known[2 * j + 1] = dt * (exact_imp - trap_imp)
+                else:
+                    s = 0.0
+                    for rr in range(2 * c):
+                        s += DM[2 * j + 1, rr] * g1[rr]
+                    vs = vrow[2 * j + 1] - s - wsurf[j]
+                    if sg[j] * vs < -tol_v[j]:
+                        if st_prev[j] == SLIP and sg[j] == sg_prev[j]:
+                            # the slip reverses within the step (a turning point): slip the
+                            # other way, with the friction impulse of the old direction up to
+                            # the zero crossing theta*dt (linear in time) and of the new one
+                            # after it; the trapezoidal end-point average is corrected by a
+                            # tangential impulse, which keeps turning points second order.
+                            vs0 = rv[2 * j + 1] - wsurf[j]
+                            theta = vs0 / (vs0 - vs) if vs0 != vs else 0.5
+                            theta = min(max(theta, 0.0), 1.0)
+                            if ks[j] > kf[j] and turned[j] == 0:
+                                # static friction may hold it after the stop: try
+                                # sticking first (bound kinetic-then-static above)
+                                turned[j] = 1
+                                theta_turn[j] = theta
+                                st[j] = STICK
+                                g1_known[2 * j + 1] = 0.0
+                            else:
+                                g1_known[2 * j + 1] = (kf[j] * fn_prev[j] * dt * 2.0
+                                                       * sg[j] * (theta - (1.0 - gam))
+                                                       if events else 0.0)
+                                sg[j] = -sg[j]
+                        else:
+                            st[j] = STICK
+                            g1_known[2 * j + 1] = 0.0
+                        changed = True
+        if not changed:
+            converged = True
+            break
+        cycled = False
+        for kk in range(it):
+            if same_state(hist_st[kk], hist_sg[kk], st, sg):
+                cycled = True
+        if cycled:
+            use_lcp = True  # the active-set iteration cycles: the step's LCP decides
+    if not converged:
+        use_lcp = True
+    return it, use_lcp
+
+
+@njit(cache=True, error_model="numpy", _nrt=False, inline="always")
+def resolve_step(counts, umax, use_lcp, attempt, e_valid, e_last, e_end, n, c, dt, b0, b1, gam,
+                 paper_step, events, passive, Ms, Ks, Y, Z, DA, DM, kind, kf, ks, gap, wsurf, li,
+                 rest):
+    """The loop's answer checked (:func:`step_is_physical`), else the step's LCPs
+    (:func:`lcp_step`, then :func:`impulse_step`), and a loaded pair that opens released at
+    t_n for a redo. Returns ``(status, released, lcp_used, end_known, e_end)``: status 0 or
+    the run's status code (2, 3, 5), released True when the step must be redone, end_known
+    True when the check computed the state at t+dt, and e_end its energy."""
+    (lf, Mm, T, fv, iv, a, u, v, dfree, R, q0, q1, g2_prev, g0, g1, rfree, rq0, rq1, rv, ru,
+     vrow, S, rnorm, sg_prev, fn_prev, sg, fn1, kfe, kfe_n, st_prev, st, frictional, graze,
+     u_end, v_end, u_fr, v_fr, R_prev, d_end) = rest
+    end_known = False  # the checked state at t+dt (u_end, v_end, d_end) is the step's
+    if use_lcp and paper_step == 1:
+        return 3, False, use_lcp, False, e_end  # the paper's loop alone: its failure ends the run
+    # a loaded pair that opens: the step is redone below with its release at t_n, and
+    # the redone step is the one checked
+    releasing = False
+    if events and attempt < c and not use_lcp:
+        for j in range(c):
+            if (kind[j] == NORMAL and st[j] == OPEN and st_prev[j] != OPEN
+                    and g2_prev[2 * j] > 0.0):
+                releasing = True
+    if use_lcp:
+        counts[4] += int(paper_step == 0)
+    elif paper_step == 0 and c > 0 and not releasing:
+        # the loop's answer must be physical: a pair it closes is one the free motion
+        # makes penetrate, friction inside the cone, no energy created, no DOF moved
+        # further than its motion over the step allows; else the step's LCP decides
+        failed, e_end = step_is_physical(
+            use_lcp, c, n, kind, frictional, st, st_prev, graze, gap, rq0, rfree, b0, umax,
+            rnorm, S, ks, kfe, kfe_n, fn_prev, fn1, dt, gam, u, v, a, q0, q1, dfree, Y, Z,
+            g0, g1, Ms, Ks, R, R_prev, u_end, v_end, u_fr, v_fr, d_end, passive, vrow, rv,
+            e_valid, e_last)
+        end_known = failed == 0
+        if failed != 0:
+            use_lcp = True
+            counts[3] += 1
+            counts[5 + failed] += 1
+    lcp_used = use_lcp
+    if use_lcp:
+        end_known = False
+        ok = lcp_step(c, kind, frictional, st_prev, sg_prev, st, sg, gap, wsurf, ru, rq0,
+                      rq1, rfree, b0, b1, dt, gam, umax, rnorm, ks, kf, kfe_n, fn1,
+                      g2_prev, DA, DM, g0, g1, vrow, S, graze, li, lf, Mm, T, fv, iv,
+                      counts)
+        releasing = False
+        for j in range(c):
+            if (ok and events and attempt < c and kind[j] == NORMAL and st[j] == OPEN
+                    and st_prev[j] != OPEN and g2_prev[2 * j] > 0.0):
+                releasing = True
+        if paper_step == 0 and ok and not releasing:
+            # the energy check alone: the LCP meets the others by construction (and a
+            # failed earlier check must not hide an energy rise)
+            failed, e_end = step_is_physical(
+                use_lcp, c, n, kind, frictional, st, st_prev, graze, gap, rq0, rfree, b0,
+                umax, rnorm, S, ks, kfe, kfe_n, fn_prev, fn1, dt, gam, u, v, a, q0, q1,
+                dfree, Y, Z, g0, g1, Ms, Ks, R, R_prev, u_end, v_end, u_fr, v_fr, d_end,
+                passive, vrow, rv, e_valid, e_last)
+            end_known = failed == 0
+            if failed == 4:
+                ok = False
+        if not ok:
+            # the position-level LCP has no solution (even placed at mid-step) or its
+            # answer raises the energy: the step on the impulse level alone
+            end_known = False
+            counts[11] += 1
+            if not impulse_step(c, kind, frictional, st_prev, sg_prev, st, sg, gap,
+                                wsurf, rq0, rq1, rfree, b0, b1, dt, gam, umax, rnorm, ks,
+                                kfe_n, fn1, g2_prev, DA, DM, g0, g1, vrow, S, graze, li,
+                                lf, Mm, T, fv, iv, counts):
+                for j in range(c):
+                    if frictional[j] and not (kfe_n[j] >= 0.0 and kfe[j] >= 0.0):
+                        # the falling branch of (20) below zero: the paper's breakdown
+                        return 5, False, use_lcp, False, e_end
+                return 2, False, use_lcp, False, e_end
+    # a pair that carried force at t_n and opens in this step: its force, still in a_n,
+    # would push for half a step after the release and feed energy in.
+    # Redo the step with the release at t_n: that force removed from a_n.
+    released = False
+    if events and attempt < c:
+        for j in range(c):
+            if (kind[j] == NORMAL and st[j] == OPEN and st_prev[j] != OPEN
+                    and g2_prev[2 * j] > 0.0):
+                for i in range(n):
+                    a[i] += Z[i, 2 * j] * g2_prev[2 * j] + Z[i, 2 * j + 1] * g2_prev[2 * j + 1]
+                g2_prev[2 * j] = 0.0
+                g2_prev[2 * j + 1] = 0.0
+                fn_prev[j] = 0.0
+                st_prev[j] = OPEN
+                released = True
+    return 0, released, lcp_used, end_known, e_end
+
+
+@njit(cache=True, error_model="numpy", _nrt=False, inline="always")
+def end_forces(counts, lcp_used, end_known, c, dt, gam, max_iter, paper_step, events, DA, DM, DCZ,
+               kind, kf, ks, wsurf, cgamma, ca, cb, cbeta, wsf, wsi, li, lf, Mm, T, fv, iv, rest):
+    """The forces at t+dt from the acceleration level (:func:`acceleration_level`), with a
+    breakaway inside the step corrected and the velocity jump solved again. Returns
+    ``(status, end_known)``: status 0, or 4 (singular system), 2 (no consistent state with
+    the paper's step alone)."""
+    (g2_prev, g0, g1, g2, rfree, rq1, ra, g1_known, vrow, vtarget, S, accrow, acc_known,
+     acc_target, fn_prev, sg, sg_acc, fn1, kfe, vslip, tol_v, st_prev, st, st_acc,
+     frictional, moving, graze, acc_hist_st, acc_hist_sg) = rest
+    # new state: U = q0 + b0 d, V = V^- - Z g1, a from the acceleration level
+    for j in range(c):
+        if graze[j]:
+            st[j] = OPEN  # it leaves the surface: no force at t_{n+1}
+    for sweep in range(2):
+        for r in range(2 * c):
+            s = 0.0
+            for rr in range(2 * c):
+                s += DM[r, rr] * g0[rr] + DCZ[r, rr] * g1[rr] - DA[r, rr] * g0[rr]
+            accrow[r] = ra[r] + rfree[r] + s  # rows @ a_free
+        for j in range(c):
+            s = 0.0
+            for rr in range(2 * c):
+                s += DM[2 * j + 1, rr] * g1[rr]
+            vslip[j] = vrow[2 * j + 1] - s - wsurf[j]
+        # "moving" is judged against the velocities and the velocity one step of the
+        # accelerations gives, so a structure at rest (round-off slip speeds) is not moving
+        ascale = 0.0
+        for r in range(2 * c):
+            ascale = max(ascale, abs(accrow[r]))
+        for j in range(c):
+            tol_v[j] = 1e-10 * (abs(wsurf[j]) + abs(rq1[2 * j + 1])) + 1e-12 * dt * ascale + 1e-300
+            kfe[j] = sliding_coefficient(kf[j], cgamma[j], ca[j], cb[j], cbeta[j], vslip[j])
+        na = acceleration_level(DM, st, vslip, kind, kfe, ks, frictional, fn1, accrow, tol_v,
+                                max_iter, st_acc, sg_acc, g2, wsf, wsi, moving, acc_known,
+                                acc_target, acc_hist_st, acc_hist_sg, li, lf, Mm, T, fv, iv,
+                                counts)
+        if na == -2:
+            return 4, end_known
+        if na < 0:
+            if paper_step == 1:
+                return 2, end_known
+            # no acceleration-level state satisfies Coulomb's law (a Painleve-type case): the
+            # forces at t+dt are those of the impulse level, the position-level solve of the
+            # step (inside the cone), and the case is counted
+            counts[2] += 1
+            for r in range(2 * c):
+                g2[r] = g0[r]
+            for j in range(c):
+                st_acc[j] = st[j]
+                sg_acc[j] = sg[j]
+        if sweep == 1 or lcp_used or not events:
+            break
+        # breakaway inside the step: the holding force left the static cone at theta*dt
+        # (linear in time); from there the pair slid under kinetic friction. The missing
+        # impulse is applied as a tangential velocity jump, so the slip starts with the
+        # speed it has gained since theta*dt (second order instead of first).
+        broke = False
+        for j in range(c):
+            if st[j] == STICK and st_acc[j] == SLIP and abs(vslip[j]) <= tol_v[j]:
+                fn_end = g0[2 * j] if kind[j] == NORMAL else fn1[j]
+                h0 = abs(g2_prev[2 * j + 1]) - ks[j] * fn_prev[j]
+                h1 = abs(g0[2 * j + 1]) - ks[j] * fn_end
+                if h1 <= 0.0 or h0 > 1e-12 * ks[j] * fn_prev[j] or st_prev[j] != STICK:
+                    continue
+                theta = min(max(-h0 / (h1 - h0), 0.0), 1.0)
+                sgn = sg_acc[j]
+                g1_known[2 * j + 1] = (1.0 - theta) * dt * (
+                    kf[j] * fn_end * sgn - 0.5 * (ks[j] * fn_end * sgn + g0[2 * j + 1]))
+                st[j] = SLIP
+                sg[j] = sgn
+                broke = True
+        if not broke:
+            break
+        end_known = False
+        ok = solve_level(DM, st, sg, kind, kfe, vrow, vtarget, g1_known, g1, wsf, wsi)
+        if not ok:
+            return 4, end_known
+        for r in range(2 * c):
+            S[r] = dt * ((1.0 - gam) * g2_prev[r] + gam * g0[r]) + g1[r]
+    return 0, end_known
+
+
+@njit(cache=True, error_model="numpy", _nrt=False, inline="always")
+def new_state(end_known, n, c, b0, b1, Y, Z, CZ, a, u, v, dfree, q0, q1, g0, g1, g2, u_end, v_end,
+              d_end):
+    """The state at t+dt: ``u = q0 + b0 d``, ``v = q1 + b1 d - Z g1``, ``a`` with the forces
+    at t+dt (or the state the check computed, when ``end_known``). Returns False when it is
+    not finite."""
+    finite = True
+    for i in range(n):
+        if end_known:
+            # the state the check computed (the same operations, so the same numbers)
+            dd = d_end[i]
+            unew = u_end[i]
+            vnew = v_end[i]
+            anew = a[i] + dd
+            for r in range(2 * c):
+                anew += Z[i, r] * (g0[r] - g2[r]) + CZ[i, r] * g1[r]
+        else:
+            dd = dfree[i]
+            for r in range(2 * c):
+                dd -= Y[i, r] * g0[r]
+            unew = q0[i] + b0 * dd
+            vnew = q1[i] + b1 * dd
+            anew = a[i] + dd
+            for r in range(2 * c):
+                vnew -= Z[i, r] * g1[r]
+                anew += Z[i, r] * (g0[r] - g2[r]) + CZ[i, r] * g1[r]
+        u[i] = unew
+        v[i] = vnew
+        a[i] = anew
+        if not (np.isfinite(unew) and np.isfinite(vnew) and np.isfinite(anew)):
+            finite = False
+    return finite
+
+
+@njit(cache=True, error_model="numpy", _nrt=False, inline="always")
+def store_step(counts, row, prev, inside_before, carried, end_known, e_end, vpeak, n, c, dt, gam,
+               passive, Ms, Ks, rows, Z, DM, kind, gap, U, V, A, ST, SG, FN, FT, SN, rest):
+    """Pairs placed beyond their surfaces projected onto them (:func:`place_on_surfaces`),
+    the step written to row ``row`` of the result arrays, the state at t+dt made the state
+    at t_n of the next step. Returns ``(e_valid, e_last, carried, vpeak)``: the energy at
+    t+dt known to the next step's check and its value, a penetration left for the next
+    steps, the peak speed so far."""
+    (STI, L0, L1, wsf, wsi, a, u, v, G, R, q0, q1, g2_prev, g0, g1, g2, S, rnorm, sg_prev,
+     fn_prev, sg_acc, fn1, st_prev, st_acc, R_prev) = rest
+    e_valid = end_known and passive != 0
+    e_last = e_end
+    if counts[10] + counts[11] != inside_before or carried:
+        # pairs placed beyond their gap (mid-step placement, or the impulse level alone):
+        # projected onto it in the step that put them there, the positions alone, as far
+        # as that adds no energy; what the energy did not allow then is projected in the
+        # next steps, each as far as its own balance allows (a step keeps a penetration it
+        # starts with, so without this it would stay as long as the pair is closed)
+        placed = place_on_surfaces(c, n, kind, gap, rows, rnorm, Z, DM, Ms, Ks, R, R_prev,
+                                   U[prev], V[prev], u, v, wsf, wsi, G, q0, q1, passive)
+        if placed == 1 or placed == 2:
+            counts[13] += 1
+        carried = placed == 2 or placed == 3
+        e_valid = np.bool_(False)
+    for i in range(n):
+        U[row, i] = u[i]
+        V[row, i] = v[i]
+        A[row, i] = a[i]
+        vpeak = max(vpeak, abs(v[i]))
+    for j in range(c):
+        ST[row, j] = st_acc[j]
+        SG[row, j] = sg_acc[j]
+        if kind[j] == NORMAL:
+            FN[row, j] = g2[2 * j]
+            SN[row, j] = S[2 * j]
+        else:
+            FN[row, j] = fn1[j]
+            SN[row, j] = dt * ((1.0 - gam) * fn_prev[j] + gam * fn1[j])
+        FT[row, j] = -g2[2 * j + 1]
+        STI[row, j] = -S[2 * j + 1]
+        fn_prev[j] = FN[row, j]
+    for r in range(2 * c):
+        L0[row, r] = g0[r]
+        L1[row, r] = g1[r]
+        g2_prev[r] = g2[r]
+    for j in range(c):
+        st_prev[j] = st_acc[j]
+        sg_prev[j] = sg_acc[j]
+    return e_valid, e_last, carried, vpeak
+
+
 @njit(cache=True, error_model="numpy", _nrt=False)
 def run(Lfac, Lm, Ms, Cs, Ks, has_damping, rows, Y, Z, CZ, DA, DM, DCZ,
         kind, has_t, kf, ks, gap, wsurf, cgamma, ca, cb, cbeta, fn_grid, load_grid, load_vecs,
@@ -803,7 +1368,6 @@ def run(Lfac, Lm, Ms, Cs, Ks, has_damping, rows, Y, Z, CZ, DA, DM, DCZ,
     nsteps = plan[0]
     n = U.shape[1]
     c = kind.shape[0]
-    fn_last = fn_grid.shape[0] - 1  # one row when no pair has a prescribed force
     b0 = 0.5 * beta0 * dt * dt
     b1 = beta1 * dt
     gam = beta1
@@ -821,7 +1385,9 @@ def run(Lfac, Lm, Ms, Cs, Ks, has_damping, rows, Y, Z, CZ, DA, DM, DCZ,
     hist_st, acc_hist_st, hist_sg, acc_hist_sg = whi[0], whi[1], whf[0], whf[1]
     turned, theta_turn = li[4], lf[6]
     u_end, v_end, u_fr, v_fr, R_prev, d_end = wn2[0], wn2[1], wn2[2], wn2[3], wn2[4], wn2[5]
-    e_valid = False  # e_last: the energy at t_n, known from the previous step's check
+    # e_last: the energy at t_n, known from the previous step's check when e_valid (a bool, not
+    # the literal False: a literal argument would compile the check once more)
+    e_valid = np.bool_(False)
     e_last = 0.0
     carried = False  # a penetration that the last projection could not remove (energy)
     e_end = 0.0
@@ -875,489 +1441,44 @@ def run(Lfac, Lm, Ms, Cs, Ks, has_damping, rows, Y, Z, CZ, DA, DM, DCZ,
             rnorm[r] += abs(rows[r, i])
     for k in range(nsteps):
         t1 = (k + 1) * dt
-        # load at t_{n+1} (and at t_n, for the work of the step in the energy check)
-        if load_mode == 1:
-            for i in range(n):
-                R_prev[i] = load_grid[k, i]
-                R[i] = load_grid[k + 1, i]
-        elif load_mode == 2:
-            for i in range(n):
-                s = 0.0
-                s_prev = 0.0
-                for q in range(load_vecs.shape[1]):
-                    s += load_vecs[i, q] * load_sig[k + 1, q]
-                    s_prev += load_vecs[i, q] * load_sig[k, q]
-                R[i] = s
-                R_prev[i] = s_prev
-        else:
-            for i in range(n):
-                R[i] = 0.0
-        for j in range(c):
-            fn1[j] = fn_grid[min(k + 1, fn_last), j]
+        step_loads(k, load_mode, load_grid, load_vecs, load_sig, fn_grid, R, R_prev, fn1, n, c)
         inside_before = counts[10] + counts[11]
         for attempt in range(c + 1):  # each redo releases one pair or more at t_n
-            # predictors and the free acceleration increment: A' dfree = R - M a - C q1 - K q0
-            for i in range(n):
-                q0[i] = u[i] + dt * v[i] + 0.5 * dt * dt * a[i]
-                q1[i] = v[i] + dt * a[i]
-                G[i] = R[i]
-            band_matvec_add(Ms, a, -1.0, G)
-            if has_damping:
-                band_matvec_add(Cs, q1, -1.0, G)
-            band_matvec_add(Ks, q0, -1.0, G)
-            band_cho_solve(Lfac, G, dfree)
-            umax = 0.0
-            for i in range(n):
-                umax = max(umax, abs(u[i]), abs(q0[i] - u[i]))
-            for r in range(2 * c):
-                s0 = 0.0
-                s1 = 0.0
-                s2 = 0.0
-                s3 = 0.0
-                s4 = 0.0
-                s5 = 0.0
-                for i in range(n):
-                    w_ri = rows[r, i]
-                    if w_ri != 0.0:
-                        s0 += w_ri * dfree[i]
-                        s1 += w_ri * q0[i]
-                        s2 += w_ri * q1[i]
-                        s3 += w_ri * a[i]
-                        s4 += w_ri * v[i]
-                        s5 += w_ri * u[i]
-                rfree[r] = s0
-                rq0[r] = s1
-                rq1[r] = s2
-                ra[r] = s3
-                rv[r] = s4
-                ru[r] = s5
-            # targets of the constraint rows (in acceleration-increment units)
-            for j in range(c):
-                target[2 * j] = (gap[j] - rq0[2 * j]) / b0 if b0 > 0.0 else 0.0
-                target[2 * j + 1] = (wsurf[j] - rq1[2 * j + 1]) / b1
-                vtarget[2 * j] = 0.0
-                vtarget[2 * j + 1] = wsurf[j]
-                tol_v[j] = 1e-10 * (abs(wsurf[j]) + abs(rq1[2 * j + 1]) + 1e-300)
-            # a pair open at t_n that closes in this step, at theta*dt (free-flight gap linear in
-            # time): if it sticks, it keeps the tangential travel of the flight before the impact
-            for j in range(c):
-                if events and kind[j] == NORMAL and st_prev[j] == OPEN and b0 > 0.0:
-                    free = rq0[2 * j] + b0 * rfree[2 * j]
-                    gap_n = gap[j] - ru[2 * j]
-                    theta = gap_n / (free - ru[2 * j]) if free > ru[2 * j] else 0.0
-                    theta = min(max(theta, 0.0), 1.0)
-                    target[2 * j + 1] = (ru[2 * j + 1] + theta * dt * rv[2 * j + 1]
-                                         + (1.0 - theta) * dt * wsurf[j] - rq0[2 * j + 1]) / b0
-            # warm start from the state at t_n; open pairs that would penetrate are closed
-            for j in range(c):
-                st[j] = st_prev[j]
-                sg[j] = sg_prev[j]
-                if kind[j] == PRESCRIBED:
-                    if fn1[j] <= 0.0 and fn_prev[j] <= 0.0:
-                        st[j] = OPEN
-                    elif st[j] == OPEN:
-                        st[j] = STICK if kf[j] > 0.0 else SLIP
-                elif st[j] != OPEN and not (has_t[j] and kf[j] > 0.0):
-                    st[j] = SLIP
-            for r in range(2 * c):
-                g1_known[r] = 0.0
-            for j in range(c):
-                graze[j] = False
-                kfe[j] = sliding_coefficient(kf[j], cgamma[j], ca[j], cb[j], cbeta[j],
-                                             rv[2 * j + 1] - wsurf[j])
-                kfe_n[j] = kfe[j]
-            it = 0
-            converged = False
-            use_lcp = paper_step == 2  # 2: the LCP alone (a check of the fall-back)
-            end_known = False  # the checked state at t+dt (u_end, v_end, d_end) is the step's
-            if paper_step != 1 and events:
-                for jj in range(c):
-                    turned[jj] = 0
-            while it < max_iter and not use_lcp:
-                for jj in range(c):
-                    hist_st[it, jj] = st[jj]
-                    hist_sg[it, jj] = sg[jj]
-                known_friction(st, sg, kind, kfe, fn1, g_known)
-                ok = solve_level(DA, st, sg, kind, kfe, rfree, target, g_known, g0, wsf, wsi)
-                if ok:
-                    # velocity jump (plastic impact): V = V^- - M^-1 rows^T g1, rows V = vtarget on active rows
-                    for r in range(2 * c):
-                        s = 0.0
-                        for rr in range(2 * c):
-                            s += DA[r, rr] * g0[rr]
-                        vrow[r] = rq1[r] + b1 * (rfree[r] - s)
-                    # a grazing pair (placed on its surface, yet the step's impulse would pull) is free at
-                    # the velocity level, with the jump that makes its net impulse zero: it leaves
-                    for j in range(c):
-                        st_vel[j] = st[j]
-                        if graze[j]:
-                            st_vel[j] = OPEN
-                            for r in (2 * j, 2 * j + 1):
-                                g1_known[r] = -dt * ((1.0 - gam) * g2_prev[r] + gam * g0[r])
-                    ok = solve_level(DM, st_vel, sg, kind, kfe, vrow, vtarget, g1_known, g1, wsf, wsi)
-                if not ok:
-                    # contradictory constraints for this state (e.g. a stick row and a closed
-                    # normal row on one DOF): the step's LCP decides
-                    use_lcp = True
-                    break
-                for r in range(2 * c):
-                    S[r] = dt * ((1.0 - gam) * g2_prev[r] + gam * g0[r]) + g1[r]
-                it += 1
-                # continuous friction part (13)/(20): fixed point on the end-of-step slip speed,
-                # settled for the current active set before that set is judged
-                moved = False
-                for j in range(c):
-                    if st[j] != SLIP or cgamma[j] == 0.0 or graze[j]:
-                        continue
-                    s = 0.0
-                    for rr in range(2 * c):
-                        s += DM[2 * j + 1, rr] * g1[rr]
-                    k_new = sliding_coefficient(kf[j], cgamma[j], ca[j], cb[j], cbeta[j],
-                                                vrow[2 * j + 1] - s - wsurf[j])
-                    if abs(k_new - kfe[j]) > 1e-12 * (abs(kf[j]) + abs(k_new)):
-                        kfe[j] = k_new
-                        moved = True
-                if moved:
-                    continue
-                changed = False
-                # normal set: release pulled pairs (lambda0 < 0 or S_N < 0), close penetrating ones
-                fscale = 1e-300
-                for r in range(2 * c):
-                    fscale = max(fscale, abs(g0[r]), abs(g2_prev[r]))
-                for j in range(c):
-                    if kind[j] != NORMAL:
-                        continue
-                    if st[j] != OPEN:
-                        if g0[2 * j] < -1e-11 * fscale:
-                            st[j] = OPEN
-                            graze[j] = False
-                            changed = True
-                        elif S[2 * j] < -1e-11 * fscale * dt and not graze[j]:
-                            # placed on the surface but pulled over the step (an impact followed
-                            # by a release inside the step): keep the position, zero the impulse
-                            graze[j] = True
-                            st[j] = SLIP
-                            sg[j] = 1.0
-                            kfe[j] = 0.0
-                            changed = True
-                    else:
-                        s = 0.0
-                        for rr in range(2 * c):
-                            s += DA[2 * j, rr] * g0[rr]
-                        pos = rq0[2 * j] + b0 * (rfree[2 * j] - s)
-                        tol_x = 1e-10 * (abs(gap[j]) + umax * rnorm[2 * j]) + 1e-300
-                        if pos - gap[j] > tol_x:
-                            st[j] = STICK if (has_t[j] and kf[j] > 0.0) else SLIP
-                            sg[j] = 1.0
-                            changed = True
-                if not changed:
-                    # friction: stick while the impulse over the step stays in the cone k |S_N|
-                    for j in range(c):
-                        if st[j] == OPEN or graze[j] or not frictional[j]:
-                            continue
-                        if kind[j] == NORMAL:
-                            sn = S[2 * j]
-                        else:
-                            sn = dt * ((1.0 - gam) * fn_prev[j] + gam * fn1[j])
-                        if st[j] == STICK:
-                            # a pair stuck at t_n holds up to k_s; a moving one can be stopped by the
-                            # friction impulse of the step: k_f at the stop, k_f(v_n) (eq. 20) before
-                            if st_prev[j] == STICK:
-                                kt = ks[j]
-                            elif turned[j] == 1:
-                                # the slip stopped at theta dt: kinetic friction before, static after
-                                kt = theta_turn[j] * kf[j] + (1.0 - theta_turn[j]) * ks[j]
-                            else:
-                                kt = max(kf[j], (1.0 - gam) * kfe_n[j] + gam * kf[j])
-                            st_imp = S[2 * j + 1]
-                            if abs(st_imp) > kt * abs(sn) + 1e-12 * (abs(st_imp) + 1e-300):
-                                changed = True
-                                if turned[j] == 1:
-                                    # static friction cannot hold it after the stop: the slip
-                                    # reverses at theta dt (the turning-point impulse below)
-                                    turned[j] = 2
-                                    st[j] = SLIP
-                                    sg[j] = -sg_prev[j]
-                                    g1_known[2 * j + 1] = (kf[j] * fn_prev[j] * dt * 2.0
-                                                           * sg_prev[j]
-                                                           * (theta_turn[j] - (1.0 - gam)))
-                                    continue
-                                st[j] = SLIP
-                                sg[j] = 1.0 if st_imp > 0 else -1.0
-                                g1_known[2 * j + 1] = 0.0
-                                fn_end = g0[2 * j] if kind[j] == NORMAL else fn1[j]
-                                h0 = abs(g2_prev[2 * j + 1]) - ks[j] * fn_prev[j]
-                                h1 = abs(g0[2 * j + 1]) - ks[j] * fn_end
-                                if (events and st_prev[j] == STICK
-                                        and h0 <= 1e-12 * ks[j] * fn_prev[j] and h1 > 0.0):
-                                    # breakaway at theta*dt (holding force linear in time): the
-                                    # friction impulse is the holding force's up to theta*dt and the
-                                    # kinetic one after it, not the trapezoidal end-point average
-                                    theta = min(max(-h0 / (h1 - h0), 0.0), 1.0)
-                                    mu_n = g2_prev[2 * j + 1]
-                                    exact_imp = (0.5 * theta * (mu_n + ks[j] * fn_end * sg[j])
-                                                 + (1.0 - theta) * kf[j] * fn_end * sg[j])
-                                    trap_imp = (1.0 - gam) * mu_n + gam * kf[j] * fn_end * sg[j]
-                                    g1_known[2 * j + 1] = dt * (exact_imp - trap_imp)
-                        else:
-                            s = 0.0
-                            for rr in range(2 * c):
-                                s += DM[2 * j + 1, rr] * g1[rr]
-                            vs = vrow[2 * j + 1] - s - wsurf[j]
-                            if sg[j] * vs < -tol_v[j]:
-                                if st_prev[j] == SLIP and sg[j] == sg_prev[j]:
-                                    # the slip reverses within the step (a turning point): slip the
-                                    # other way, with the friction impulse of the old direction up to
-                                    # the zero crossing theta*dt (linear in time) and of the new one
-                                    # after it; the trapezoidal end-point average is corrected by a
-                                    # tangential impulse, which keeps turning points second order.
-                                    vs0 = rv[2 * j + 1] - wsurf[j]
-                                    theta = vs0 / (vs0 - vs) if vs0 != vs else 0.5
-                                    theta = min(max(theta, 0.0), 1.0)
-                                    if ks[j] > kf[j] and turned[j] == 0:
-                                        # static friction may hold it after the stop: try
-                                        # sticking first (bound kinetic-then-static above)
-                                        turned[j] = 1
-                                        theta_turn[j] = theta
-                                        st[j] = STICK
-                                        g1_known[2 * j + 1] = 0.0
-                                    else:
-                                        g1_known[2 * j + 1] = (kf[j] * fn_prev[j] * dt * 2.0
-                                                               * sg[j] * (theta - (1.0 - gam))
-                                                               if events else 0.0)
-                                        sg[j] = -sg[j]
-                                else:
-                                    st[j] = STICK
-                                    g1_known[2 * j + 1] = 0.0
-                                changed = True
-                if not changed:
-                    converged = True
-                    break
-                cycled = False
-                for kk in range(it):
-                    if same_state(hist_st[kk], hist_sg[kk], st, sg):
-                        cycled = True
-                if cycled:
-                    use_lcp = True  # the active-set iteration cycles: the step's LCP decides
-            if not converged:
-                use_lcp = True
-            if use_lcp and paper_step == 1:
-                return 3, k + 1, -1, counts[2]  # the paper's loop alone: its failure ends the run
-            # a loaded pair that opens: the step is redone below with its release at t_n, and
-            # the redone step is the one checked
-            releasing = False
-            if events and attempt < c and not use_lcp:
-                for j in range(c):
-                    if (kind[j] == NORMAL and st[j] == OPEN and st_prev[j] != OPEN
-                            and g2_prev[2 * j] > 0.0):
-                        releasing = True
-            if use_lcp:
-                counts[4] += int(paper_step == 0)
-            elif paper_step == 0 and c > 0 and not releasing:
-                # the loop's answer must be physical: a pair it closes is one the free motion
-                # makes penetrate, friction inside the cone, no energy created, no DOF moved
-                # further than its motion over the step allows; else the step's LCP decides
-                failed, e_end = step_is_physical(
-                    False, c, n, kind, frictional, st, st_prev, graze, gap, rq0, rfree, b0, umax,
-                    rnorm, S, ks, kfe, kfe_n, fn_prev, fn1, dt, gam, u, v, a, q0, q1, dfree, Y, Z,
-                    g0, g1, Ms, Ks, R, R_prev, u_end, v_end, u_fr, v_fr, d_end, passive, vrow, rv,
-                    e_valid, e_last)
-                end_known = failed == 0
-                if failed != 0:
-                    use_lcp = True
-                    counts[3] += 1
-                    counts[5 + failed] += 1
-            lcp_used = use_lcp
-            if use_lcp:
-                end_known = False
-                ok = lcp_step(c, kind, frictional, st_prev, sg_prev, st, sg, gap, wsurf, ru, rq0,
-                              rq1, rfree, b0, b1, dt, gam, umax, rnorm, ks, kf, kfe_n, fn1,
-                              g2_prev, DA, DM, g0, g1, vrow, S, graze, li, lf, Mm, T, fv, iv,
-                              counts)
-                releasing = False
-                for j in range(c):
-                    if (ok and events and attempt < c and kind[j] == NORMAL and st[j] == OPEN
-                            and st_prev[j] != OPEN and g2_prev[2 * j] > 0.0):
-                        releasing = True
-                if paper_step == 0 and ok and not releasing:
-                    # the energy check alone: the LCP meets the others by construction (and a
-                    # failed earlier check must not hide an energy rise)
-                    failed, e_end = step_is_physical(
-                        True, c, n, kind, frictional, st, st_prev, graze, gap, rq0, rfree, b0,
-                        umax, rnorm, S, ks, kfe, kfe_n, fn_prev, fn1, dt, gam, u, v, a, q0, q1,
-                        dfree, Y, Z, g0, g1, Ms, Ks, R, R_prev, u_end, v_end, u_fr, v_fr, d_end,
-                        passive, vrow, rv, e_valid, e_last)
-                    end_known = failed == 0
-                    if failed == 4:
-                        ok = False
-                if not ok:
-                    # the position-level LCP has no solution (even placed at mid-step) or its
-                    # answer raises the energy: the step on the impulse level alone
-                    end_known = False
-                    counts[11] += 1
-                    if not impulse_step(c, kind, frictional, st_prev, sg_prev, st, sg, gap,
-                                        wsurf, rq0, rq1, rfree, b0, b1, dt, gam, umax, rnorm, ks,
-                                        kfe_n, fn1, g2_prev, DA, DM, g0, g1, vrow, S, graze, li,
-                                        lf, Mm, T, fv, iv, counts):
-                        for j in range(c):
-                            if frictional[j] and not (kfe_n[j] >= 0.0 and kfe[j] >= 0.0):
-                                # the falling branch of (20) below zero: the paper's breakdown
-                                return 5, k + 1, -1, counts[2]
-                        return 2, k + 1, -1, counts[2]
-            # a pair that carried force at t_n and opens in this step: its force, still in a_n,
-            # would push for half a step after the release and feed energy in.
-            # Redo the step with the release at t_n: that force removed from a_n.
-            released = False
-            if events and attempt < c:
-                for j in range(c):
-                    if (kind[j] == NORMAL and st[j] == OPEN and st_prev[j] != OPEN
-                            and g2_prev[2 * j] > 0.0):
-                        for i in range(n):
-                            a[i] += Z[i, 2 * j] * g2_prev[2 * j] + Z[i, 2 * j + 1] * g2_prev[2 * j + 1]
-                        g2_prev[2 * j] = 0.0
-                        g2_prev[2 * j + 1] = 0.0
-                        fn_prev[j] = 0.0
-                        st_prev[j] = OPEN
-                        released = True
+            umax = predict(n, c, dt, b0, b1, events, has_damping, Lfac, Ms, Cs, Ks, rows, kind,
+                has_t, kf, gap, wsurf, cgamma, ca, cb, cbeta, a, u, v, G, dfree, R, q0, (q1, rfree,
+                rq0, rq1, ra, rv, ru, g1_known, target, vtarget, sg_prev, fn_prev, sg, fn1, kfe,
+                kfe_n, tol_v, st_prev, st, graze))
+            it, use_lcp = active_set(umax, c, dt, b0, b1, gam, max_iter, paper_step, events, DA,
+                DM, kind, has_t, kf, ks, gap, wsurf, cgamma, ca, cb, cbeta, wsf, wsi, g2_prev, g0,
+                g1, g_known, rfree, (rq0, rq1, rv, g1_known, target, vrow, vtarget, S, rnorm,
+                sg_prev, fn_prev, sg, fn1, kfe, kfe_n, tol_v, st_prev, st, st_vel, frictional,
+                graze, hist_st, hist_sg, turned, theta_turn))
+            status, released, lcp_used, end_known, e_end = resolve_step(counts, umax, use_lcp,
+                attempt, e_valid, e_last, e_end, n, c, dt, b0, b1, gam, paper_step, events,
+                passive, Ms, Ks, Y, Z, DA, DM, kind, kf, ks, gap, wsurf, li, (lf, Mm, T, fv, iv, a,
+                u, v, dfree, R, q0, q1, g2_prev, g0, g1, rfree, rq0, rq1, rv, ru, vrow, S, rnorm,
+                sg_prev, fn_prev, sg, fn1, kfe, kfe_n, st_prev, st, frictional, graze, u_end,
+                v_end, u_fr, v_fr, R_prev, d_end))
+            if status != 0:
+                return status, k + 1, -1, counts[2]
             if not released:
                 break
             counts[12] += 1
         ITERS[row] = it
-        # new state: U = q0 + b0 d, V = V^- - Z g1, a from the acceleration level
-        for j in range(c):
-            if graze[j]:
-                st[j] = OPEN  # it leaves the surface: no force at t_{n+1}
-        for sweep in range(2):
-            for r in range(2 * c):
-                s = 0.0
-                for rr in range(2 * c):
-                    s += DM[r, rr] * g0[rr] + DCZ[r, rr] * g1[rr] - DA[r, rr] * g0[rr]
-                accrow[r] = ra[r] + rfree[r] + s  # rows @ a_free
-            for j in range(c):
-                s = 0.0
-                for rr in range(2 * c):
-                    s += DM[2 * j + 1, rr] * g1[rr]
-                vslip[j] = vrow[2 * j + 1] - s - wsurf[j]
-            # "moving" is judged against the velocities and the velocity one step of the
-            # accelerations gives, so a structure at rest (round-off slip speeds) is not moving
-            ascale = 0.0
-            for r in range(2 * c):
-                ascale = max(ascale, abs(accrow[r]))
-            for j in range(c):
-                tol_v[j] = 1e-10 * (abs(wsurf[j]) + abs(rq1[2 * j + 1])) + 1e-12 * dt * ascale + 1e-300
-                kfe[j] = sliding_coefficient(kf[j], cgamma[j], ca[j], cb[j], cbeta[j], vslip[j])
-            na = acceleration_level(DM, st, vslip, kind, kfe, ks, frictional, fn1, accrow, tol_v,
-                                    max_iter, st_acc, sg_acc, g2, wsf, wsi, moving, acc_known,
-                                    acc_target, acc_hist_st, acc_hist_sg, li, lf, Mm, T, fv, iv,
-                                    counts)
-            if na == -2:
-                return 4, k + 1, -1, counts[2]
-            if na < 0:
-                if paper_step == 1:
-                    return 2, k + 1, -1, counts[2]
-                # no acceleration-level state satisfies Coulomb's law (a Painleve-type case): the
-                # forces at t+dt are those of the impulse level, the position-level solve of the
-                # step (inside the cone), and the case is counted
-                counts[2] += 1
-                for r in range(2 * c):
-                    g2[r] = g0[r]
-                for j in range(c):
-                    st_acc[j] = st[j]
-                    sg_acc[j] = sg[j]
-            if sweep == 1 or lcp_used or not events:
-                break
-            # breakaway inside the step: the holding force left the static cone at theta*dt
-            # (linear in time); from there the pair slid under kinetic friction. The missing
-            # impulse is applied as a tangential velocity jump, so the slip starts with the
-            # speed it has gained since theta*dt (second order instead of first).
-            broke = False
-            for j in range(c):
-                if st[j] == STICK and st_acc[j] == SLIP and abs(vslip[j]) <= tol_v[j]:
-                    fn_end = g0[2 * j] if kind[j] == NORMAL else fn1[j]
-                    h0 = abs(g2_prev[2 * j + 1]) - ks[j] * fn_prev[j]
-                    h1 = abs(g0[2 * j + 1]) - ks[j] * fn_end
-                    if h1 <= 0.0 or h0 > 1e-12 * ks[j] * fn_prev[j] or st_prev[j] != STICK:
-                        continue
-                    theta = min(max(-h0 / (h1 - h0), 0.0), 1.0)
-                    sgn = sg_acc[j]
-                    g1_known[2 * j + 1] = (1.0 - theta) * dt * (
-                        kf[j] * fn_end * sgn - 0.5 * (ks[j] * fn_end * sgn + g0[2 * j + 1]))
-                    st[j] = SLIP
-                    sg[j] = sgn
-                    broke = True
-            if not broke:
-                break
-            end_known = False
-            ok = solve_level(DM, st, sg, kind, kfe, vrow, vtarget, g1_known, g1, wsf, wsi)
-            if not ok:
-                return 4, k + 1, -1, counts[2]
-            for r in range(2 * c):
-                S[r] = dt * ((1.0 - gam) * g2_prev[r] + gam * g0[r]) + g1[r]
-        finite = True
-        for i in range(n):
-            if end_known:
-                # the state the check computed (the same operations, so the same numbers)
-                dd = d_end[i]
-                unew = u_end[i]
-                vnew = v_end[i]
-                anew = a[i] + dd
-                for r in range(2 * c):
-                    anew += Z[i, r] * (g0[r] - g2[r]) + CZ[i, r] * g1[r]
-            else:
-                dd = dfree[i]
-                for r in range(2 * c):
-                    dd -= Y[i, r] * g0[r]
-                unew = q0[i] + b0 * dd
-                vnew = q1[i] + b1 * dd
-                anew = a[i] + dd
-                for r in range(2 * c):
-                    vnew -= Z[i, r] * g1[r]
-                    anew += Z[i, r] * (g0[r] - g2[r]) + CZ[i, r] * g1[r]
-            u[i] = unew
-            v[i] = vnew
-            a[i] = anew
-            if not (np.isfinite(unew) and np.isfinite(vnew) and np.isfinite(anew)):
-                finite = False
-        if not finite:
+        status, end_known = end_forces(counts, lcp_used, end_known, c, dt, gam, max_iter,
+            paper_step, events, DA, DM, DCZ, kind, kf, ks, wsurf, cgamma, ca, cb, cbeta, wsf, wsi,
+            li, lf, Mm, T, fv, iv, (g2_prev, g0, g1, g2, rfree, rq1, ra, g1_known, vrow, vtarget,
+            S, accrow, acc_known, acc_target, fn_prev, sg, sg_acc, fn1, kfe, vslip, tol_v, st_prev,
+            st, st_acc, frictional, moving, graze, acc_hist_st, acc_hist_sg))
+        if status != 0:
+            return status, k + 1, -1, counts[2]
+        if not new_state(end_known, n, c, b0, b1, Y, Z, CZ, a, u, v, dfree, q0, q1, g0, g1, g2,
+            u_end, v_end, d_end):
             return 5, k + 1, -1, counts[2]
-        e_valid = end_known and passive != 0
-        e_last = e_end
-        if counts[10] + counts[11] != inside_before or carried:
-            # pairs placed beyond their gap (mid-step placement, or the impulse level alone):
-            # projected onto it in the step that put them there, the positions alone, as far
-            # as that adds no energy; what the energy did not allow then is projected in the
-            # next steps, each as far as its own balance allows (a step keeps a penetration it
-            # starts with, so without this it would stay as long as the pair is closed)
-            placed = place_on_surfaces(c, n, kind, gap, rows, rnorm, Z, DM, Ms, Ks, R, R_prev,
-                                       U[prev], V[prev], u, v, wsf, wsi, G, q0, q1, passive)
-            if placed == 1 or placed == 2:
-                counts[13] += 1
-            carried = placed == 2 or placed == 3
-            e_valid = False
-        for i in range(n):
-            U[row, i] = u[i]
-            V[row, i] = v[i]
-            A[row, i] = a[i]
-            vpeak = max(vpeak, abs(v[i]))
-        for j in range(c):
-            ST[row, j] = st_acc[j]
-            SG[row, j] = sg_acc[j]
-            if kind[j] == NORMAL:
-                FN[row, j] = g2[2 * j]
-                SN[row, j] = S[2 * j]
-            else:
-                FN[row, j] = fn1[j]
-                SN[row, j] = dt * ((1.0 - gam) * fn_prev[j] + gam * fn1[j])
-            FT[row, j] = -g2[2 * j + 1]
-            STI[row, j] = -S[2 * j + 1]
-            fn_prev[j] = FN[row, j]
-        for r in range(2 * c):
-            L0[row, r] = g0[r]
-            L1[row, r] = g1[r]
-            g2_prev[r] = g2[r]
-        for j in range(c):
-            st_prev[j] = st_acc[j]
-            sg_prev[j] = sg_acc[j]
+        e_valid, e_last, carried, vpeak = store_step(counts, row, prev, inside_before, carried,
+            end_known, e_end, vpeak, n, c, dt, gam, passive, Ms, Ks, rows, Z, DM, kind, gap, U, V,
+            A, ST, SG, FN, FT, SN, (STI, L0, L1, wsf, wsi, a, u, v, G, R, q0, q1, g2_prev, g0, g1,
+            g2, S, rnorm, sg_prev, fn_prev, sg_acc, fn1, st_prev, st_acc, R_prev))
         prev = row
         row = keep_step(k + 1, row, plan, keep, U, ST, SN, STI, ITERS, ext, ext_step, pair_tot,
                         pair_cnt, iter_hist)

@@ -55,7 +55,7 @@ def workspace(pairs: int):
             np.zeros((6, r), np.int64))
 
 
-@njit(cache=True, error_model="numpy", _nrt=False, inline="always")
+@njit(cache=True, error_model="numpy", _nrt=False)
 def _pivot(T, rhs, m, r, col):
     ncol = 2 * m + 1
     p = T[r, col]
@@ -74,7 +74,7 @@ def _pivot(T, rhs, m, r, col):
             T[i, col] = 0.0
 
 
-@njit(cache=True, error_model="numpy", _nrt=False, inline="always")
+@njit(cache=True, error_model="numpy", _nrt=False)
 def _ratio_row(T, rhs, basis, m, col, cand):
     """Leaving row of the lexicographic minimum-ratio test for entering column ``col``
     (rows with ``T[i, col] > 0``); the artificial variable leaves first among ties. ``cand`` is
@@ -116,7 +116,7 @@ def _ratio_row(T, rhs, basis, m, col, cand):
     return cand[0]
 
 
-@njit(cache=True, error_model="numpy", _nrt=False, inline="always")
+@njit(cache=True, error_model="numpy", _nrt=False)
 def _load_tableau(Mm, q, m, T, rhs, basis):
     for i in range(m):
         for k in range(2 * m + 1):
@@ -129,7 +129,7 @@ def _load_tableau(Mm, q, m, T, rhs, basis):
         basis[i] = i
 
 
-@njit(cache=True, error_model="numpy", _nrt=False, inline="always")
+@njit(cache=True, error_model="numpy", _nrt=False)
 def _lemke_from(T, rhs, basis, m, cand, max_pivots, pivots):
     """Lemke's iteration from the tableau's current (complementary) basis with the covering
     column ``T[:, 2m]`` (all -1). Returns ``(status, pivots)``."""
@@ -189,7 +189,7 @@ def _lemke_from(T, rhs, basis, m, cand, max_pivots, pivots):
 GUESS_PASSES = 8
 
 
-@njit(cache=True, error_model="numpy", _nrt=False, inline="always")
+@njit(cache=True, error_model="numpy", _nrt=False)
 def _pair_swaps(m, inb, vtype, vpair):
     """Make the swaps of one pass of :func:`_solve_guess` consistent per frictional pair.
 
@@ -247,7 +247,7 @@ def _pair_swaps(m, inb, vtype, vpair):
                 inb[fp] = 0
 
 
-@njit(cache=True, error_model="numpy", _nrt=False, inline="always")
+@njit(cache=True, error_model="numpy", _nrt=False)
 def _solve_guess(Mm, q, m, warm, z, A, b, idx, inb, typed, vtype, vpair):
     """The complementary basis of the guess solved directly, with a few block swaps.
 
@@ -365,11 +365,11 @@ def lemke(Mm, q, m, warm, z, T, rhs, basis, cand, max_pivots):
     return _lemke(Mm, q, m, warm, z, T, rhs, basis, cand, max_pivots, False, warm, warm)
 
 
-@njit(cache=True, error_model="numpy", _nrt=False, inline="always")
+@njit(cache=True, error_model="numpy", _nrt=False)
 def _lemke(Mm, q, m, warm, z, T, rhs, basis, cand, max_pivots, typed, vtype, vpair):
     """:func:`lemke`; ``typed``: ``vtype`` gives the contact LCP's unknowns (see
     :func:`_solve_guess`)."""
-    pivots = 0
+    pivots = np.int64(0)  # not the literal 0: a literal argument is one more compilation
     status = RAY
     nwarm = 0
     for i in range(m):
@@ -431,7 +431,7 @@ def solve_contact(W, y0, nmode, tmode, coef, gn_known, sgn, st_guess, sg_guess, 
     q, rhs, z, gfix, yfix = fv[0], fv[1], fv[2], fv[3], fv[4]
     basis, vpair, vtype, warm, cand, first = iv[0], iv[1], iv[2], iv[3], iv[4], iv[5]
     # unknowns: 0 lambda, 1 beta+, 2 beta-, 3 sigma
-    m = 0
+    m = np.int64(0)  # not the literal 0: a literal argument is one more compilation
     for j in range(c):
         first[j] = m
         if nmode[j] == N_UNILATERAL:
