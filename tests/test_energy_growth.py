@@ -29,3 +29,20 @@ def test_balance_growth_equals_its_definition(size, shape):
     else:  # flat, then energy created late in the run
         balance = np.where(np.arange(size) > 0.8 * size, 1.0, 0.0)
     assert balance_growth(balance, 2.0) == _growth_by_definition(balance, 2.0)
+
+
+def test_natural_energy_of_a_separable_load_takes_the_largest_signal_of_each_column():
+    """The energy scale of a load ``sum_j vec_j sig_j(t)``: ``max_j (max|sig_j| max|vec_j|)``
+    squared over the stiffness, plus the free-mass term (computed here row-wise)."""
+    import vibrocontact as vc
+    from vibrocontact.energy import natural_energy
+    from vibrocontact.problem import prepare
+
+    model = vc.Model(M=np.eye(2), K=[[2.0, -1.0], [-1.0, 2.0]],
+                     load=vc.SeparableLoad([[1.0, 0.0], [0.0, -3.0]],
+                                           [np.sin, lambda t: np.where(t < 1.0, 2.0, 0.0)]))
+    problem = prepare(model, [], np.zeros(2), np.zeros(2), 3.0, 0.01)
+    force = (np.abs(problem.load_sig).max(axis=0) * np.abs(problem.load_vecs).max(axis=0)).max()
+    assert force == 6.0
+    expected = force**2 / problem.Ks[0].max() + (force * problem.t_end) ** 2 / problem.Ms[0].min()
+    assert natural_energy(problem) == expected

@@ -165,8 +165,11 @@ def natural_energy(problem) -> float:
     if problem.load_mode == 1:
         force = float(np.abs(problem.load_grid).max(initial=0.0))
     elif problem.load_mode == 2:
-        force = float((np.abs(problem.load_sig).max(axis=0, initial=0.0)
-                       * np.abs(problem.load_vecs).max(axis=0, initial=0.0)).max(initial=0.0))
+        # column by column: numpy's max along axis 0 of a tall (steps, k) array with few
+        # columns is ~20 times slower (2 ms for a 55000-step grid)
+        signal = np.array([np.abs(column).max(initial=0.0) for column in problem.load_sig.T])
+        force = float((signal * np.abs(problem.load_vecs).max(axis=0, initial=0.0))
+                      .max(initial=0.0))
     else:
         force = 0.0
     force = max(force, float(np.abs(problem.fn_grid).max(initial=0.0) * problem.kf.max(initial=0.0)))
