@@ -13,7 +13,7 @@ from vibrocontact import display as D  # noqa: E402
 from vibrocontact.studies import paper_step as PS  # noqa: E402
 from vibrocontact.studies import speed_timing as S  # noqa: E402
 from vibrocontact.studies import verification_runs as VR  # noqa: E402
-from vibrocontact.studies import vibromotor_runs as VMR  # noqa: E402
+from vibrocontact.scenes import vibromotor_plots  # noqa: E402
 
 
 def test_local_orders_of_an_exact_power_law_and_a_zero_error():
@@ -103,7 +103,7 @@ def test_update_times_counts_only_the_updates():
 
         def __call__(self):
             calls.append(1)
-    times = VMR.update_times(View(), repeats=3)
+    times = vibromotor_plots.update_times(View(), repeats=3)
     assert times.shape == (3,) and np.all(times > 0) and len(calls) == 4
     plt.close(View.figure)
 

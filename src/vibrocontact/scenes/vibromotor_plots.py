@@ -16,7 +16,7 @@ from matplotlib.animation import FuncAnimation
 from matplotlib.patches import Polygon
 from matplotlib.ticker import MaxNLocator
 
-from ..display import Slider
+from ..display import Slider, figure_png
 from ..integrate import ContactSolverError
 from .live_canvas import TICK_BINS, LiveCanvas, axis_label, fit_caller_figure, round_limits
 from .vibromotor import ENERGY_TOLERANCE, LENGTH, quiet_run, run_checks, vibromotor
@@ -349,3 +349,17 @@ def animate(run, t_max=3.0, frames=60, scale=0.15, dpi=60):
         return rod, tip, block, title
 
     return FuncAnimation(fig, draw, frames=len(picks), interval=80, blit=False)
+
+
+def update_times(view, repeats: int = 5) -> np.ndarray:
+    """Wall seconds of ``repeats`` widget updates of ``view`` (a scene view: run the scene,
+    move the lines' data) each with one PNG render as the widget sends it; the first draw
+    (the widget's load) is made before and not counted."""
+    view()
+    out = []
+    for _ in range(int(repeats)):
+        t0 = time.perf_counter()
+        view()
+        figure_png(view.figure)
+        out.append(time.perf_counter() - t0)
+    return np.asarray(out)

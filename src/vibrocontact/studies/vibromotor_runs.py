@@ -3,7 +3,6 @@ the model size, and the timing of the widget's update. Angles in degrees, times 
 from __future__ import annotations
 
 import importlib
-import time
 import warnings
 
 import numpy as np
@@ -26,22 +25,6 @@ def integrator_maps(angles=MAP_ANGLES, sizes=MAP_SIZES) -> dict:
         return {"500 steps over 10 T": VM.integrator_map(angles, sizes, steps=500, span=10.0),
                 f"{VM.DEFAULT_STEPS} over {VM.DEFAULT_SPAN:g} T":
                     VM.integrator_map(angles, sizes, steps=VM.DEFAULT_STEPS)}
-
-
-def update_times(view, repeats: int = 5) -> np.ndarray:
-    """Wall seconds of ``repeats`` widget updates of ``view`` (a scene view: run the scene,
-    move the lines' data) each with one PNG render as the widget sends it; the first draw
-    (the widget's load) is made before and not counted."""
-    from ..display import figure_png
-
-    view()
-    out = []
-    for _ in range(int(repeats)):
-        t0 = time.perf_counter()
-        view()
-        figure_png(view.figure)
-        out.append(time.perf_counter() - t0)
-    return np.asarray(out)
 
 
 def model_comparison(phis_deg=(0.0, None), elements=(0, 6)) -> dict:
