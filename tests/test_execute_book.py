@@ -39,3 +39,13 @@ def test_the_typical_durations_name_notebooks_of_the_book():
     names = {p.name for p in execute_book.toc_notebooks()}
     assert set(execute_book.TYPICAL_SECONDS) <= names
     assert set(execute_book.READ_BACK) <= names
+
+
+def test_children_cpu_seconds_counts_a_child_once_it_has_ended():
+    import subprocess
+    import sys
+
+    before = execute_book.children_cpu_seconds()
+    subprocess.run([sys.executable, "-c", "sum(range(3 * 10**7))"], check=True)
+    spent = execute_book.children_cpu_seconds() - before
+    assert 0.1 < spent < 60.0

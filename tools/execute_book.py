@@ -10,7 +10,8 @@ ever reused. The longest notebooks start first, so that the last one to finish i
 one: the order comes from the durations of the previous build on this machine (kept in
 ``CACHE_DIR/../execution-times.json``) or, on a fresh clone, from :data:`TYPICAL_SECONDS`,
 and the notebooks of :data:`READ_BACK` come last; durations only order the queue, nothing
-else is read back. Prints the time of each notebook and of its slowest cells (by cell id);
+else is read back. Prints the wall and CPU time of each notebook (the CPU time of its kernel
+and what the kernel started) and its slowest cells (by cell id);
 exits 1, with the error, if any notebook fails.
 """
 from __future__ import annotations
@@ -19,6 +20,7 @@ import argparse
 import concurrent.futures
 import json
 import os
+import resource
 import shutil
 import sys
 import time
@@ -82,17 +84,27 @@ def slowest_text(seconds: dict[str, float], count: int = 3, at_least: float = 1.
     return ", ".join(f"{c} {s:.1f} s" for s, c in slow)
 
 
-def execute(path: str, timeout: int) -> tuple[str, dict | None, float, str | None, dict]:
-    """Run one notebook in its folder: (path, executed notebook or None, seconds, error,
-    seconds of each code cell)."""
+def children_cpu_seconds() -> float:
+    """User + system CPU seconds of this process' ended (and waited for) child processes and
+    their descendants: a notebook's kernel, and what it ran, once it has been shut down."""
+    usage = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return usage.ru_utime + usage.ru_stime
+
+
+def execute(path: str, timeout: int):
+    """Run one notebook in its folder: ``(path, executed notebook or None, seconds, error,
+    seconds of each code cell, CPU seconds of its kernel and the processes it started)``.
+    The CPU time depends much less than the wall time on what else the machine runs."""
     from jupyter_cache.executors.utils import single_nb_execution
     nb = nbformat.read(path, as_version=4)
+    cpu_before = children_cpu_seconds()
     result = single_nb_execution(nb, cwd=str(Path(path).parent), timeout=timeout,
                                  allow_errors=False, meta_override=True, record_timing=True)
+    cpu = children_cpu_seconds() - cpu_before
     cells = cell_seconds(nb)
     if result.err is not None:
-        return path, None, result.time, result.exc_string or repr(result.err), cells
-    return path, nb, result.time, None, cells
+        return path, None, result.time, result.exc_string or repr(result.err), cells, cpu
+    return path, nb, result.time, None, cells, cpu
 
 
 def main(argv=None) -> int:
@@ -122,11 +134,12 @@ def main(argv=None) -> int:
                                              -float(expected.get(p.name, 0.0))))
     print(f"== executing {len(queue)} notebooks on {args.jobs} process(es)", flush=True)
     start = time.perf_counter()
-    times, failures = {}, []
+    times, failures, cpu_total = {}, [], 0.0
     with concurrent.futures.ProcessPoolExecutor(max_workers=args.jobs) as pool:
         futures = [pool.submit(execute, str(p), timeout) for p in queue]
         for future in concurrent.futures.as_completed(futures):
-            path, nb, seconds, error, cells = future.result()
+            path, nb, seconds, error, cells, cpu = future.result()
+            cpu_total += cpu
             rel = Path(path).relative_to(ROOT)
             times[Path(path).name] = round(seconds, 1)
             if error is not None:
@@ -138,11 +151,12 @@ def main(argv=None) -> int:
                               data={"execution_seconds": seconds}),
                 check_validity=False, overwrite=True)
             slowest = slowest_text(cells)
-            print(f"   {seconds:7.1f} s  {rel}" + (f"  (slowest cells: {slowest})" if slowest
-                                                   else ""), flush=True)
+            print(f"   {seconds:7.1f} s  {rel}  (CPU {cpu:.1f} s"
+                  + (f"; slowest cells: {slowest})" if slowest else ")"), flush=True)
     wall = time.perf_counter() - start
     print(f"== notebooks executed in {wall:.1f} s wall "
-          f"({sum(times.values()):.1f} s summed over notebooks)", flush=True)
+          f"({sum(times.values()):.1f} s summed over notebooks, CPU {cpu_total:.1f} s)",
+          flush=True)
     if not failures:
         times_file.write_text(json.dumps(times, indent=1, sort_keys=True) + "\n")
     if failures:
