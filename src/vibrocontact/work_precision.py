@@ -199,10 +199,9 @@ def reference_value(quantity: str) -> dict:
     if quantity == "ukp_psi_max":
         U = _ukp_module()
         model, contacts, burst = U.ukp_model(elements=UKP_ELEMENTS)
-        # the first lasting stop comes 27 time units after the burst and is one once the feet
-        # stick for a drive period (2 pi) more: a horizon of 45 is enough, and checked (no
-        # stop found: psi is NaN); the full 400 of the scene only if it is not
-        for horizon in (45.0, 400.0):
+        # the first lasting stop comes about 30 time units after the burst: a horizon of 60
+        # (twice that) is enough and checked; the full 400 of the scene only if it is not
+        for horizon in (60.0, 400.0):
             res = event_driven(model, contacts, np.zeros(model.n), np.zeros(model.n),
                                burst + horizon, rtol=1e-10, breakpoints=[burst])
             disp = 0.5 * (res.u[:, 0] + res.u[:, -1])
