@@ -378,18 +378,24 @@ def animate_step(run: UKPRun, frames: int | None = None, rod_length: float = 6.0
 class _BackdropAnimation(FuncAnimation):
     """A ``FuncAnimation`` (``blit=False``) of ``func`` that, when saved, renders every artist
     of ``fig`` but ``moving`` once (at the saving dpi) and shows that image behind the moving
-    artists in every frame, with the layout solved once. A frame then draws only the moving
+    artists in every frame, with the layout solved once (for the first frame, moving artists
+    included: a title that changes keeps its room). A frame then draws only the moving
     artists: text and tick layout, which cost most of a full redraw (0.1-0.3 s a frame),
-    happen once. After the save the figure is as before."""
+    happen once. After the save the figure is as before. The moving artists lie over every
+    static one (a grid or spine above them in z-order is then below them), and an axes title
+    among them needs a fixed place (``set_title(..., y=...)``): matplotlib places an
+    automatic one from the axis that the image replaces."""
 
-    def __init__(self, fig, func, moving, **kwargs):
-        super().__init__(fig, func, blit=False, **kwargs)
-        self.moving = tuple(moving)
+    def __init__(self, fig, func, moving, frames: int, **kwargs):
+        # a number of frames: the frame data are 0, 1, ..., so the first can be drawn early
+        super().__init__(fig, func, frames=int(frames), blit=False, **kwargs)
+        self.draw_frame, self.moving = func, tuple(moving)
 
     def save(self, filename, writer=None, fps=None, dpi=None, *args, **kwargs):
         # the dpi FuncAnimation.save itself would use
         dpi = rcParams["savefig.dpi"] if dpi is None else dpi
         dpi = self._fig.dpi if dpi == "figure" else float(dpi)
+        self.draw_frame(0)  # the first frame: what the layout must make room for
         restore = _draw_backdrop(self._fig, self.moving, dpi)
         try:
             return super().save(filename, writer, fps, dpi, *args, **kwargs)
@@ -414,23 +420,29 @@ class _Pixels(Artist):
 
 
 def _draw_backdrop(fig, moving, dpi: float):
-    """Render ``fig`` without the ``moving`` artists at ``dpi`` into an image placed behind
-    them (:class:`_Pixels`, pixel for pixel at that dpi); hide the artists it shows and fix
-    the layout. Returns the function that undoes all of it."""
+    """Fix the layout of ``fig`` as it is now, solved at ``dpi``; render it without the
+    ``moving`` artists at ``dpi`` into an image placed behind them (:class:`_Pixels`, pixel
+    for pixel at that dpi) and hide the artists it shows. Returns the function that undoes
+    all of it."""
     import io
 
+    engine = fig.get_layout_engine()
+    if engine is not None:  # solved as savefig at dpi would, moving artists included
+        shown_dpi = fig.dpi
+        fig.set_dpi(dpi)
+        fig.draw_without_rendering()
+        fig.set_dpi(shown_dpi)
+    fig.set_layout_engine("none")  # the axes stay where the layout put them
     shown = {id(a) for a in moving}
     was_visible = [(a, a.get_visible()) for a in moving]
     for a in moving:
         a.set_visible(False)
     buffer = io.BytesIO()
-    fig.savefig(buffer, format="rgba", dpi=dpi)  # the layout engine places the axes here
+    fig.savefig(buffer, format="rgba", dpi=dpi)
     for a, visible in was_visible:
         a.set_visible(visible)
     height = int(fig.get_figheight() * dpi)  # as Agg sizes its canvas
     pixels = np.frombuffer(buffer.getvalue(), np.uint8).reshape(height, -1, 4)
-    engine = fig.get_layout_engine()
-    fig.set_layout_engine("none")  # the axes stay where the render above put them
     static = [a for ax in fig.axes for a in ax.get_children()
               if id(a) not in shown and a.get_visible()]
     for a in static:
