@@ -427,16 +427,31 @@ def test_animation_resolves_the_drive_period_and_stays_small():
         ukp_plots.animate_step(run, frames_per_period=1)
 
 
-def test_saved_animation_draws_the_static_parts_once_and_shows_the_same_frames(monkeypatch):
+def _ukp_animation():
+    from vibrocontact.scenes.ukp import ukp
+
+    anim = ukp_plots.animate_step(ukp(elements=2), frames=6, dpi=40)
+    return anim, anim._fig.axes[0].texts[-1]  # the time and displacement line
+
+
+def _vibromotor_animation():
+    from vibrocontact.scenes.vibromotor import vibromotor
+
+    run = vibromotor(elements=0, steps=200, phi=0.0, span=10.0)
+    anim = vibromotor_plots.animate(run, t_max=2.0, frames=6, dpi=40)
+    return anim, anim._fig.axes[0].title  # the time and state of the pair
+
+
+@pytest.mark.parametrize("make", [_ukp_animation, _vibromotor_animation],
+                         ids=["ukp", "vibromotor"])
+def test_saved_animation_draws_the_static_parts_once_and_shows_the_same_frames(monkeypatch,
+                                                                               make):
     """A saved frame is the full figure redrawn (up to a few pixels where a moving line
     crosses a spine) although only the moving artists are drawn per frame; afterwards
     the figure is as it was."""
     from matplotlib.text import Text
 
-    from vibrocontact.scenes.ukp import ukp
-
-    run = ukp(elements=2)
-    anim = ukp_plots.animate_step(run, frames=6, dpi=40)
+    anim, label = make()  # label: the one moving text
     fig = anim._fig
     visible = [a.get_visible() for ax in fig.axes for a in ax.get_children()]
     engine = fig.get_layout_engine()
@@ -448,9 +463,8 @@ def test_saved_animation_draws_the_static_parts_once_and_shows_the_same_frames(m
     html = anim.to_jshtml()
     monkeypatch.undo()
     anim._func = draw_frame
-    label = fig.axes[0].texts[-1]  # the time and displacement line, the one moving text
     first_frame = drawn.index("frame")
-    assert len(drawn[:first_frame]) > 20  # ticks, labels, legend: drawn before the frames
+    assert len(drawn[:first_frame]) > 3  # ticks and labels: drawn before the frames
     in_frames = [t for t in drawn[first_frame:] if t != "frame"]
     assert set(in_frames) == {label} and len(in_frames) >= 6
     assert [a.get_visible() for ax in fig.axes for a in ax.get_children()] == visible

@@ -44,7 +44,9 @@ import math
 
 import matplotlib as mpl
 import numpy as np
-from matplotlib import cbook
+from matplotlib import cbook, rcParams
+from matplotlib.animation import FuncAnimation
+from matplotlib.artist import Artist
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.layout_engine import ConstrainedLayoutEngine
 from matplotlib.ticker import MaxNLocator, NullLocator
@@ -446,3 +448,89 @@ class LiveCanvas(FigureCanvasAgg):
             ax.stale = False
         fig.stale = False
         self.moving_draws += 1
+
+
+# ------------------------------------------------------------------ animations
+
+
+class BackdropAnimation(FuncAnimation):
+    """A ``FuncAnimation`` (``blit=False``) of ``func`` that, when saved, renders every artist
+    of ``fig`` but ``moving`` once (at the saving dpi) and shows that image behind the moving
+    artists in every frame, with the layout solved once (for the first frame, moving artists
+    included: a title that changes keeps its room). A frame then draws only the moving
+    artists: text and tick layout, which cost most of a full redraw (0.1-0.3 s a frame),
+    happen once. After the save the figure is as before. The moving artists lie over every
+    static one (a grid or spine above them in z-order is then below them), and an axes title
+    among them needs a fixed place (``set_title(..., y=...)``): matplotlib places an
+    automatic one from the axis that the image replaces."""
+
+    def __init__(self, fig, func, moving, frames: int, **kwargs):
+        # a number of frames: the frame data are 0, 1, ..., so the first can be drawn early
+        super().__init__(fig, func, frames=int(frames), blit=False, **kwargs)
+        self.draw_frame, self.moving = func, tuple(moving)
+
+    def save(self, filename, writer=None, fps=None, dpi=None, *args, **kwargs):
+        # the dpi FuncAnimation.save itself would use
+        dpi = rcParams["savefig.dpi"] if dpi is None else dpi
+        dpi = self._fig.dpi if dpi == "figure" else float(dpi)
+        self.draw_frame(0)  # the first frame: what the layout must make room for
+        restore = _draw_backdrop(self._fig, self.moving, dpi)
+        try:
+            return super().save(filename, writer, fps, dpi, *args, **kwargs)
+        finally:
+            restore()
+
+
+class _Pixels(Artist):
+    """An RGBA image (``uint8``, rows top to bottom, the canvas' size) copied onto the canvas
+    as it is: a figure image without the resampling (about 40 ms a frame at 600 x 340)."""
+    zorder = -1
+
+    def __init__(self, pixels: np.ndarray):
+        super().__init__()
+        # the renderer takes the rows bottom to top, and a writable array
+        self.pixels = np.array(pixels[::-1], np.uint8)
+
+    def draw(self, renderer):
+        gc = renderer.new_gc()
+        renderer.draw_image(gc, 0, 0, self.pixels)
+        gc.restore()
+
+
+def _draw_backdrop(fig, moving, dpi: float):
+    """Fix the layout of ``fig`` as it is now, solved at ``dpi``; render it without the
+    ``moving`` artists at ``dpi`` into an image placed behind them (:class:`_Pixels`, pixel
+    for pixel at that dpi) and hide the artists it shows. Returns the function that undoes
+    all of it."""
+    import io
+
+    engine = fig.get_layout_engine()
+    if engine is not None:  # solved as savefig at dpi would, moving artists included
+        shown_dpi = fig.dpi
+        fig.set_dpi(dpi)
+        fig.draw_without_rendering()
+        fig.set_dpi(shown_dpi)
+    fig.set_layout_engine("none")  # the axes stay where the layout put them
+    shown = {id(a) for a in moving}
+    was_visible = [(a, a.get_visible()) for a in moving]
+    for a in moving:
+        a.set_visible(False)
+    buffer = io.BytesIO()
+    fig.savefig(buffer, format="rgba", dpi=dpi)
+    for a, visible in was_visible:
+        a.set_visible(visible)
+    height = int(fig.get_figheight() * dpi)  # as Agg sizes its canvas
+    pixels = np.frombuffer(buffer.getvalue(), np.uint8).reshape(height, -1, 4)
+    static = [a for ax in fig.axes for a in ax.get_children()
+              if id(a) not in shown and a.get_visible()]
+    for a in static:
+        a.set_visible(False)
+    image = fig.add_artist(_Pixels(pixels))
+
+    def restore():
+        image.remove()
+        for a in static:
+            a.set_visible(True)
+        fig.set_layout_engine(engine)
+
+    return restore

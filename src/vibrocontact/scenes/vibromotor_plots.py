@@ -12,13 +12,13 @@ import time
 
 import matplotlib.pyplot as plt
 import numpy as np
-from matplotlib.animation import FuncAnimation
 from matplotlib.patches import Polygon
 from matplotlib.ticker import MaxNLocator
 
 from ..display import Slider, figure_png
 from ..integrate import ContactSolverError
-from .live_canvas import TICK_BINS, LiveCanvas, axis_label, fit_caller_figure, round_limits
+from .live_canvas import (TICK_BINS, BackdropAnimation, LiveCanvas, axis_label,
+                          fit_caller_figure, round_limits)
 from .vibromotor import ENERGY_TOLERANCE, LENGTH, quiet_run, run_checks, vibromotor
 
 STATE_NAMES = {0: "open", 1: "stick", 2: "slip"}
@@ -297,7 +297,8 @@ def animate(run, t_max=3.0, frames=60, scale=0.15, dpi=60):
 
     The rod is drawn along ``x`` with its displacements magnified to ``scale * L`` per ``u_p``;
     the link is a block whose top face is the contact plane (angle ``phi``) and which moves along
-    it by ``u0``. The tip's colour gives the pair's state (open / stick / slip).
+    it by ``u0``. The tip's colour gives the pair's state (open / stick / slip). Saving draws
+    the static parts once, behind the moving ones (:class:`.live_canvas.BackdropAnimation`).
     """
     sc, res = run.setup, run.result
     phi = sc.params["phi"]
@@ -332,7 +333,7 @@ def animate(run, t_max=3.0, frames=60, scale=0.15, dpi=60):
     corners = np.array([[-width / 2, 0], [width / 2, 0], [width / 2, height], [-width / 2, height]])
     block = Polygon(np.zeros((4, 2)), closed=True, fc="0.8", ec="k")
     ax.add_patch(block)
-    title = ax.set_title("")
+    title = ax.set_title("", y=1.0)  # a fixed place: the backdrop replaces the axis it follows
     tip0 = np.array([LENGTH, 0.0])
 
     def draw(i):
@@ -348,7 +349,7 @@ def animate(run, t_max=3.0, frames=60, scale=0.15, dpi=60):
         title.set_text(f"t/T = {run.t[k]:.2f}   pair: {STATE_NAMES[state]}")
         return rod, tip, block, title
 
-    return FuncAnimation(fig, draw, frames=len(picks), interval=80, blit=False)
+    return BackdropAnimation(fig, draw, (rod, tip, block, title), frames=len(picks), interval=80)
 
 
 def update_times(view, repeats: int = 5) -> np.ndarray:
