@@ -7,7 +7,7 @@ chain with a wall and two frictional pairs (the warm-up's problem, ``vibrocontac
 
 * **cold**: with ``NUMBA_CACHE_DIR`` an empty private folder, so numba compiles everything the
   call needs; the time of the first call, and numba's compile time per function (inclusive
-  of the functions it compiles on the way), from numba's compile events;
+  of the functions it compiles on the way, and its own), from numba's compile events;
 * **warm**: a second fresh process with the cache the cold one filled: the first call only
   loads the compiled code;
 * **per step**: the kernel's cost per step of a longer run in the warm process
@@ -40,15 +40,19 @@ import vibrocontact as vc
 from vibrocontact.warmup import family_problem
 t_import = time.perf_counter() - t0
 method, steps = sys.argv[1], int(sys.argv[2])
-compiles = {}
-class Compiles(event.Listener):   # inclusive wall time of each numba compilation
+compiles, own, stack = {}, {}, []
+class Compiles(event.Listener):   # wall time of each numba compilation: with its callees, and own
     def on_start(self, ev):
-        compiles.setdefault("_stack", []).append(time.perf_counter())
+        stack.append([time.perf_counter(), 0.0])
     def on_end(self, ev):
-        start = compiles["_stack"].pop()
+        start, callees = stack.pop()
         d = ev.data["dispatcher"]
         name = f"{d.py_func.__module__}.{d.py_func.__qualname__}"
-        compiles[name] = compiles.get(name, 0.0) + time.perf_counter() - start
+        took = time.perf_counter() - start
+        compiles[name] = compiles.get(name, 0.0) + took
+        own[name] = own.get(name, 0.0) + took - callees
+        if stack:
+            stack[-1][1] += took
 model, pairs, options = family_problem(method, 3)
 u0, v0 = np.zeros(3), 0.5 * np.ones(3)
 with warnings.catch_warnings():
@@ -61,9 +65,8 @@ with warnings.catch_warnings():
     vc.integrate(model, pairs, u0, v0, 0.2, 0.01, method=method, **options)
     second = time.perf_counter() - t2
     long = vc.integrate(model, pairs, u0, v0, steps * 1e-3, 1e-3, method=method, **options)
-compiles.pop("_stack", None)
 print(json.dumps(dict(import_s=t_import, first_s=first, first_cpu_s=first_cpu, second_s=second,
-                      us_per_step=long.stats["us_per_step"], compiles=compiles)))
+                      us_per_step=long.stats["us_per_step"], compiles=compiles, own=own)))
 """
 
 
@@ -90,14 +93,16 @@ def main(argv=None) -> int:
     print(f"# cold and warm start of integrate(), 3-DOF chain with 3 pairs; "
           f"{platform.processor() or platform.machine()}, {os.cpu_count()} cores, "
           f"load {load:.1f}, Python {platform.python_version()}")
-    rows, compile_times = [], {}
+    rows, compile_times, own_times = [], {}, {}
     for method in families:
         with tempfile.TemporaryDirectory(prefix="numba-cold-") as cache:
             cold = child(method, args.steps, cache)
             warm = child(method, args.steps, cache)
         rows.append((method, cold, warm))
         for name, seconds in cold["compiles"].items():
-            compile_times[name] = max(compile_times.get(name, 0.0), seconds)
+            if seconds > compile_times.get(name, -1.0):
+                compile_times[name] = seconds
+                own_times[name] = cold["own"][name]
         print(f"  {method}: cold {cold['first_s']:.1f} s, warm {warm['first_s']:.2f} s",
               file=sys.stderr, flush=True)
     print()
@@ -111,13 +116,14 @@ def main(argv=None) -> int:
               f"{'yes' if cold['first_s'] <= 10 else 'no'} | "
               f"{'yes' if warm['first_s'] <= 1 else 'no'} |")
     print()
-    print("numba compile time per function (inclusive of the functions it compiles on the way; "
-          "the largest over the families):")
+    print("numba compile time per function (the family where it is largest): with the functions "
+          "it compiles on the way, and its own (without them; a callee's code linked into the "
+          "caller is optimised again by LLVM there, which counts as the caller's own):")
     print()
-    print("| function | compile [s] |")
-    print("|---|---|")
+    print("| function | compile [s] | own [s] |")
+    print("|---|---|---|")
     for name, seconds in sorted(compile_times.items(), key=lambda kv: -kv[1])[:12]:
-        print(f"| {name} | {seconds:.1f} |")
+        print(f"| {name} | {seconds:.1f} | {own_times[name]:.1f} |")
     return 0
 
 
