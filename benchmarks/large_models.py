@@ -59,11 +59,11 @@ def bar_inputs(dofs: int, gap: float = 0.0):
 def _cpu_clock_on_kernel():
     """Record this thread's CPU time at the entry and exit of the compiled loop: the machine is
     shared, so wall time would count the time slices of other processes. Wraps
-    ``vibrocontact._kernel.ready`` (the runner's hook that hands out the compiled loop)."""
-    from vibrocontact import _kernel
+    ``vibrocontact.driver.ready`` (the driver's hook that hands out the compiled loop)."""
+    from vibrocontact import driver
 
     marks = {}
-    ready = _kernel.ready
+    ready = driver.ready
 
     def timed_ready(dispatcher, *args):
         compiled = ready(dispatcher, *args)
@@ -75,7 +75,7 @@ def _cpu_clock_on_kernel():
             return out
         return timed
 
-    _kernel.ready = timed_ready
+    driver.ready = timed_ready
     return marks
 
 

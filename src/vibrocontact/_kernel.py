@@ -36,134 +36,10 @@ from . import contact_lcp
 from .contact_laws import sliding_coefficient  # law (20), its one definition (inlined)
 from .contact_lcp import solve_contact
 from .contact_states import OPEN, SLIP, STICK
+from .linalg import band_cho_solve, band_matvec_add, small_solve
+from .loop_parts import gn22_free_step, keep_step, largest_speed, load_at, rest_count
 
 NORMAL, PRESCRIBED = 0, 1
-
-
-@njit(cache=True, error_model="numpy", _nrt=False)
-def band_matvec_add(S, x, coef, out):
-    """out += coef * A @ x for symmetric A in lower band storage S[d, j] = A[j + d, j]."""
-    p = S.shape[0] - 1
-    n = x.shape[0]
-    for j in range(n):
-        out[j] += coef * S[0, j] * x[j]
-    for d in range(1, p + 1):
-        for j in range(n - d):
-            a = coef * S[d, j]
-            out[j + d] += a * x[j]
-            out[j] += a * x[j + d]
-
-
-@njit(cache=True, error_model="numpy", _nrt=False)
-def band_cho_solve(L, b, out):
-    """Solve L L^T x = b with L lower-banded (LAPACK storage L[i - j, j])."""
-    p = L.shape[0] - 1
-    n = b.shape[0]
-    for i in range(n):
-        s = b[i]
-        for k in range(max(0, i - p), i):
-            s -= L[i - k, k] * out[k]
-        out[i] = s / L[0, i]
-    for i in range(n - 1, -1, -1):
-        s = out[i]
-        for k in range(i + 1, min(n - 1, i + p) + 1):
-            s -= L[k - i, i] * out[k]
-        out[i] = s / L[0, i]
-
-
-@njit(cache=True, error_model="numpy", _nrt=False, inline="always")
-def keep_step(step, row, plan, keep, U, ST, SN, STI, ITERS, ext, ext_step, pair_tot, pair_cnt,
-              iter_hist):
-    """After a loop has written step ``step`` into row ``row`` of its result arrays: update the
-    running reductions over every step (``ext``: min and max of each DOF of U, ``ext_step``
-    their first steps; ``pair_tot``: sums of the normal and tangential step impulses;
-    ``pair_cnt``: impacts (steps of a pair open at their start that transmit a positive
-    normal impulse or end closed) and the last state; ``iter_hist[m]``: steps after
-    step 0 with m iterations, the last bin counting the larger ones) and return the row of the next
-    step: ``row + 1`` when this step is kept, else ``row`` (the next step overwrites it).
-
-    ``plan = [nsteps, stride]``: with ``stride >= 1`` every stride-th step and the last are
-    kept; with ``stride == 0`` the steps listed in ``keep`` (sorted). Shared by every family's
-    compiled loop (:class:`vibrocontact.result.SavePlan`); inlined, so it costs no call."""
-    for i in range(U.shape[1]):
-        x = U[row, i]
-        if x < ext[0, i]:
-            ext[0, i] = x
-            ext_step[0, i] = step
-        if x > ext[1, i]:
-            ext[1, i] = x
-            ext_step[1, i] = step
-    for j in range(ST.shape[1]):
-        pair_tot[0, j] += SN[row, j]
-        pair_tot[1, j] += STI[row, j]
-        if step > 0 and pair_cnt[1, j] == OPEN and (ST[row, j] != OPEN or SN[row, j] > 0.0):
-            pair_cnt[0, j] += 1  # open at t_n, and a normal impulse or closed at t_n+1
-        pair_cnt[1, j] = ST[row, j]
-    if step > 0:
-        iter_hist[min(ITERS[row], iter_hist.shape[0] - 1)] += 1
-    if plan[1] > 0:
-        kept = step % plan[1] == 0 or step == plan[0]
-    else:
-        kept = row < keep.shape[0] and keep[row] == step
-    return row + 1 if kept else row
-
-
-@njit(cache=True, error_model="numpy", _nrt=False)
-def small_solve(A, b, m, x, perm, y):
-    """Solve the m x m system A x = b in place by Gaussian elimination with complete pivoting.
-
-    ``A`` and ``b`` are overwritten; ``perm`` (int) and ``y`` are scratch of length >= m.
-    Dependent rows (redundant constraints, e.g. two pairs on one DOF) get a zero multiplier when
-    their equation is consistent; returns False when the system is singular and inconsistent.
-    """
-    for i in range(m):
-        perm[i] = i
-    bscale = 0.0
-    for i in range(m):
-        bscale = max(bscale, abs(b[i]))
-    scale = 0.0
-    for i in range(m):
-        for j in range(m):
-            scale = max(scale, abs(A[i, j]))
-    tol = 1e-12 * scale
-    rank = m
-    for k in range(m):
-        # complete pivoting
-        best, bi, bj = -1.0, k, k
-        for i in range(k, m):
-            for j in range(k, m):
-                if abs(A[i, j]) > best:
-                    best, bi, bj = abs(A[i, j]), i, j
-        if best <= tol:
-            rank = k
-            break
-        if bi != k:
-            for j in range(m):
-                A[k, j], A[bi, j] = A[bi, j], A[k, j]
-            b[k], b[bi] = b[bi], b[k]
-        if bj != k:
-            for i in range(m):
-                A[i, k], A[i, bj] = A[i, bj], A[i, k]
-            perm[k], perm[bj] = perm[bj], perm[k]
-        for i in range(k + 1, m):
-            f = A[i, k] / A[k, k]
-            if f != 0.0:
-                for j in range(k, m):
-                    A[i, j] -= f * A[k, j]
-                b[i] -= f * b[k]
-    for i in range(rank, m):
-        if abs(b[i]) > 1e-9 * max(bscale, 1e-300) + 1e-300:
-            return False
-    for k in range(m):
-        y[k] = 0.0
-    for k in range(rank - 1, -1, -1):
-        s = b[k]
-        for j in range(k + 1, rank):
-            s -= A[k, j] * y[j]
-        y[k] = s / A[k, k]
-    for k in range(m):
-        x[perm[k]] = y[k]
-    return True
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)
@@ -354,7 +230,6 @@ def acceleration_level(DM, st_v, vslip, kind, kf, ks, frictional, fn, acc_free_r
         st[j] = lst[j]
         sg[j] = lsgo[j]
     return max_iter + piv
-
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)
@@ -694,7 +569,6 @@ def lcp_step(c, kind, frictional, st_prev, sg_prev, st, sg, gap, wsurf, ru, rq0,
     return True
 
 
-
 @njit(cache=True, error_model="numpy", _nrt=False)
 def impulse_step(c, kind, frictional, st_prev, sg_prev, st, sg, gap, wsurf, rq0, rq1, rfree, b0,
                  b1, dt, gam, umax, rnorm, ks, kfe_n, fn1, g2_prev, DA, DM, g0, g1, vrow, S, graze,
@@ -786,22 +660,9 @@ def step_loads(k, load_mode, load_grid, load_vecs, load_sig, fn_grid, R, R_prev,
     """The load at t_{n+1} (``R``) and at t_n (``R_prev``, for the work of the step in the
     energy check), and the prescribed normal forces at t_{n+1} (``fn1``), of step ``k``."""
     fn_last = fn_grid.shape[0] - 1  # one row when no pair has a prescribed force
-    if load_mode == 1:
-        for i in range(n):
-            R_prev[i] = load_grid[k, i]
-            R[i] = load_grid[k + 1, i]
-    elif load_mode == 2:
-        for i in range(n):
-            s = 0.0
-            s_prev = 0.0
-            for q in range(load_vecs.shape[1]):
-                s += load_vecs[i, q] * load_sig[k + 1, q]
-                s_prev += load_vecs[i, q] * load_sig[k, q]
-            R[i] = s
-            R_prev[i] = s_prev
-    else:
-        for i in range(n):
-            R[i] = 0.0
+    load_at(k + 1, load_mode, load_grid, load_vecs, load_sig, R)
+    if load_mode != 0:
+        load_at(k, load_mode, load_grid, load_vecs, load_sig, R_prev)
     for j in range(c):
         fn1[j] = fn_grid[min(k + 1, fn_last), j]
 
@@ -816,15 +677,7 @@ def predict(n, c, dt, b0, b1, events, has_damping, Lfac, Ms, Cs, Ks, rows, kind,
     (q1, rfree, rq0, rq1, ra, rv, ru, g1_known, target, vtarget, sg_prev, fn_prev, sg, fn1,
      kfe, kfe_n, tol_v, st_prev, st, graze) = rest
     # predictors and the free acceleration increment: A' dfree = R - M a - C q1 - K q0
-    for i in range(n):
-        q0[i] = u[i] + dt * v[i] + 0.5 * dt * dt * a[i]
-        q1[i] = v[i] + dt * a[i]
-        G[i] = R[i]
-    band_matvec_add(Ms, a, -1.0, G)
-    if has_damping:
-        band_matvec_add(Cs, q1, -1.0, G)
-    band_matvec_add(Ks, q0, -1.0, G)
-    band_cho_solve(Lfac, G, dfree)
+    gn22_free_step(dt, Lfac, Ms, Cs, Ks, has_damping, a, u, v, R, q0, q1, G, dfree)
     umax = 0.0
     for i in range(n):
         umax = max(umax, abs(u[i]), abs(q0[i] - u[i]))
@@ -1434,7 +1287,7 @@ def run(Lfac, Lm, Ms, Cs, Ks, has_damping, rows, Y, Z, CZ, DA, DM, DCZ,
     prev = 0  # the row of step k, and the row of step k + 1
     row = keep_step(0, 0, plan, keep, U, ST, SN, STI, ITERS, ext, ext_step, pair_tot, pair_cnt,
                     iter_hist)
-    rest_count = 0
+    resting = 0  # consecutive steps at rest
     vpeak = 0.0
     for r in range(2 * c):
         for i in range(n):
@@ -1483,23 +1336,8 @@ def run(Lfac, Lm, Ms, Cs, Ks, has_damping, rows, Y, Z, CZ, DA, DM, DCZ,
         row = keep_step(k + 1, row, plan, keep, U, ST, SN, STI, ITERS, ext, ext_step, pair_tot,
                         pair_cnt, iter_hist)
         if t1 >= rest_from:
-            vmax = 0.0
-            for i in range(n):
-                vmax = max(vmax, abs(v[i]))
-            resting = vmax <= (rest_tol if rest_tol > 0.0 else 1e-6 * vpeak)
-            for j in range(c):
-                if st_acc[j] == SLIP and has_t[j] and kf[j] > 0.0:
-                    resting = False
-            rest_count = rest_count + 1 if resting else 0
-            if rest_count >= 3:
+            resting = rest_count(resting, largest_speed(v), vpeak, rest_tol, st_acc, has_t, kf,
+                                 SLIP)
+            if resting >= 3:
                 return 1, k + 1, -1, counts[2]
     return 0, nsteps, -1, counts[2]
-
-
-def ready(dispatcher, *args):
-    """Compile (or load from numba's cache) ``dispatcher`` for these arguments' types now, so
-    that a timer started after this call measures the run, not the loading of the cache."""
-    import numba
-    if hasattr(dispatcher, "compile"):  # not with NUMBA_DISABLE_JIT=1 (a plain function)
-        dispatcher.compile(tuple(numba.typeof(a) for a in args))
-    return dispatcher

@@ -47,7 +47,8 @@ class Prepared:
     store : the saved rows (:func:`vibrocontact.result.allocate`).
     failure : ``failure(status, where, more) -> Exception`` for a status >= 2 (``where`` names
         the step and its time).
-    report : ``report(more) -> dict``: the family's own ``stats`` (it may also warn).
+    report : ``report(last_step, more) -> dict``: the family's own ``stats`` (it may also
+        warn).
     stored_energy : ``stored_energy(result) -> (rows,) array`` of energy held by contact
         springs, for the energy ledger; None: none.
     """
@@ -57,7 +58,7 @@ class Prepared:
     store: RunArrays
     tail: tuple
     failure: Callable[[int, str, tuple], Exception]
-    report: Callable[[tuple], dict]
+    report: Callable[[int, tuple], dict]
     stored_energy: Callable[[Result], Any] | None = None
 
 
@@ -113,7 +114,7 @@ def drive(family: Family, problem: Problem, *, energy_tolerance: float = 1e-2,
     stats = dict(method=family.name, steps=last, iterations=iterations, wall_time=wall,
                  setup_time=setup_time, us_per_step=1e6 * wall / max(last, 1),
                  bandwidth=problem.p)
-    stats.update(run.report(more))
+    stats.update(run.report(last, more))
 
     def energy(res):
         if not problem.energy_judged:

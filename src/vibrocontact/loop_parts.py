@@ -1,12 +1,17 @@
-"""Compiled pieces shared by the method families' time loops: the load at a grid step, and
-the values of vectors along the contact rows.
+"""Compiled pieces shared by the method families' time loops: the load at a grid step, GN22's
+free step, the values of vectors along the contact rows, the rest count and the storage of a
+kept step.
 
-Each is a plain compiled function (not inlined at numba's level, which re-types every copy
-and costs compile time); the loops call it once per step.
+Each is a plain compiled function called once or twice per step (not inlined at numba's
+level, which re-types every copy and costs compile time), except :func:`keep_step`, inlined
+(it writes into a dozen of the loop's arrays).
 """
 from __future__ import annotations
 
 from numba import njit
+
+from .contact_states import OPEN
+from .linalg import band_cho_solve, band_matvec_add
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)
@@ -26,6 +31,23 @@ def load_at(k, load_mode, load_grid, load_vecs, load_sig, out):
     else:
         for i in range(n):
             out[i] = 0.0
+
+
+@njit(cache=True, error_model="numpy", _nrt=False)
+def gn22_free_step(dt, Lfac, Ms, Cs, Ks, has_damping, a, u, v, R, q0, q1, G, d):
+    """GN22's predictors ``q0 = u + dt v + dt^2/2 a``, ``q1 = v + dt a`` and the free
+    acceleration increment ``d``: ``(M + b1 C + b0 K) d = R - M a - C q1 - K q0`` with the
+    step matrix's banded Cholesky factor ``Lfac`` (``G`` is scratch, left holding the right-hand
+    side)."""
+    for i in range(u.shape[0]):
+        q0[i] = u[i] + dt * v[i] + 0.5 * dt * dt * a[i]
+        q1[i] = v[i] + dt * a[i]
+        G[i] = R[i]
+    band_matvec_add(Ms, a, -1.0, G)
+    if has_damping:
+        band_matvec_add(Cs, q1, -1.0, G)
+    band_matvec_add(Ks, q0, -1.0, G)
+    band_cho_solve(Lfac, G, d)
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)
@@ -87,3 +109,40 @@ def add_columns(base, Y, coef, m, out):
         for r in range(m):
             s += Y[i, r] * coef[r]
         out[i] = s
+
+
+@njit(cache=True, error_model="numpy", _nrt=False, inline="always")
+def keep_step(step, row, plan, keep, U, ST, SN, STI, ITERS, ext, ext_step, pair_tot, pair_cnt,
+              iter_hist):
+    """After a loop has written step ``step`` into row ``row`` of its result arrays: update the
+    running reductions over every step (``ext``: min and max of each DOF of U, ``ext_step``
+    their first steps; ``pair_tot``: sums of the normal and tangential step impulses;
+    ``pair_cnt``: impacts (steps of a pair open at their start that transmit a positive
+    normal impulse or end closed) and the last state; ``iter_hist[m]``: steps after
+    step 0 with m iterations, the last bin counting the larger ones) and return the row of the next
+    step: ``row + 1`` when this step is kept, else ``row`` (the next step overwrites it).
+
+    ``plan = [nsteps, stride]``: with ``stride >= 1`` every stride-th step and the last are
+    kept; with ``stride == 0`` the steps listed in ``keep`` (sorted). Shared by every family's
+    compiled loop (:class:`vibrocontact.result.SavePlan`); inlined, so it costs no call."""
+    for i in range(U.shape[1]):
+        x = U[row, i]
+        if x < ext[0, i]:
+            ext[0, i] = x
+            ext_step[0, i] = step
+        if x > ext[1, i]:
+            ext[1, i] = x
+            ext_step[1, i] = step
+    for j in range(ST.shape[1]):
+        pair_tot[0, j] += SN[row, j]
+        pair_tot[1, j] += STI[row, j]
+        if step > 0 and pair_cnt[1, j] == OPEN and (ST[row, j] != OPEN or SN[row, j] > 0.0):
+            pair_cnt[0, j] += 1  # open at t_n, and a normal impulse or closed at t_n+1
+        pair_cnt[1, j] = ST[row, j]
+    if step > 0:
+        iter_hist[min(ITERS[row], iter_hist.shape[0] - 1)] += 1
+    if plan[1] > 0:
+        kept = step % plan[1] == 0 or step == plan[0]
+    else:
+        kept = row < keep.shape[0] and keep[row] == step
+    return row + 1 if kept else row

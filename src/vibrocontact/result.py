@@ -206,7 +206,7 @@ class SavePlan:
     (``stride >= 1``), or, with ``stride == 0``, the sorted distinct steps ``keep``.
 
     The compiled loops write every step into the row the next kept step will occupy and move on
-    to the next row only at a kept step (:func:`vibrocontact._kernel.keep_step`), so a step that
+    to the next row only at a kept step (:func:`vibrocontact.loop_parts.keep_step`), so a step that
     is not kept is overwritten by the next one; one spare row takes the steps after the last
     kept one of a ``keep`` that ends before ``nsteps``."""
 

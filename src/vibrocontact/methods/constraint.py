@@ -2,18 +2,16 @@
 from __future__ import annotations
 
 import math
-import time
 import warnings
 
 import numpy as np
 import scipy.linalg as sla
 
 from .. import _kernel
+from ..driver import Family, Prepared
 from ..newmark import is_unconditionally_stable, stability_limit
 from ..problem import Problem, band, check_scalar
-from ..energy import check_energy
-from ..result import (ContactSolverError, ContactWarning, Result, StabilityWarning, allocate,
-                      build_result)
+from ..result import ContactSolverError, ContactWarning, StabilityWarning, allocate
 
 
 def check_newmark(problem: Problem, beta0, beta1, stacklevel: int = 4) -> tuple[float, float]:
@@ -36,11 +34,12 @@ def check_newmark(problem: Problem, beta0, beta1, stacklevel: int = 4) -> tuple[
     return beta0, beta1
 
 
-def run(problem: Problem, *, beta0: float = 0.5, beta1: float = 0.5,
-        stop_at_rest: float | None = None, rest_velocity: float | None = None,
-        max_iterations: int = 100, energy_tolerance: float = 1e-2,
-        contact_solve: str = "checked", event_corrections: bool = True) -> Result:
-    """Run the constraint method on a prepared problem (see :func:`vibrocontact.integrate`).
+def setup(problem: Problem, rest, *, beta0: float = 0.5, beta1: float = 0.5,
+          max_iterations: int = 100, contact_solve: str = "checked",
+          event_corrections: bool = True) -> Prepared:
+    """Set up the constraint method on a prepared problem for the driver (see
+    :func:`vibrocontact.integrate` and :mod:`vibrocontact.driver`, which takes
+    ``energy_tolerance``, ``stop_at_rest`` and ``rest_velocity``).
 
     The contact problem of each step
     --------------------------------
@@ -91,8 +90,7 @@ def run(problem: Problem, *, beta0: float = 0.5, beta1: float = 0.5,
     ``lcp_steps`` (steps solved by the LCP), ``loop_failures``, ``loop_rejections`` (loop answers
     that failed a check), ``impulse_level_resolutions``, ``acceleration_lcps``.
     """
-    t_setup = time.perf_counter()
-    beta0, beta1 = check_newmark(problem, beta0, beta1)
+    beta0, beta1 = check_newmark(problem, beta0, beta1, stacklevel=6)  # the caller of integrate
     if int(max_iterations) < 1:
         raise ValueError("max_iterations must be >= 1")
     modes = {"checked": 0, "paper": 1, "lcp": 2}
@@ -135,74 +133,68 @@ def run(problem: Problem, *, beta0: float = 0.5, beta1: float = 0.5,
     kfe0 = np.array([_kernel.sliding_coefficient(P.kf[j], P.cgamma[j], P.ca[j], P.cb[j],
                                                  P.cbeta[j], vslip[j]) for j in range(c)], float)
 
-    plan = P.plan
-    store = allocate(plan, n, c, multipliers=True, max_iterations=int(max_iterations))
-    rest_from = math.inf if stop_at_rest is None else check_scalar("stop_at_rest", stop_at_rest)
-    rest_tol = -1.0 if rest_velocity is None else check_scalar("rest_velocity", rest_velocity)
+    store = allocate(P.plan, n, c, multipliers=True, max_iterations=int(max_iterations))
     scratch = _kernel.workspace(n, c, int(max_iterations))
-
-    args = tuple(np.ascontiguousarray(x) if isinstance(x, np.ndarray) else x for x in (
+    head = tuple(np.ascontiguousarray(x) if isinstance(x, np.ndarray) else x for x in (
         Lfac, P.Lm, P.Ms, P.Cs, P.Ks, P.has_damping, rows, Y, Z, CZ, DA, DM, DCZ,
         P.kind, P.has_t, P.kf, P.ks, P.gap, P.wsurf, P.cgamma, P.ca, P.cb, P.cbeta, P.fn_grid,
         P.load_grid, P.load_vecs, P.load_sig, P.load_mode, dt, beta0, beta1, u0, v0, a_free,
-        st_v, vslip, kfe0, tol_v, rest_from, rest_tol, int(max_iterations),
+        st_v, vslip, kfe0, tol_v, *rest, int(max_iterations),
         modes[contact_solve], bool(event_corrections)))
-    args = args + (*store.series(), *plan.kernel_arrays(), *store.reductions(), *scratch)
-    kernel = _kernel.ready(_kernel.run, *args)  # numba's cache loaded before the timer starts
-    setup_time = time.perf_counter() - t_setup
-    t_run = time.perf_counter()
-    status, last, culprit, painleve = kernel(*args)
-    wall = time.perf_counter() - t_run
     counts = scratch[12]
-    if status == 6:
-        raise ContactSolverError("the initial contact forces could not be found "
-                                 "(redundant or inconsistent constraints at t = 0)")
-    if status >= 2:
-        where = f"step {last} (t = {last * dt:.6g})"
+
+    def failure(status, where, more):
+        culprit = more[0]
+        if status == 6:
+            return ContactSolverError("the initial contact forces could not be found "
+                                      "(redundant or inconsistent constraints at t = 0)")
         who = f", pair {culprit}" if culprit >= 0 else ""
         if status == 2:
-            raise ContactSolverError(f"the step's contact problem was not solved at {where}: "
-                                     "Lemke's method ended on a ray (contradictory constraints?)"
-                                     if contact_solve != "paper" else
-                                     f"no consistent acceleration-level state at {where}{who} "
-                                     "(contact_solve='paper')")
+            return ContactSolverError(f"the step's contact problem was not solved at {where}: "
+                                      "Lemke's method ended on a ray (contradictory constraints?)"
+                                      if contact_solve != "paper" else
+                                      f"no consistent acceleration-level state at {where}{who} "
+                                      "(contact_solve='paper')")
         if status == 3:
-            raise ContactSolverError(f"the paper's active-set loop failed at {where}{who} "
-                                     f"(it cycled, met contradictory constraints or hit "
-                                     f"max_iterations = {max_iterations}; "
-                                     "contact_solve='paper' has no fall-back)")
+            return ContactSolverError(f"the paper's active-set loop failed at {where}{who} "
+                                      f"(it cycled, met contradictory constraints or hit "
+                                      f"max_iterations = {max_iterations}; "
+                                      "contact_solve='paper' has no fall-back)")
         if status == 4:
-            raise ContactSolverError(f"singular, inconsistent constraint system at {where}: "
-                                     "contradictory constraints")
-        raise FloatingPointError(f"the solution became non-finite at {where}: an unstable step, or "
-                                 "the falling branch of a continuous friction part (20) driving the "
-                                 "slip without bound (the paper's breakdown)")
-    if painleve:
-        warnings.warn(f"at {painleve} step(s) no stick/slip state of the pairs satisfied Coulomb's "
-                      "law at the acceleration level (a Painleve-type inconsistency of frictional "
-                      "contact): the forces of the impulse level were used there; a smaller dt "
-                      "usually removes it", ContactWarning, stacklevel=3)
-    passes = store.iteration_counts  # passes[m]: steps whose last loop took m passes
-    iterations = store.iteration_total()
-    stats = dict(method="constraint", steps=int(last), iterations=iterations,
-                     active_set_iterations=iterations, wall_time=wall,
-                     setup_time=setup_time, us_per_step=1e6 * wall / max(last, 1),
-                     bandwidth=P.p, contact_solve=contact_solve,
-                     event_corrections=bool(event_corrections),
-                     loop_passes=np.trim_zeros(passes, "b").tolist(),
-                     event_redos=int(counts[12]), placement_projections=int(counts[13]),
-                     contact_solver_iterations=int(iterations + counts[1]),
-                     lemke_pivots=int(counts[1]), lcp_solves=int(counts[0] + counts[5]),
-                     lcp_steps=int(counts[3] + counts[4]) if contact_solve != "lcp" else int(last),
-                     loop_failures=int(counts[4]), loop_rejections=int(counts[3]),
-                     acceleration_lcps=int(counts[5]),
-                     rejected_by=dict(selection=int(counts[6]), cone=int(counts[7]),
-                                      displacement=int(counts[8]), energy=int(counts[9])),
-                     lcp_mid_step_placements=int(counts[10]), impulse_only_steps=int(counts[11]),
-                     impulse_level_resolutions=int(painleve),
-                     # the name of earlier versions (closed pairs were held stuck there)
-                     forced_stick_steps=int(painleve))
-    # a passive system must not gain energy: a check of the scheme and of the contact treatment
-    return build_result(plan, store, last, status, stats, energy=lambda res: check_energy(
-        P, res, energy_tolerance, method="constraint", stacklevel=6) if P.energy_judged
-        else math.nan)
+            return ContactSolverError(f"singular, inconsistent constraint system at {where}: "
+                                      "contradictory constraints")
+        return FloatingPointError(f"the solution became non-finite at {where}: an unstable step, "
+                                  "or the falling branch of a continuous friction part (20) "
+                                  "driving the slip without bound (the paper's breakdown)")
+
+    def report(last, more):
+        painleve = int(more[1])
+        if painleve:
+            warnings.warn(f"at {painleve} step(s) no stick/slip state of the pairs satisfied "
+                          "Coulomb's law at the acceleration level (a Painleve-type "
+                          "inconsistency of frictional contact): the forces of the impulse level "
+                          "were used there; a smaller dt usually removes it", ContactWarning,
+                          stacklevel=5)  # the caller of integrate
+        iterations = store.iteration_total()
+        return dict(active_set_iterations=iterations, contact_solve=contact_solve,
+                    event_corrections=bool(event_corrections),
+                    # passes[m]: steps whose last loop took m passes
+                    loop_passes=np.trim_zeros(store.iteration_counts, "b").tolist(),
+                    event_redos=int(counts[12]), placement_projections=int(counts[13]),
+                    contact_solver_iterations=int(iterations + counts[1]),
+                    lemke_pivots=int(counts[1]), lcp_solves=int(counts[0] + counts[5]),
+                    lcp_steps=int(counts[3] + counts[4]) if contact_solve != "lcp" else last,
+                    loop_failures=int(counts[4]), loop_rejections=int(counts[3]),
+                    acceleration_lcps=int(counts[5]),
+                    rejected_by=dict(selection=int(counts[6]), cone=int(counts[7]),
+                                     displacement=int(counts[8]), energy=int(counts[9])),
+                    lcp_mid_step_placements=int(counts[10]),
+                    impulse_only_steps=int(counts[11]), impulse_level_resolutions=painleve,
+                    # the name of earlier versions (closed pairs were held stuck there)
+                    forced_stick_steps=painleve)
+
+    return Prepared(_kernel.run, head, store, scratch, failure, report)
+
+
+FAMILY = Family("constraint", setup)
+run = FAMILY  # the family's runner: run(problem, **options) -> Result

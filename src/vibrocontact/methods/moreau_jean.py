@@ -37,12 +37,12 @@ import numpy as np
 import scipy.linalg as sla
 from numba import njit
 
-from .._kernel import band_cho_solve, band_matvec_add, keep_step
 from ..contact_lcp import solve_contact, workspace as lcp_workspace
 from ..contact_states import OPEN, SLIP, STICK
 from ..driver import Family, Prepared
-from ..loop_parts import (add_columns, largest_speed, load_at, loop_sizes, project_rows,
-                          rest_count)
+from ..linalg import band_cho_solve, band_matvec_add
+from ..loop_parts import (add_columns, keep_step, largest_speed, load_at, loop_sizes,
+                          project_rows, rest_count)
 from ..problem import NORMAL, Problem, band, check_scalar, reject_continuous_part
 from ..result import ContactSolverError, allocate
 
@@ -56,7 +56,7 @@ def run_moreau_jean(Lw, Ms, Cs, Ks, has_damping, rows, Yw, D, kind, has_t, kf, k
     """Moreau-Jean loop. Returns ``(status, last_step)``: 0 ok, 1 stopped at rest (as in the
     force loop of ``penalty.py``), 3 contact problem unsolved (Lemke's ray or pivot cap),
     5 non-finite. ``counts``: [contact solves, Lemke pivots, re-solves with k_s at a stop].
-    The kept steps are stored as in the constraint loop (:func:`vibrocontact._kernel.keep_step`;
+    The kept steps are stored as in the constraint loop (:func:`vibrocontact.loop_parts.keep_step`;
     ``L0``, ``L1`` are not written: this method has no multipliers)."""
     nsteps, n, c, fn_last = loop_sizes(plan, U, kind, fn_grid)
     m2 = 2 * c
@@ -269,7 +269,7 @@ def setup(problem: Problem, rest, *, theta: float = 0.5, restitution: float = 0.
                                       f"{max_pivots} pivots)")
         return FloatingPointError(f"moreau-jean: the solution became non-finite at {where}")
 
-    def report(more):
+    def report(last, more):
         return dict(contact_solver_iterations=store.iteration_total(),
                     lemke_pivots=int(counts[1]), contact_solves=int(counts[0]),
                     static_resolves=int(counts[2]), impulse_level_resolutions=0)

@@ -35,12 +35,11 @@ import numpy as np
 import scipy.linalg as sla
 from numba import njit
 
-from .._kernel import band_cho_solve, band_matvec_add, keep_step
 from ..contact_laws import arctan_shape, arctan_shape_slope
 from ..contact_states import OPEN, SLIP, STICK
 from ..driver import Family, Prepared
-from ..loop_parts import (add_columns, largest_speed, load_at, loop_sizes, project_rows,
-                          rest_count)
+from ..loop_parts import (add_columns, gn22_free_step, keep_step, largest_speed, load_at,
+                          loop_sizes, project_rows, rest_count)
 from ..problem import NORMAL, Problem, band, check_scalar, reject_continuous_part
 from ..result import ContactSolverError, allocate
 from .constraint import check_newmark
@@ -166,7 +165,7 @@ def run_force_laws(Lfac, Ms, Cs, Ks, has_damping, rows, Y, DA, kind, has_t, kf, 
     Returns ``(status, last_step)``: status 0 ok, 1 stopped at rest (after ``rest_from``, all
     speeds below ``rest_tol`` (or 1e-6 of the peak speed when ``rest_tol <= 0``) for three steps,
     no pair slipping), 3 Newton did not converge, 4 singular Newton matrix, 5 non-finite state.
-    The kept steps are stored as in the constraint loop (:func:`vibrocontact._kernel.keep_step`;
+    The kept steps are stored as in the constraint loop (:func:`vibrocontact.loop_parts.keep_step`;
     ``L0``, ``L1`` are not written: this family has no multipliers).
     """
     nsteps, n, c, fn_last = loop_sizes(plan, U, kind, fn_grid)
@@ -202,15 +201,7 @@ def run_force_laws(Lfac, Ms, Cs, Ks, has_damping, rows, Y, DA, kind, has_t, kf, 
         t1 = (k + 1) * dt
         if load_mode != 0:
             load_at(k + 1, load_mode, load_grid, load_vecs, load_sig, R)
-        for i in range(n):
-            q0[i] = u[i] + dt * v[i] + 0.5 * dt * dt * a[i]
-            q1[i] = v[i] + dt * a[i]
-            G[i] = R[i]
-        band_matvec_add(Ms, a, -1.0, G)
-        if has_damping:
-            band_matvec_add(Cs, q1, -1.0, G)
-        band_matvec_add(Ks, q0, -1.0, G)
-        band_cho_solve(Lfac, G, d0)
+        gn22_free_step(dt, Lfac, Ms, Cs, Ks, has_damping, a, u, v, R, q0, q1, G, d0)
         project_rows(rows, m2, d0, q0, q1, rfree, rq0, rq1)
         # Newton on phi = F(x(phi), w(phi)), warm-started from the forces at t_n
         converged = False
@@ -394,7 +385,7 @@ def forces_setup(problem: Problem, rest, *, method: str, law: int, beta0: float,
                 stored += 0.5 * (kT * np.where(stick, s - anchors, 0.0) ** 2).sum(axis=1)
         return stored
 
-    def report(more):
+    def report(last, more):
         newton = store.iteration_total()
         return dict(newton_iterations=newton,
                     newton_max_per_step=int(np.nonzero(store.iteration_counts)[0].max(initial=0)),
