@@ -63,7 +63,7 @@ def event_steps(res) -> np.ndarray:
     return st_change | sg_change
 
 
-DEFAULT_CAP = inspect.signature(constraint.run).parameters["max_iterations"].default
+DEFAULT_CAP = inspect.signature(constraint.setup).parameters["max_iterations"].default
 
 
 def check_invariants(system, res, max_iterations=DEFAULT_CAP) -> list[str]:

@@ -72,7 +72,7 @@ def integrate(model, contacts, u0, v0, t_end, dt, *, method: str = "constraint",
             that takes over when the iteration cycles; past it a :class:`ContactSolverError`
             names the step.
         contact_solve : ``"checked"`` (default), ``"paper"`` or ``"lcp"``: how each step's
-            contact problem is solved (see :func:`vibrocontact.methods.constraint.run`).
+            contact problem is solved (see :func:`vibrocontact.methods.constraint.setup`).
         event_corrections : ``True`` (default) locates impacts, stops, slip reversals and
             breakaways inside a step and corrects the step's impulses (second order at state
             changes); ``False`` runs the step without them (first order there), with

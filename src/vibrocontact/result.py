@@ -121,7 +121,7 @@ class Result:
         :func:`vibrocontact.energy.energy_growth`; NaN where not judged), ``saved_rows``,
         ``result_bytes`` (= :attr:`nbytes`). The families add their own counts (e.g.
         ``lcp_steps``, ``loop_failures``, ``loop_rejections``, ``rejected_by`` of the
-        constraint family, see :func:`vibrocontact.methods.constraint.run`; ``newton_iterations``
+        constraint family, see :func:`vibrocontact.methods.constraint.setup`; ``newton_iterations``
         of the force laws; ``contact_solves`` of Moreau-Jean).
     status : 0 reached ``t_end``, 1 stopped at rest (see ``stop_at_rest``).
     message : str
