@@ -1,11 +1,9 @@
 """The vibromotor chapter's loops over runs: the integrator maps over the contact angle and
-the model size, and the timing of the widget's update. Angles in degrees, times in seconds."""
+the model size, and the models compared. Angles in degrees, times in seconds."""
 from __future__ import annotations
 
 import importlib
 import warnings
-
-import numpy as np
 
 from ..result import ContactWarning
 
