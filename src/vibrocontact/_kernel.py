@@ -36,7 +36,7 @@ from . import contact_lcp
 from .contact_laws import sliding_coefficient  # law (20), its one definition (inlined)
 from .contact_lcp import solve_contact
 from .contact_states import OPEN, SLIP, STICK
-from .linalg import band_cho_solve, band_matvec_add, small_solve
+from .linalg import band_matvec_add, small_solve
 from .loop_parts import gn22_free_step, keep_step, largest_speed, load_at, rest_count
 
 NORMAL, PRESCRIBED = 0, 1
@@ -413,6 +413,17 @@ def place_on_surfaces(c, n, kind, gap, rows, rnorm, Z, DM, Ms, Ks, R, R_prev, u_
     return 1 if frac >= 1.0 else 2
 
 
+@njit(cache=True, error_model="numpy", _nrt=False, inline="always")
+def velocity_rows(c, DA, g0, rq1, rfree, b1, vrow):
+    """The rows' velocities at t+dt before the velocity jump, with the position level's
+    multipliers ``g0``: ``vrow = rq1 + b1 (rfree - DA g0)``."""
+    for r in range(2 * c):
+        s = 0.0
+        for rr in range(2 * c):
+            s += DA[r, rr] * g0[rr]
+        vrow[r] = rq1[r] + b1 * (rfree[r] - s)
+
+
 @njit(cache=True, error_model="numpy", _nrt=False)
 def lcp_step(c, kind, frictional, st_prev, sg_prev, st, sg, gap, wsurf, ru, rq0, rq1, rfree, b0, b1,
              dt, gam, umax, rnorm, ks, kf, kfe_n, fn1, g2_prev, DA, DM, g0, g1, vrow, S, graze,
@@ -514,11 +525,7 @@ def lcp_step(c, kind, frictional, st_prev, sg_prev, st, sg, gap, wsurf, ru, rq0,
                     again = True
         if not again:
             break
-    for r in range(2 * c):
-        s = 0.0
-        for rr in range(2 * c):
-            s += DA[r, rr] * g0[rr]
-        vrow[r] = rq1[r] + b1 * (rfree[r] - s)
+    velocity_rows(c, DA, g0, rq1, rfree, b1, vrow)
     for j in range(c):
         placed = 0
         if lnm[j] == 1:
@@ -765,11 +772,7 @@ def active_set(umax, c, dt, b0, b1, gam, max_iter, paper_step, events, DA, DM, k
         ok = solve_level(DA, st, sg, kind, kfe, rfree, target, g_known, g0, wsf, wsi)
         if ok:
             # velocity jump (plastic impact): V = V^- - M^-1 rows^T g1, rows V = vtarget on active rows
-            for r in range(2 * c):
-                s = 0.0
-                for rr in range(2 * c):
-                    s += DA[r, rr] * g0[rr]
-                vrow[r] = rq1[r] + b1 * (rfree[r] - s)
+            velocity_rows(c, DA, g0, rq1, rfree, b1, vrow)
             # a grazing pair (placed on its surface, yet the step's impulse would pull) is free at
             # the velocity level, with the jump that makes its net impulse zero: it leaves
             for j in range(c):
