@@ -42,7 +42,7 @@ def test_natural_energy_of_a_separable_load_takes_the_largest_signal_of_each_col
                      load=vc.SeparableLoad([[1.0, 0.0], [0.0, -3.0]],
                                            [np.sin, lambda t: np.where(t < 1.0, 2.0, 0.0)]))
     problem = prepare(model, [], np.zeros(2), np.zeros(2), 3.0, 0.01)
-    force = (np.abs(problem.load_sig).max(axis=0) * np.abs(problem.load_vecs).max(axis=0)).max()
+    force = (np.abs(problem.loads.signals).max(axis=0) * np.abs(problem.loads.vectors).max(axis=0)).max()
     assert force == 6.0
-    expected = force**2 / problem.Ks[0].max() + (force * problem.t_end) ** 2 / problem.Ms[0].min()
+    expected = force**2 / problem.bands.Ks[0].max() + (force * problem.t_end) ** 2 / problem.bands.Ms[0].min()
     assert natural_energy(problem) == expected

@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 
 from vibrocontact.energy import band_quadratic, load_work
+from vibrocontact.records import GridLoads
 
 RNG = np.random.default_rng(11)
 
@@ -33,11 +34,10 @@ def test_load_work_is_the_trapezoidal_sum_for_each_load_kind():
         dw = (0.5 * (R[1:] + R[:-1]) * np.diff(u, axis=0)).sum(axis=1)
         return np.concatenate(([0.0], np.cumsum(dw)))
 
-    on_grid = SimpleNamespace(load_mode=1, load_grid=grid, load_vecs=np.zeros((n, 1)),
-                              load_sig=np.zeros((1, 1)))
-    separable = SimpleNamespace(load_mode=2, load_grid=np.zeros((1, n)), load_vecs=vecs,
-                                load_sig=sig)
-    unloaded = SimpleNamespace(load_mode=0, load_grid=grid, load_vecs=vecs, load_sig=sig)
+    fn = np.zeros((1, 0))
+    on_grid = SimpleNamespace(loads=GridLoads(1, grid, np.zeros((n, 1)), np.zeros((1, 1)), fn))
+    separable = SimpleNamespace(loads=GridLoads(2, np.zeros((1, n)), vecs, sig, fn))
+    unloaded = SimpleNamespace(loads=GridLoads(0, grid, vecs, sig, fn))
     assert np.allclose(load_work(on_grid, u), trapezoid(grid), rtol=1e-13, atol=1e-13)
     assert np.allclose(load_work(separable, u), trapezoid(sig @ vecs.T), rtol=1e-13, atol=1e-13)
     assert not load_work(unloaded, u).any()

@@ -195,11 +195,15 @@ def test_problem_arrays_have_one_layout():
         else:
             model, contacts = wall_bar(n, sparse, damping=0.1, load=True)
         P = prepare(model, contacts, np.zeros(n), np.zeros(n), 0.1, 0.01)
-        for name in ("Ms", "Cs", "Ks", "Lm", "rows", "u0", "v0", "fn_grid", "load_grid",
-                     "load_vecs", "load_sig", "kf", "gap"):
-            a = getattr(P, name)
+        arrays = dict(rows=P.rows, u0=P.u0, v0=P.v0)
+        for record in (P.bands, P.loads, P.per_pair):
+            arrays.update((f"{type(record).__name__}.{name}", a)
+                          for name, a in record._asdict().items()
+                          if isinstance(a, np.ndarray) and name not in ("kind", "has_t"))
+        assert len(arrays) == 3 + 4 + 4 + 8
+        for name, a in arrays.items():
             assert a.dtype == np.float64 and a.flags.c_contiguous and a.flags.writeable, name
-        assert P.kind.dtype == np.int64 and P.has_t.dtype == np.bool_
+        assert P.per_pair.kind.dtype == np.int64 and P.per_pair.has_t.dtype == np.bool_
         assert P.step_factor(0.25e-4, 0.5e-2).flags.c_contiguous
 
 

@@ -6,6 +6,9 @@ import numpy as np
 from vibrocontact.contact_states import SLIP, STICK
 from vibrocontact.loop_parts import (add_columns, largest_speed, load_at, loop_sizes,
                                      project_rows, rest_count)
+from vibrocontact.problem import save_plan
+from vibrocontact.records import GridLoads
+from vibrocontact.result import allocate
 
 RNG = np.random.default_rng(7)
 
@@ -13,11 +16,12 @@ RNG = np.random.default_rng(7)
 def test_load_at_reads_the_grid_the_separable_sum_or_nothing():
     grid, vecs, sig = RNG.normal(size=(5, 4)), RNG.normal(size=(4, 2)), RNG.normal(size=(5, 2))
     out = np.full(4, np.nan)
-    load_at(3, 1, grid, vecs, sig, out)
+    fn = np.zeros((1, 0))
+    load_at(3, GridLoads(1, grid, vecs, sig, fn), out)
     assert np.array_equal(out, grid[3])
-    load_at(2, 2, grid, vecs, sig, out)
+    load_at(2, GridLoads(2, grid, vecs, sig, fn), out)
     assert np.allclose(out, vecs @ sig[2], rtol=1e-15, atol=1e-15)
-    load_at(2, 0, grid, vecs, sig, out)
+    load_at(2, GridLoads(0, grid, vecs, sig, fn), out)
     assert not out.any()
 
 
@@ -47,6 +51,10 @@ def test_rest_count_needs_every_speed_small_and_no_frictional_pair_slipping():
 
 
 def test_loop_sizes():
-    plan = np.array([12, 0, 0], np.int64)
-    assert loop_sizes(plan, np.zeros((3, 5)), np.zeros(2, np.int64), np.zeros((1, 2))) == \
-        (12, 5, 2, 0)
+    plan = save_plan(12, 0.1, 1.2, save_every=5)
+    saved = allocate(plan, 5, 2, multipliers=False, max_iterations=3).saved_rows(plan)
+    assert saved.U.shape == (4, 5)  # steps 0, 5, 10 and the last
+    no_forces = GridLoads(0, np.zeros((1, 5)), np.zeros((5, 1)), np.zeros((1, 1)), np.zeros((1, 2)))
+    assert loop_sizes(saved, no_forces) == (12, 5, 2, 0)
+    forces = no_forces._replace(normal_forces=np.zeros((13, 2)))
+    assert loop_sizes(saved, forces) == (12, 5, 2, 12)

@@ -34,7 +34,8 @@ def ramp(method, dt, **options):
 
 def test_registry():
     assert set(METHODS) == {"constraint", "coulomb-plus", "arctan", "penalty", "moreau-jean"}
-    assert METHODS["coulomb-plus"] is constraint.run
+    assert METHODS["coulomb-plus"] is constraint.PLUS_FAMILY
+    assert METHODS["coulomb-plus"].options() == METHODS["constraint"].options()
 
 
 # ---- Coulomb oscillator: stop position and convergence ---------------------------------------
@@ -273,6 +274,18 @@ def test_methods_without_a_continuous_part_refuse_friction_gamma(method, options
     with pytest.raises(ValueError, match="continuous friction part"):
         integrate(model, [pair], [1.05], [0.0], 1.0, 0.01, method=method, **options)
     plus = integrate(model, [pair], [1.05], [0.0], 1.0, 0.01, method="coulomb-plus")
-    plain = integrate(model, [Contact(tangent=[1.0], friction=0.1, normal_force=1.0)],
-                         [1.05], [0.0], 1.0, 0.01)
+    plain_pair = Contact(tangent=[1.0], friction=0.1, normal_force=1.0)
+    plain = integrate(model, [plain_pair], [1.05], [0.0], 1.0, 0.01)
     assert abs(plus.u[-1, 0] - plain.u[-1, 0]) > 1e-4  # the continuous part changes the motion
+    assert (plus.stats["method"], plain.stats["method"]) == ("coulomb-plus", "constraint")
+    same = integrate(model, [pair], [1.05], [0.0], 1.0, 0.01)  # family 1 reads the pairs' part
+    assert np.array_equal(same.u, plus.u)
+
+
+def test_coulomb_plus_refuses_pairs_without_a_continuous_part():
+    """Family 4 does not run plain Coulomb friction under its name (that is family 1)."""
+    plain_pair = Contact(tangent=[1.0], friction=0.1, normal_force=1.0)
+    for pairs in ([plain_pair], []):
+        with pytest.raises(ValueError, match="no pair sets friction_gamma > 0.*'constraint'"):
+            integrate(Model([[1.0]], [[1.0]]), pairs, [1.05], [0.0], 1.0, 0.01,
+                      method="coulomb-plus")

@@ -87,4 +87,4 @@ def test_a_bypassed_freeze_does_not_reach_the_writable_kernel_inputs():
     from vibrocontact.problem import prepare
     model = vc.Model([[1.0]], [[1.0]], load=[1.0])
     problem = prepare(model, [], [0.0], [0.0], 0.1, 0.01)
-    assert problem.load_vecs.flags.writeable and not model.load.vectors.flags.writeable
+    assert problem.loads.vectors.flags.writeable and not model.load.vectors.flags.writeable

@@ -1,6 +1,7 @@
 """vibrocontact.warmup: every case runs, and afterwards the scenes and every method family on
 other problems (more DOF, no damping, time-dependent loads, other options) compile nothing new:
 the warm-up produces the specialisations they use."""
+import dataclasses
 import math
 import warnings
 
@@ -40,10 +41,12 @@ def test_after_the_warm_up_other_problems_compile_nothing():
                         surface_velocity=0.1)]
     model = vc.Model(M=np.eye(n), K=K, load=load)  # no damping
     for method, options in warmup.FAMILIES:
+        with_part = [dataclasses.replace(p, friction_gamma=0.3) if p.friction > 0 else p
+                     for p in pairs]  # family 4 needs a continuous part; the others refuse it
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
-            vc.integrate(model, pairs, np.zeros(n), np.zeros(n), 1.0, 0.01, method=method,
-                         **options)
+            vc.integrate(model, with_part if method == "coulomb-plus" else pairs, np.zeros(n),
+                         np.zeros(n), 1.0, 0.01, method=method, **options)
     after = signature_counts()
     compiled = {k: after[k] - before.get(k, 0) for k in after if after[k] != before.get(k, 0)}
     assert compiled == {}, f"compiled after the warm-up: {compiled}"

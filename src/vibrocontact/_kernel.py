@@ -4,9 +4,14 @@ Everything here works in "row space": each pair j owns two rows of ``rows`` — 
 (zero for a prescribed-force pair) and ``2j+1`` its tangent row (zero when absent). A vector ``g`` of
 length ``2c`` holds the contact multipliers in the paper's convention: the generalised contact force
 on the structure is ``-rows.T @ g`` (``g[2j] = lambda``, the normal force; ``g[2j+1] = mu``, minus
-the tangential force). Because the rows are fixed, every constraint-space matrix is a slice of the
-two Delassus matrices ``DA = rows A^-1 rows^T`` and ``DM = rows M^-1 rows^T``, computed once per dt,
-and the active-set iterations cost O(c^3) with no pass over the DOFs.
+the tangential force). The step's vectors of this kind carry the paper's names: ``lam0`` the
+forces at t+dt that place the closed pairs (position level), ``lam1`` the impulses of the
+velocity jump (plastic impact), ``f_end`` the forces at t+dt from the acceleration level (the
+paper's ``lambda0 + lambda2``: its ``lambda2`` is the acceleration jump's part,
+``f_end - lam0``) and ``f_prev`` those at t_n. Because the rows are fixed, every
+constraint-space matrix is a slice of the two Delassus matrices ``DA = rows A^-1 rows^T`` and
+``DM = rows M^-1 rows^T``, computed once per dt, and the active-set iterations cost O(c^3)
+with no pass over the DOFs.
 
 A step (:func:`run`): the free increment from one banded solve; the paper's active-set loop
 (warm-started from the state at t_n) on the position level (``lambda0``, pairs placed at t+dt) and
@@ -117,8 +122,8 @@ def same_state(a_st, a_sg, b_st, b_sg):
 
 @njit(cache=True, error_model="numpy", _nrt=False)
 def acceleration_level(DM, st_v, vslip, kind, kf, ks, frictional, fn, acc_free_rows, tol_v,
-                       max_iter, st, sg, g2, wsf, wsi, moving, g_known, target, hist_st, hist_sg,
-                       li, lf, Mm, T, fv, iv, counts):
+                       max_iter, st, sg, f_end, wsf, wsi, moving, f_known, target, hist_st,
+                       hist_sg, li, lf, Mm, T, fv, iv, counts):
     """Contact forces at t_{n+1} consistent with the accelerations (the paper's lambda0 + lambda2).
 
     Closed pairs keep ``P_N a = 0`` while ``F_N >= 0``, else they release (``F_N = 0``, separating
@@ -155,37 +160,38 @@ def acceleration_level(DM, st_v, vslip, kind, kf, ks, frictional, fn, acc_free_r
         for j in range(c):  # element-wise: a slice assignment needs numba's runtime
             hist_st[it, j] = st[j]
             hist_sg[it, j] = sg[j]
-        known_friction(st, sg, kind, kf, fn, g_known)
-        consistent = solve_level(DM, st, sg, kind, kf, acc_free_rows, target, g_known, g2, wsf, wsi)
+        known_friction(st, sg, kind, kf, fn, f_known)
+        consistent = solve_level(DM, st, sg, kind, kf, acc_free_rows, target, f_known, f_end,
+                                 wsf, wsi)
         changed = not consistent  # contradictory constraints: reject this combination
         fscale = 1e-300
         for r in range(2 * c):
-            fscale = max(fscale, abs(g2[r]))
+            fscale = max(fscale, abs(f_end[r]))
         tol_f = 1e-11 * fscale
         for j in range(c if consistent else 0):
-            if kind[j] == NORMAL and st[j] != OPEN and g2[2 * j] < -tol_f:
+            if kind[j] == NORMAL and st[j] != OPEN and f_end[2 * j] < -tol_f:
                 st[j] = OPEN
                 changed = True
             elif kind[j] == NORMAL and st[j] == OPEN and st_v[j] != OPEN:
                 # released pair must not accelerate into the obstacle
                 a_n = acc_free_rows[2 * j]
                 for rr in range(2 * c):
-                    a_n -= DM[2 * j, rr] * g2[rr]
+                    a_n -= DM[2 * j, rr] * f_end[rr]
                 if a_n > 1e-10 * (abs(acc_free_rows[2 * j]) + 1e-300):
                     st[j] = STICK if (frictional[j] and not moving[j]) else SLIP
                     changed = True
         if not changed:
             for j in range(c):
                 if st[j] == STICK:
-                    fnj = g2[2 * j] if kind[j] == NORMAL else fn[j]
-                    if abs(g2[2 * j + 1]) > ks[j] * fnj + tol_f:
+                    fnj = f_end[2 * j] if kind[j] == NORMAL else fn[j]
+                    if abs(f_end[2 * j + 1]) > ks[j] * fnj + tol_f:
                         st[j] = SLIP
-                        sg[j] = 1.0 if g2[2 * j + 1] > 0 else -1.0
+                        sg[j] = 1.0 if f_end[2 * j + 1] > 0 else -1.0
                         changed = True
                 elif st[j] == SLIP and not moving[j] and frictional[j]:
                     a_t = acc_free_rows[2 * j + 1]
                     for rr in range(2 * c):
-                        a_t -= DM[2 * j + 1, rr] * g2[rr]
+                        a_t -= DM[2 * j + 1, rr] * f_end[rr]
                     if sg[j] * a_t < -1e-12 * (abs(acc_free_rows[2 * j + 1]) + 1e-300):
                         st[j] = STICK
                         changed = True
@@ -220,8 +226,8 @@ def acceleration_level(DM, st_v, vslip, kind, kf, ks, frictional, fn, acc_free_r
             else:
                 ltm[j] = 1
                 lco[j] = ks[j]
-    status, piv = solve_contact(DM, acc_free_rows, lnm, ltm, lco, lgk, lsg, st, sg, g2, lst, lsgo,
-                                Mm, T, fv, iv, 50 * (4 * c + 1))
+    status, piv = solve_contact(DM, acc_free_rows, lnm, ltm, lco, lgk, lsg, st, sg, f_end, lst,
+                                lsgo, Mm, T, fv, iv, 50 * (4 * c + 1))
     counts[5] += 1
     counts[1] += piv
     if status != 0:
@@ -248,7 +254,7 @@ def band_energy(Ms, Ks, u, v):
 @njit(cache=True, error_model="numpy", _nrt=False)
 def step_is_physical(energy_only, c, n, kind, frictional, st, st_prev, graze, gap, rq0, rfree, b0,
                      umax, rnorm, S, ks, kfe, kfe_n, fn_prev, fn1, dt, gam, u, v, a, q0, q1, dfree,
-                     Y, Z, g0, g1, Ms, Ks, R, R_prev, unew, vnew, ufree, vfree, dnew, passive,
+                     Y, Z, lam0, lam1, Ms, Ks, R, R_prev, unew, vnew, ufree, vfree, dnew, passive,
                      vrow, rv, e0_known, e0_given):
     """The checks of a step's answer: returns ``(code, e1)``, code 0 passed, else the failed
     check (1 selection, 2 cone, 3 displacement, 4 energy; the step's LCP then decides), and e1
@@ -292,12 +298,12 @@ def step_is_physical(energy_only, c, n, kind, frictional, st, st_prev, graze, ga
     for i in range(n):
         du = dfree[i]
         for r in range(m2):
-            du -= Y[i, r] * g0[r]
+            du -= Y[i, r] * lam0[r]
         dnew[i] = du
         unew[i] = q0[i] + b0 * du
         vv = q1[i] + (gam * dt) * du
         for r in range(m2):
-            vv -= Z[i, r] * g1[r]
+            vv -= Z[i, r] * lam1[r]
         vnew[i] = vv
         ufree[i] = q0[i] + b0 * dfree[i]
         vfree[i] = q1[i] + (gam * dt) * dfree[i]
@@ -414,34 +420,36 @@ def place_on_surfaces(c, n, kind, gap, rows, rnorm, Z, DM, Ms, Ks, R, R_prev, u_
 
 
 @njit(cache=True, error_model="numpy", _nrt=False, inline="always")
-def velocity_rows(c, DA, g0, rq1, rfree, b1, vrow):
+def velocity_rows(c, DA, lam0, rq1, rfree, b1, vrow):
     """The rows' velocities at t+dt before the velocity jump, with the position level's
-    multipliers ``g0``: ``vrow = rq1 + b1 (rfree - DA g0)``."""
+    multipliers ``lam0``: ``vrow = rq1 + b1 (rfree - DA lam0)``."""
     for r in range(2 * c):
         s = 0.0
         for rr in range(2 * c):
-            s += DA[r, rr] * g0[rr]
+            s += DA[r, rr] * lam0[rr]
         vrow[r] = rq1[r] + b1 * (rfree[r] - s)
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)
-def lcp_step(c, kind, frictional, st_prev, sg_prev, st, sg, gap, wsurf, ru, rq0, rq1, rfree, b0, b1,
-             dt, gam, umax, rnorm, ks, kf, kfe_n, fn1, g2_prev, DA, DM, g0, g1, vrow, S, graze,
-             li, lf, Mm, T, fv, iv, counts):
+def lcp_step(c, kind, frictional, st_prev, sg_prev, st, sg, gap, wsurf, ru, rq0, rq1, rfree, b0,
+             b1, dt, gam, umax, rnorm, ks, kf, kfe_n, fn1, f_prev, DA, DM, lam0, lam1, vrow, S,
+             graze, li, lf, Mm, T, fv, iv, counts):
     """The step's contact problem as two LCPs (Lemke, :func:`contact_lcp.solve_contact`), the
     paper's two levels with guarantees:
 
-    1. position level, forces ``g0`` at t+dt (matrix ``DA``): the candidate pairs (closed at t_n,
+    1. position level, forces ``lam0`` at t+dt (matrix ``DA``): the candidate pairs (closed at t_n,
        or made to penetrate by the free motion) are placed on their surfaces or left open,
-       ``0 <= g0_N ⊥ gap - position >= 0``; Coulomb's law between ``g0_T`` and the slip velocity
-       at t+dt (cone ``k_s`` for a pair stuck at t_n, ``k_f(v_n)`` for a sliding one; a slip that
-       would reverse is solved again with ``k_s``: static friction takes over at a stop);
-    2. velocity jump ``g1`` of the placed pairs (matrix ``DM``): a plastic impact on the
-       step's whole impulse ``S = dt ((1 - gam) g2_n + gam g0) + g1``, ``0 <= S_N ⊥ -v_N >= 0``
-       and ``S_T`` in the cone of ``S_N`` (maximal dissipation against the slip at t+dt). The
-       jump may be negative: placing a pair by the position level alone reflects its normal
-       velocity (the trapezoidal rule places it with ``v_N = -v_N^-``), and the jump takes that
-       back, as the paper's loop does with its equality rows.
+       ``0 <= lam0_N ⊥ gap - position >= 0``; Coulomb's law between ``lam0_T`` and the slip
+       velocity at t+dt (cone ``k_s`` for a pair stuck at t_n, ``k_f(v_n)`` for a sliding one;
+       a slip that would reverse is solved again with ``k_s``: static friction takes over at a
+       stop);
+    2. velocity jump ``lam1`` of the placed pairs (matrix ``DM``): a plastic impact on the
+       step's whole impulse ``S = dt ((1 - gam) f_prev + gam lam0) + lam1``,
+       ``0 <= S_N ⊥ -v_N >= 0`` and ``S_T`` in the cone of ``S_N`` (maximal dissipation
+       against the slip at t+dt). The jump may be negative: placing a pair by the position
+       level alone reflects its normal velocity (the trapezoidal rule places it with
+       ``v_N = -v_N^-``), and the jump takes that back, as the paper's loop does with its
+       equality rows.
 
     Returns False if Lemke fails (not expected: both matrices are positive semi-definite).
     """
@@ -485,7 +493,7 @@ def lcp_step(c, kind, frictional, st_prev, sg_prev, st, sg, gap, wsurf, ru, rq0,
         for r in range(2 * c):
             if abs(ly0[r]) <= 1e-12 * mag[r]:
                 ly0[r] = 0.0
-        status, piv = solve_contact(DA, ly0, lnm, ltm, lco, lgk, lsg, st, sg, g0, lst, lsgo,
+        status, piv = solve_contact(DA, ly0, lnm, ltm, lco, lgk, lsg, st, sg, lam0, lst, lsgo,
                                     Mm, T, fv, iv, maxpiv)
         counts[0] += 1
         counts[1] += piv
@@ -515,7 +523,7 @@ def lcp_step(c, kind, frictional, st_prev, sg_prev, st, sg, gap, wsurf, ru, rq0,
             if kind[j] == NORMAL and lnm[j] == 0:
                 s = 0.0
                 for rr in range(2 * c):
-                    s += DA[2 * j, rr] * g0[rr]
+                    s += DA[2 * j, rr] * lam0[rr]
                 tol_x = 1e-10 * (abs(gap[j]) + umax * rnorm[2 * j]) + 1e-300
                 if rq0[2 * j] + b0 * (rfree[2 * j] - s) - gap_eff[j] > tol_x:
                     lnm[j] = 1
@@ -525,22 +533,22 @@ def lcp_step(c, kind, frictional, st_prev, sg_prev, st, sg, gap, wsurf, ru, rq0,
                     again = True
         if not again:
             break
-    velocity_rows(c, DA, g0, rq1, rfree, b1, vrow)
+    velocity_rows(c, DA, lam0, rq1, rfree, b1, vrow)
     for j in range(c):
         placed = 0
         if lnm[j] == 1:
             s = 0.0
             for rr in range(2 * c):
-                s += DA[2 * j, rr] * g0[rr]
+                s += DA[2 * j, rr] * lam0[rr]
             tol_x = 1e-10 * (abs(gap[j]) + umax * rnorm[2 * j]) + 1e-300
-            if g0[2 * j] > 0.0 or rq0[2 * j] + b0 * (rfree[2 * j] - s) - gap_eff[j] > -tol_x:
+            if lam0[2 * j] > 0.0 or rq0[2 * j] + b0 * (rfree[2 * j] - s) - gap_eff[j] > -tol_x:
                 placed = 1
         lnm[j] = placed
         ltm[j] = (ltm[j] if ltm[j] == 2 else 1) if (placed == 1 and frictional[j]) else 0
         lgk[j] = 0.0
-        # the unknown of a placed pair is its whole impulse over the step: g1 + s0
-        s0[2 * j] = dt * ((1.0 - gam) * g2_prev[2 * j] + gam * g0[2 * j]) if placed else 0.0
-        s0[2 * j + 1] = (dt * ((1.0 - gam) * g2_prev[2 * j + 1] + gam * g0[2 * j + 1])
+        # the unknown of a placed pair is its whole impulse over the step: lam1 + s0
+        s0[2 * j] = dt * ((1.0 - gam) * f_prev[2 * j] + gam * lam0[2 * j]) if placed else 0.0
+        s0[2 * j + 1] = (dt * ((1.0 - gam) * f_prev[2 * j + 1] + gam * lam0[2 * j + 1])
                          if ltm[j] != 0 else 0.0)
     for j in range(c):
         for r in (2 * j, 2 * j + 1):
@@ -550,7 +558,7 @@ def lcp_step(c, kind, frictional, st_prev, sg_prev, st, sg, gap, wsurf, ru, rq0,
                 s += DM[r, rr] * s0[rr]
                 size += abs(DM[r, rr] * s0[rr])
             ly0[r] = 0.0 if abs(s) <= 1e-12 * size else s
-    status, piv = solve_contact(DM, ly0, lnm, ltm, lco, lgk, lsg, lst, lsgo, g1, lst2, lsg2,
+    status, piv = solve_contact(DM, ly0, lnm, ltm, lco, lgk, lsg, lst, lsgo, lam1, lst2, lsg2,
                                 Mm, T, fv, iv, maxpiv)
     counts[0] += 1
     counts[1] += piv
@@ -558,12 +566,12 @@ def lcp_step(c, kind, frictional, st_prev, sg_prev, st, sg, gap, wsurf, ru, rq0,
         return False
     for j in range(c):
         for r in (2 * j, 2 * j + 1):
-            S[r] = dt * ((1.0 - gam) * g2_prev[r] + gam * g0[r]) + g1[r] - s0[r]
-            g1[r] -= s0[r]
+            S[r] = dt * ((1.0 - gam) * f_prev[r] + gam * lam0[r]) + lam1[r] - s0[r]
+            lam1[r] -= s0[r]
         if kind[j] == NORMAL and lnm[j] == 1 and S[2 * j] > 0.0:
             st[j] = lst2[j]
             sg[j] = lsg2[j]
-        elif kind[j] == NORMAL and g0[2 * j] <= 0.0:
+        elif kind[j] == NORMAL and lam0[2 * j] <= 0.0:
             st[j] = OPEN
             sg[j] = 1.0
         elif kind[j] == NORMAL and lnm[j] == 1:
@@ -578,10 +586,10 @@ def lcp_step(c, kind, frictional, st_prev, sg_prev, st, sg, gap, wsurf, ru, rq0,
 
 @njit(cache=True, error_model="numpy", _nrt=False)
 def impulse_step(c, kind, frictional, st_prev, sg_prev, st, sg, gap, wsurf, rq0, rq1, rfree, b0,
-                 b1, dt, gam, umax, rnorm, ks, kfe_n, fn1, g2_prev, DA, DM, g0, g1, vrow, S, graze,
-                 li, lf, Mm, T, fv, iv, counts):
+                 b1, dt, gam, umax, rnorm, ks, kfe_n, fn1, f_prev, DA, DM, lam0, lam1, vrow,
+                 S, graze, li, lf, Mm, T, fv, iv, counts):
     """The step on the impulse level alone, the last resort of a step whose position-level LCP
-    has no solution or raises the energy: no forces at t+dt that place pairs (``g0 = 0``), one
+    has no solution or raises the energy: no forces at t+dt that place pairs (``lam0 = 0``), one
     LCP for the velocity jump of every candidate pair (closed at t_n, or made to penetrate by
     the free motion) with Coulomb's cone on its impulse, as in Moreau-Jean. Its data vanish
     with the free velocities, so it always has a solution, and the jump can only remove energy
@@ -590,7 +598,7 @@ def impulse_step(c, kind, frictional, st_prev, sg_prev, st, sg, gap, wsurf, rq0,
     lnm, ltm, lst = li[0], li[1], li[2]
     lco, lgk, lsg, lsgo, ly0 = lf[0], lf[1], lf[2], lf[3], lf[5]
     for r in range(2 * c):
-        g0[r] = 0.0
+        lam0[r] = 0.0
         vrow[r] = rq1[r] + b1 * rfree[r]
     for j in range(c):
         graze[j] = False
@@ -621,7 +629,7 @@ def impulse_step(c, kind, frictional, st_prev, sg_prev, st, sg, gap, wsurf, rq0,
         for r in (2 * j, 2 * j + 1):
             if abs(ly0[r]) <= 1e-12 * (abs(rq1[r]) + b1 * abs(rfree[r]) + abs(wsurf[j])):
                 ly0[r] = 0.0
-    status, piv = solve_contact(DM, ly0, lnm, ltm, lco, lgk, lsg, st, sg, g1, lst, lsgo,
+    status, piv = solve_contact(DM, ly0, lnm, ltm, lco, lgk, lsg, st, sg, lam1, lst, lsgo,
                                 Mm, T, fv, iv, 50 * (4 * c + 1))
     counts[0] += 1
     counts[1] += piv
@@ -629,16 +637,16 @@ def impulse_step(c, kind, frictional, st_prev, sg_prev, st, sg, gap, wsurf, rq0,
         return False
     for j in range(c):
         if kind[j] == NORMAL:
-            st[j] = lst[j] if g1[2 * j] > 0.0 else OPEN
+            st[j] = lst[j] if lam1[2 * j] > 0.0 else OPEN
             sg[j] = lsgo[j]
         else:
             st[j] = lst[j]
             sg[j] = lsgo[j]
-            g1[2 * j] = 0.0  # the prescribed normal impulse is not a jump: it is in S below
-        S[2 * j] = dt * (1.0 - gam) * g2_prev[2 * j] + g1[2 * j]
+            lam1[2 * j] = 0.0  # the prescribed normal impulse is not a jump: it is in S below
+        S[2 * j] = dt * (1.0 - gam) * f_prev[2 * j] + lam1[2 * j]
         if kind[j] != NORMAL:
-            S[2 * j] = dt * ((1.0 - gam) * g2_prev[2 * j] + gam * fn1[j])
-        S[2 * j + 1] = dt * (1.0 - gam) * g2_prev[2 * j + 1] + g1[2 * j + 1]
+            S[2 * j] = dt * ((1.0 - gam) * f_prev[2 * j] + gam * fn1[j])
+        S[2 * j + 1] = dt * (1.0 - gam) * f_prev[2 * j + 1] + lam1[2 * j + 1]
     return True
 
 
@@ -663,25 +671,28 @@ def workspace(n, c, max_iter):
 
 
 @njit(cache=True, error_model="numpy", _nrt=False, inline="always")
-def step_loads(k, load_mode, load_grid, load_vecs, load_sig, fn_grid, R, R_prev, fn1, n, c):
+def step_loads(k, loads, R, R_prev, fn1, c):
     """The load at t_{n+1} (``R``) and at t_n (``R_prev``, for the work of the step in the
     energy check), and the prescribed normal forces at t_{n+1} (``fn1``), of step ``k``."""
+    fn_grid = loads.normal_forces
     fn_last = fn_grid.shape[0] - 1  # one row when no pair has a prescribed force
-    load_at(k + 1, load_mode, load_grid, load_vecs, load_sig, R)
-    if load_mode != 0:
-        load_at(k, load_mode, load_grid, load_vecs, load_sig, R_prev)
+    load_at(k + 1, loads, R)
+    if loads.mode != 0:
+        load_at(k, loads, R_prev)
     for j in range(c):
         fn1[j] = fn_grid[min(k + 1, fn_last), j]
 
 
 @njit(cache=True, error_model="numpy", _nrt=False, inline="always")
-def predict(n, c, dt, b0, b1, events, has_damping, Lfac, Ms, Cs, Ks, rows, kind, has_t, kf, gap,
-            wsurf, cgamma, ca, cb, cbeta, a, u, v, G, dfree, R, q0, rest):
+def predict(n, c, dt, b0, b1, events, bands, step, pairs, a, u, v, G, dfree, R, q0, rest):
     """The start of a step: predictors ``q0``, ``q1``, the free acceleration increment
     ``dfree``, their projections on the rows, the targets of the rows, an impact's
     tangential travel, and the warm start of the active set from the state at t_n.
     Returns ``umax``, the size of the displacements (length) for the position tolerances."""
-    (q1, rfree, rq0, rq1, ra, rv, ru, g1_known, target, vtarget, sg_prev, fn_prev, sg, fn1,
+    Ms, Cs, Ks, _, has_damping = bands
+    Lfac, rows, _, _ = step
+    kind, has_t, kf, _, gap, wsurf, cgamma, ca, cb, cbeta = pairs
+    (q1, rfree, rq0, rq1, ra, rv, ru, lam1_known, target, vtarget, sg_prev, fn_prev, sg, fn1,
      kfe, kfe_n, tol_v, st_prev, st, graze) = rest
     # predictors and the free acceleration increment: A' dfree = R - M a - C q1 - K q0
     gn22_free_step(dt, Lfac, Ms, Cs, Ks, has_damping, a, u, v, R, q0, q1, G, dfree)
@@ -739,7 +750,7 @@ def predict(n, c, dt, b0, b1, events, has_damping, Lfac, Ms, Cs, Ks, rows, kind,
         elif st[j] != OPEN and not (has_t[j] and kf[j] > 0.0):
             st[j] = SLIP
     for r in range(2 * c):
-        g1_known[r] = 0.0
+        lam1_known[r] = 0.0
     for j in range(c):
         graze[j] = False
         kfe[j] = sliding_coefficient(kf[j], cgamma[j], ca[j], cb[j], cbeta[j],
@@ -749,13 +760,15 @@ def predict(n, c, dt, b0, b1, events, has_damping, Lfac, Ms, Cs, Ks, rows, kind,
 
 
 @njit(cache=True, error_model="numpy", _nrt=False, inline="always")
-def active_set(umax, c, dt, b0, b1, gam, max_iter, paper_step, events, DA, DM, kind, has_t, kf, ks,
-               gap, wsurf, cgamma, ca, cb, cbeta, wsf, wsi, g2_prev, g0, g1, g_known, rfree, rest):
-    """The paper's active-set loop of a step (position level ``g0``, velocity jump ``g1``,
+def active_set(umax, c, dt, b0, b1, gam, max_iter, paper_step, events, step, mass, pairs, wsf, wsi,
+               f_prev, lam0, lam1, lam0_known, rfree, rest):
+    """The paper's active-set loop of a step (position level ``lam0``, velocity jump ``lam1``,
     stick/slip judged on the step's impulses ``S``, with the event corrections). Returns
     ``(passes, use_lcp)``: the passes made, and True when the loop cycled, stalled or met
     contradictory constraints (the step's LCP then decides)."""
-    (rq0, rq1, rv, g1_known, target, vrow, vtarget, S, rnorm, sg_prev, fn_prev, sg, fn1, kfe,
+    DA, DM = step.D, mass.DM
+    kind, has_t, kf, ks, gap, wsurf, cgamma, ca, cb, cbeta = pairs
+    (rq0, rq1, rv, lam1_known, target, vrow, vtarget, S, rnorm, sg_prev, fn_prev, sg, fn1, kfe,
      kfe_n, tol_v, st_prev, st, st_vel, frictional, graze, hist_st, hist_sg, turned,
      theta_turn) = rest
     it = 0
@@ -768,11 +781,12 @@ def active_set(umax, c, dt, b0, b1, gam, max_iter, paper_step, events, DA, DM, k
         for jj in range(c):
             hist_st[it, jj] = st[jj]
             hist_sg[it, jj] = sg[jj]
-        known_friction(st, sg, kind, kfe, fn1, g_known)
-        ok = solve_level(DA, st, sg, kind, kfe, rfree, target, g_known, g0, wsf, wsi)
+        known_friction(st, sg, kind, kfe, fn1, lam0_known)
+        ok = solve_level(DA, st, sg, kind, kfe, rfree, target, lam0_known, lam0, wsf, wsi)
         if ok:
-            # velocity jump (plastic impact): V = V^- - M^-1 rows^T g1, rows V = vtarget on active rows
-            velocity_rows(c, DA, g0, rq1, rfree, b1, vrow)
+            # velocity jump (plastic impact): V = V^- - M^-1 rows^T lam1, rows V = vtarget on
+            # the active rows
+            velocity_rows(c, DA, lam0, rq1, rfree, b1, vrow)
             # a grazing pair (placed on its surface, yet the step's impulse would pull) is free at
             # the velocity level, with the jump that makes its net impulse zero: it leaves
             for j in range(c):
@@ -780,15 +794,15 @@ def active_set(umax, c, dt, b0, b1, gam, max_iter, paper_step, events, DA, DM, k
                 if graze[j]:
                     st_vel[j] = OPEN
                     for r in (2 * j, 2 * j + 1):
-                        g1_known[r] = -dt * ((1.0 - gam) * g2_prev[r] + gam * g0[r])
-            ok = solve_level(DM, st_vel, sg, kind, kfe, vrow, vtarget, g1_known, g1, wsf, wsi)
+                        lam1_known[r] = -dt * ((1.0 - gam) * f_prev[r] + gam * lam0[r])
+            ok = solve_level(DM, st_vel, sg, kind, kfe, vrow, vtarget, lam1_known, lam1, wsf, wsi)
         if not ok:
             # contradictory constraints for this state (e.g. a stick row and a closed
             # normal row on one DOF): the step's LCP decides
             use_lcp = True
             break
         for r in range(2 * c):
-            S[r] = dt * ((1.0 - gam) * g2_prev[r] + gam * g0[r]) + g1[r]
+            S[r] = dt * ((1.0 - gam) * f_prev[r] + gam * lam0[r]) + lam1[r]
         it += 1
         # continuous friction part (13)/(20): fixed point on the end-of-step slip speed,
         # settled for the current active set before that set is judged
@@ -798,7 +812,7 @@ def active_set(umax, c, dt, b0, b1, gam, max_iter, paper_step, events, DA, DM, k
                 continue
             s = 0.0
             for rr in range(2 * c):
-                s += DM[2 * j + 1, rr] * g1[rr]
+                s += DM[2 * j + 1, rr] * lam1[rr]
             k_new = sliding_coefficient(kf[j], cgamma[j], ca[j], cb[j], cbeta[j],
                                         vrow[2 * j + 1] - s - wsurf[j])
             if abs(k_new - kfe[j]) > 1e-12 * (abs(kf[j]) + abs(k_new)):
@@ -810,12 +824,12 @@ def active_set(umax, c, dt, b0, b1, gam, max_iter, paper_step, events, DA, DM, k
         # normal set: release pulled pairs (lambda0 < 0 or S_N < 0), close penetrating ones
         fscale = 1e-300
         for r in range(2 * c):
-            fscale = max(fscale, abs(g0[r]), abs(g2_prev[r]))
+            fscale = max(fscale, abs(lam0[r]), abs(f_prev[r]))
         for j in range(c):
             if kind[j] != NORMAL:
                 continue
             if st[j] != OPEN:
-                if g0[2 * j] < -1e-11 * fscale:
+                if lam0[2 * j] < -1e-11 * fscale:
                     st[j] = OPEN
                     graze[j] = False
                     changed = True
@@ -830,7 +844,7 @@ def active_set(umax, c, dt, b0, b1, gam, max_iter, paper_step, events, DA, DM, k
             else:
                 s = 0.0
                 for rr in range(2 * c):
-                    s += DA[2 * j, rr] * g0[rr]
+                    s += DA[2 * j, rr] * lam0[rr]
                 pos = rq0[2 * j] + b0 * (rfree[2 * j] - s)
                 tol_x = 1e-10 * (abs(gap[j]) + umax * rnorm[2 * j]) + 1e-300
                 if pos - gap[j] > tol_x:
@@ -865,31 +879,31 @@ def active_set(umax, c, dt, b0, b1, gam, max_iter, paper_step, events, DA, DM, k
                             turned[j] = 2
                             st[j] = SLIP
                             sg[j] = -sg_prev[j]
-                            g1_known[2 * j + 1] = (kf[j] * fn_prev[j] * dt * 2.0
+                            lam1_known[2 * j + 1] = (kf[j] * fn_prev[j] * dt * 2.0
                                                    * sg_prev[j]
                                                    * (theta_turn[j] - (1.0 - gam)))
                             continue
                         st[j] = SLIP
                         sg[j] = 1.0 if st_imp > 0 else -1.0
-                        g1_known[2 * j + 1] = 0.0
-                        fn_end = g0[2 * j] if kind[j] == NORMAL else fn1[j]
-                        h0 = abs(g2_prev[2 * j + 1]) - ks[j] * fn_prev[j]
-                        h1 = abs(g0[2 * j + 1]) - ks[j] * fn_end
+                        lam1_known[2 * j + 1] = 0.0
+                        fn_end = lam0[2 * j] if kind[j] == NORMAL else fn1[j]
+                        h0 = abs(f_prev[2 * j + 1]) - ks[j] * fn_prev[j]
+                        h1 = abs(lam0[2 * j + 1]) - ks[j] * fn_end
                         if (events and st_prev[j] == STICK
                                 and h0 <= 1e-12 * ks[j] * fn_prev[j] and h1 > 0.0):
                             # breakaway at theta*dt (holding force linear in time): the
                             # friction impulse is the holding force's up to theta*dt and the
                             # kinetic one after it, not the trapezoidal end-point average
                             theta = min(max(-h0 / (h1 - h0), 0.0), 1.0)
-                            mu_n = g2_prev[2 * j + 1]
+                            mu_n = f_prev[2 * j + 1]
                             exact_imp = (0.5 * theta * (mu_n + ks[j] * fn_end * sg[j])
                                          + (1.0 - theta) * kf[j] * fn_end * sg[j])
                             trap_imp = (1.0 - gam) * mu_n + gam * kf[j] * fn_end * sg[j]
-                            g1_known[2 * j + 1] = dt * (exact_imp - trap_imp)
+                            lam1_known[2 * j + 1] = dt * (exact_imp - trap_imp)
                 else:
                     s = 0.0
                     for rr in range(2 * c):
-                        s += DM[2 * j + 1, rr] * g1[rr]
+                        s += DM[2 * j + 1, rr] * lam1[rr]
                     vs = vrow[2 * j + 1] - s - wsurf[j]
                     if sg[j] * vs < -tol_v[j]:
                         if st_prev[j] == SLIP and sg[j] == sg_prev[j]:
@@ -907,15 +921,15 @@ def active_set(umax, c, dt, b0, b1, gam, max_iter, paper_step, events, DA, DM, k
                                 turned[j] = 1
                                 theta_turn[j] = theta
                                 st[j] = STICK
-                                g1_known[2 * j + 1] = 0.0
+                                lam1_known[2 * j + 1] = 0.0
                             else:
-                                g1_known[2 * j + 1] = (kf[j] * fn_prev[j] * dt * 2.0
+                                lam1_known[2 * j + 1] = (kf[j] * fn_prev[j] * dt * 2.0
                                                        * sg[j] * (theta - (1.0 - gam))
                                                        if events else 0.0)
                                 sg[j] = -sg[j]
                         else:
                             st[j] = STICK
-                            g1_known[2 * j + 1] = 0.0
+                            lam1_known[2 * j + 1] = 0.0
                         changed = True
         if not changed:
             converged = True
@@ -933,16 +947,19 @@ def active_set(umax, c, dt, b0, b1, gam, max_iter, paper_step, events, DA, DM, k
 
 @njit(cache=True, error_model="numpy", _nrt=False, inline="always")
 def resolve_step(counts, umax, use_lcp, attempt, e_valid, e_last, e_end, n, c, dt, b0, b1, gam,
-                 paper_step, events, passive, Ms, Ks, Y, Z, DA, DM, kind, kf, ks, gap, wsurf, li,
-                 rest):
+                 paper_step, events, passive, bands, step, mass, pairs, li, rest):
     """The loop's answer checked (:func:`step_is_physical`), else the step's LCPs
     (:func:`lcp_step`, then :func:`impulse_step`), and a loaded pair that opens released at
     t_n for a redo. Returns ``(status, released, lcp_used, end_known, e_end)``: status 0 or
     the run's status code (2, 3, 5), released True when the step must be redone, end_known
     True when the check computed the state at t+dt, and e_end its energy."""
-    (lf, Mm, T, fv, iv, a, u, v, dfree, R, q0, q1, g2_prev, g0, g1, rfree, rq0, rq1, rv, ru,
+    (lf, Mm, T, fv, iv, a, u, v, dfree, R, q0, q1, f_prev, lam0, lam1, rfree, rq0, rq1, rv, ru,
      vrow, S, rnorm, sg_prev, fn_prev, sg, fn1, kfe, kfe_n, st_prev, st, frictional, graze,
      u_end, v_end, u_fr, v_fr, R_prev, d_end) = rest
+    Ms, Ks = bands.Ms, bands.Ks
+    _, _, Y, DA = step
+    Z, DM = mass.Z, mass.DM
+    kind, kf, ks, gap, wsurf = pairs.kind, pairs.kf, pairs.ks, pairs.gap, pairs.wsurf
     end_known = False  # the checked state at t+dt (u_end, v_end, d_end) is the step's
     if use_lcp and paper_step == 1:
         return 3, False, use_lcp, False, e_end  # the paper's loop alone: its failure ends the run
@@ -952,7 +969,7 @@ def resolve_step(counts, umax, use_lcp, attempt, e_valid, e_last, e_end, n, c, d
     if events and attempt < c and not use_lcp:
         for j in range(c):
             if (kind[j] == NORMAL and st[j] == OPEN and st_prev[j] != OPEN
-                    and g2_prev[2 * j] > 0.0):
+                    and f_prev[2 * j] > 0.0):
                 releasing = True
     if use_lcp:
         counts[4] += int(paper_step == 0)
@@ -963,7 +980,7 @@ def resolve_step(counts, umax, use_lcp, attempt, e_valid, e_last, e_end, n, c, d
         failed, e_end = step_is_physical(
             use_lcp, c, n, kind, frictional, st, st_prev, graze, gap, rq0, rfree, b0, umax,
             rnorm, S, ks, kfe, kfe_n, fn_prev, fn1, dt, gam, u, v, a, q0, q1, dfree, Y, Z,
-            g0, g1, Ms, Ks, R, R_prev, u_end, v_end, u_fr, v_fr, d_end, passive, vrow, rv,
+            lam0, lam1, Ms, Ks, R, R_prev, u_end, v_end, u_fr, v_fr, d_end, passive, vrow, rv,
             e_valid, e_last)
         end_known = failed == 0
         if failed != 0:
@@ -975,12 +992,12 @@ def resolve_step(counts, umax, use_lcp, attempt, e_valid, e_last, e_end, n, c, d
         end_known = False
         ok = lcp_step(c, kind, frictional, st_prev, sg_prev, st, sg, gap, wsurf, ru, rq0,
                       rq1, rfree, b0, b1, dt, gam, umax, rnorm, ks, kf, kfe_n, fn1,
-                      g2_prev, DA, DM, g0, g1, vrow, S, graze, li, lf, Mm, T, fv, iv,
+                      f_prev, DA, DM, lam0, lam1, vrow, S, graze, li, lf, Mm, T, fv, iv,
                       counts)
         releasing = False
         for j in range(c):
             if (ok and events and attempt < c and kind[j] == NORMAL and st[j] == OPEN
-                    and st_prev[j] != OPEN and g2_prev[2 * j] > 0.0):
+                    and st_prev[j] != OPEN and f_prev[2 * j] > 0.0):
                 releasing = True
         if paper_step == 0 and ok and not releasing:
             # the energy check alone: the LCP meets the others by construction (and a
@@ -988,7 +1005,7 @@ def resolve_step(counts, umax, use_lcp, attempt, e_valid, e_last, e_end, n, c, d
             failed, e_end = step_is_physical(
                 use_lcp, c, n, kind, frictional, st, st_prev, graze, gap, rq0, rfree, b0,
                 umax, rnorm, S, ks, kfe, kfe_n, fn_prev, fn1, dt, gam, u, v, a, q0, q1,
-                dfree, Y, Z, g0, g1, Ms, Ks, R, R_prev, u_end, v_end, u_fr, v_fr, d_end,
+                dfree, Y, Z, lam0, lam1, Ms, Ks, R, R_prev, u_end, v_end, u_fr, v_fr, d_end,
                 passive, vrow, rv, e_valid, e_last)
             end_known = failed == 0
             if failed == 4:
@@ -1000,7 +1017,7 @@ def resolve_step(counts, umax, use_lcp, attempt, e_valid, e_last, e_end, n, c, d
             counts[11] += 1
             if not impulse_step(c, kind, frictional, st_prev, sg_prev, st, sg, gap,
                                 wsurf, rq0, rq1, rfree, b0, b1, dt, gam, umax, rnorm, ks,
-                                kfe_n, fn1, g2_prev, DA, DM, g0, g1, vrow, S, graze, li,
+                                kfe_n, fn1, f_prev, DA, DM, lam0, lam1, vrow, S, graze, li,
                                 lf, Mm, T, fv, iv, counts):
                 for j in range(c):
                     if frictional[j] and not (kfe_n[j] >= 0.0 and kfe[j] >= 0.0):
@@ -1014,11 +1031,11 @@ def resolve_step(counts, umax, use_lcp, attempt, e_valid, e_last, e_end, n, c, d
     if events and attempt < c:
         for j in range(c):
             if (kind[j] == NORMAL and st[j] == OPEN and st_prev[j] != OPEN
-                    and g2_prev[2 * j] > 0.0):
+                    and f_prev[2 * j] > 0.0):
                 for i in range(n):
-                    a[i] += Z[i, 2 * j] * g2_prev[2 * j] + Z[i, 2 * j + 1] * g2_prev[2 * j + 1]
-                g2_prev[2 * j] = 0.0
-                g2_prev[2 * j + 1] = 0.0
+                    a[i] += Z[i, 2 * j] * f_prev[2 * j] + Z[i, 2 * j + 1] * f_prev[2 * j + 1]
+                f_prev[2 * j] = 0.0
+                f_prev[2 * j + 1] = 0.0
                 fn_prev[j] = 0.0
                 st_prev[j] = OPEN
                 released = True
@@ -1026,16 +1043,18 @@ def resolve_step(counts, umax, use_lcp, attempt, e_valid, e_last, e_end, n, c, d
 
 
 @njit(cache=True, error_model="numpy", _nrt=False, inline="always")
-def end_forces(counts, lcp_used, end_known, c, dt, gam, max_iter, paper_step, events, DA, DM, DCZ,
-               kind, kf, ks, wsurf, cgamma, ca, cb, cbeta, wsf, wsi, li, lf, Mm, T, fv, iv, rest):
+def end_forces(counts, lcp_used, end_known, c, dt, gam, max_iter, paper_step, events, step, mass,
+               pairs, wsf, wsi, li, lf, Mm, T, fv, iv, rest):
     """The forces at t+dt from the acceleration level (:func:`acceleration_level`), with a
     breakaway inside the step corrected and the velocity jump solved again. Returns
     ``(status, end_known)``: status 0, or 4 (singular system), 2 (no consistent state with
     the paper's step alone)."""
-    (g2_prev, g0, g1, g2, rfree, rq1, ra, g1_known, vrow, vtarget, S, accrow, acc_known,
+    (f_prev, lam0, lam1, f_end, rfree, rq1, ra, lam1_known, vrow, vtarget, S, accrow, acc_known,
      acc_target, fn_prev, sg, sg_acc, fn1, kfe, vslip, tol_v, st_prev, st, st_acc,
      frictional, moving, graze, acc_hist_st, acc_hist_sg) = rest
-    # new state: U = q0 + b0 d, V = V^- - Z g1, a from the acceleration level
+    DA, DM, DCZ = step.D, mass.DM, mass.DCZ
+    kind, _, kf, ks, _, wsurf, cgamma, ca, cb, cbeta = pairs
+    # new state: U = q0 + b0 d, V = V^- - Z lam1, a from the acceleration level
     for j in range(c):
         if graze[j]:
             st[j] = OPEN  # it leaves the surface: no force at t_{n+1}
@@ -1043,12 +1062,12 @@ def end_forces(counts, lcp_used, end_known, c, dt, gam, max_iter, paper_step, ev
         for r in range(2 * c):
             s = 0.0
             for rr in range(2 * c):
-                s += DM[r, rr] * g0[rr] + DCZ[r, rr] * g1[rr] - DA[r, rr] * g0[rr]
+                s += DM[r, rr] * lam0[rr] + DCZ[r, rr] * lam1[rr] - DA[r, rr] * lam0[rr]
             accrow[r] = ra[r] + rfree[r] + s  # rows @ a_free
         for j in range(c):
             s = 0.0
             for rr in range(2 * c):
-                s += DM[2 * j + 1, rr] * g1[rr]
+                s += DM[2 * j + 1, rr] * lam1[rr]
             vslip[j] = vrow[2 * j + 1] - s - wsurf[j]
         # "moving" is judged against the velocities and the velocity one step of the
         # accelerations gives, so a structure at rest (round-off slip speeds) is not moving
@@ -1059,7 +1078,7 @@ def end_forces(counts, lcp_used, end_known, c, dt, gam, max_iter, paper_step, ev
             tol_v[j] = 1e-10 * (abs(wsurf[j]) + abs(rq1[2 * j + 1])) + 1e-12 * dt * ascale + 1e-300
             kfe[j] = sliding_coefficient(kf[j], cgamma[j], ca[j], cb[j], cbeta[j], vslip[j])
         na = acceleration_level(DM, st, vslip, kind, kfe, ks, frictional, fn1, accrow, tol_v,
-                                max_iter, st_acc, sg_acc, g2, wsf, wsi, moving, acc_known,
+                                max_iter, st_acc, sg_acc, f_end, wsf, wsi, moving, acc_known,
                                 acc_target, acc_hist_st, acc_hist_sg, li, lf, Mm, T, fv, iv,
                                 counts)
         if na == -2:
@@ -1072,7 +1091,7 @@ def end_forces(counts, lcp_used, end_known, c, dt, gam, max_iter, paper_step, ev
             # step (inside the cone), and the case is counted
             counts[2] += 1
             for r in range(2 * c):
-                g2[r] = g0[r]
+                f_end[r] = lam0[r]
             for j in range(c):
                 st_acc[j] = st[j]
                 sg_acc[j] = sg[j]
@@ -1085,35 +1104,36 @@ def end_forces(counts, lcp_used, end_known, c, dt, gam, max_iter, paper_step, ev
         broke = False
         for j in range(c):
             if st[j] == STICK and st_acc[j] == SLIP and abs(vslip[j]) <= tol_v[j]:
-                fn_end = g0[2 * j] if kind[j] == NORMAL else fn1[j]
-                h0 = abs(g2_prev[2 * j + 1]) - ks[j] * fn_prev[j]
-                h1 = abs(g0[2 * j + 1]) - ks[j] * fn_end
+                fn_end = lam0[2 * j] if kind[j] == NORMAL else fn1[j]
+                h0 = abs(f_prev[2 * j + 1]) - ks[j] * fn_prev[j]
+                h1 = abs(lam0[2 * j + 1]) - ks[j] * fn_end
                 if h1 <= 0.0 or h0 > 1e-12 * ks[j] * fn_prev[j] or st_prev[j] != STICK:
                     continue
                 theta = min(max(-h0 / (h1 - h0), 0.0), 1.0)
                 sgn = sg_acc[j]
-                g1_known[2 * j + 1] = (1.0 - theta) * dt * (
-                    kf[j] * fn_end * sgn - 0.5 * (ks[j] * fn_end * sgn + g0[2 * j + 1]))
+                lam1_known[2 * j + 1] = (1.0 - theta) * dt * (
+                    kf[j] * fn_end * sgn - 0.5 * (ks[j] * fn_end * sgn + lam0[2 * j + 1]))
                 st[j] = SLIP
                 sg[j] = sgn
                 broke = True
         if not broke:
             break
         end_known = False
-        ok = solve_level(DM, st, sg, kind, kfe, vrow, vtarget, g1_known, g1, wsf, wsi)
+        ok = solve_level(DM, st, sg, kind, kfe, vrow, vtarget, lam1_known, lam1, wsf, wsi)
         if not ok:
             return 4, end_known
         for r in range(2 * c):
-            S[r] = dt * ((1.0 - gam) * g2_prev[r] + gam * g0[r]) + g1[r]
+            S[r] = dt * ((1.0 - gam) * f_prev[r] + gam * lam0[r]) + lam1[r]
     return 0, end_known
 
 
 @njit(cache=True, error_model="numpy", _nrt=False, inline="always")
-def new_state(end_known, n, c, b0, b1, Y, Z, CZ, a, u, v, dfree, q0, q1, g0, g1, g2, u_end, v_end,
-              d_end):
-    """The state at t+dt: ``u = q0 + b0 d``, ``v = q1 + b1 d - Z g1``, ``a`` with the forces
+def new_state(end_known, n, c, b0, b1, step, mass, a, u, v, dfree, q0, q1, lam0, lam1, f_end,
+              u_end, v_end, d_end):
+    """The state at t+dt: ``u = q0 + b0 d``, ``v = q1 + b1 d - Z lam1``, ``a`` with the forces
     at t+dt (or the state the check computed, when ``end_known``). Returns False when it is
     not finite."""
+    Y, Z, CZ = step.Y, mass.Z, mass.CZ
     finite = True
     for i in range(n):
         if end_known:
@@ -1123,17 +1143,17 @@ def new_state(end_known, n, c, b0, b1, Y, Z, CZ, a, u, v, dfree, q0, q1, g0, g1,
             vnew = v_end[i]
             anew = a[i] + dd
             for r in range(2 * c):
-                anew += Z[i, r] * (g0[r] - g2[r]) + CZ[i, r] * g1[r]
+                anew += Z[i, r] * (lam0[r] - f_end[r]) + CZ[i, r] * lam1[r]
         else:
             dd = dfree[i]
             for r in range(2 * c):
-                dd -= Y[i, r] * g0[r]
+                dd -= Y[i, r] * lam0[r]
             unew = q0[i] + b0 * dd
             vnew = q1[i] + b1 * dd
             anew = a[i] + dd
             for r in range(2 * c):
-                vnew -= Z[i, r] * g1[r]
-                anew += Z[i, r] * (g0[r] - g2[r]) + CZ[i, r] * g1[r]
+                vnew -= Z[i, r] * lam1[r]
+                anew += Z[i, r] * (lam0[r] - f_end[r]) + CZ[i, r] * lam1[r]
         u[i] = unew
         v[i] = vnew
         a[i] = anew
@@ -1144,14 +1164,19 @@ def new_state(end_known, n, c, b0, b1, Y, Z, CZ, a, u, v, dfree, q0, q1, g0, g1,
 
 @njit(cache=True, error_model="numpy", _nrt=False, inline="always")
 def store_step(counts, row, prev, inside_before, carried, end_known, e_end, vpeak, n, c, dt, gam,
-               passive, Ms, Ks, rows, Z, DM, kind, gap, U, V, A, ST, SG, FN, FT, SN, rest):
+               passive, bands, step, mass, pairs, saved, rest):
     """Pairs placed beyond their surfaces projected onto them (:func:`place_on_surfaces`),
     the step written to row ``row`` of the result arrays, the state at t+dt made the state
     at t_n of the next step. Returns ``(e_valid, e_last, carried, vpeak)``: the energy at
     t+dt known to the next step's check and its value, a penetration left for the next
     steps, the peak speed so far."""
-    (STI, L0, L1, wsf, wsi, a, u, v, G, R, q0, q1, g2_prev, g0, g1, g2, S, rnorm, sg_prev,
-     fn_prev, sg_acc, fn1, st_prev, st_acc, R_prev) = rest
+    (wsf, wsi, a, u, v, G, R, q0, q1, f_prev, lam0, lam1, f_end, S, rnorm, sg_prev, fn_prev,
+     sg_acc, fn1, st_prev, st_acc, R_prev) = rest
+    Ms, Ks, rows, Z, DM = bands.Ms, bands.Ks, step.rows, mass.Z, mass.DM
+    kind, gap = pairs.kind, pairs.gap
+    U, V, A, ST, SG, FN, FT, SN, STI, L0, L1 = (saved.U, saved.V, saved.A, saved.ST, saved.SG,
+                                               saved.FN, saved.FT, saved.SN, saved.STI,
+                                               saved.L0, saved.L1)
     e_valid = end_known and passive != 0
     e_last = e_end
     if counts[10] + counts[11] != inside_before or carried:
@@ -1175,18 +1200,18 @@ def store_step(counts, row, prev, inside_before, carried, end_known, e_end, vpea
         ST[row, j] = st_acc[j]
         SG[row, j] = sg_acc[j]
         if kind[j] == NORMAL:
-            FN[row, j] = g2[2 * j]
+            FN[row, j] = f_end[2 * j]
             SN[row, j] = S[2 * j]
         else:
             FN[row, j] = fn1[j]
             SN[row, j] = dt * ((1.0 - gam) * fn_prev[j] + gam * fn1[j])
-        FT[row, j] = -g2[2 * j + 1]
+        FT[row, j] = -f_end[2 * j + 1]
         STI[row, j] = -S[2 * j + 1]
         fn_prev[j] = FN[row, j]
     for r in range(2 * c):
-        L0[row, r] = g0[r]
-        L1[row, r] = g1[r]
-        g2_prev[r] = g2[r]
+        L0[row, r] = lam0[r]
+        L1[row, r] = lam1[r]
+        f_prev[r] = f_end[r]
     for j in range(c):
         st_prev[j] = st_acc[j]
         sg_prev[j] = sg_acc[j]
@@ -1194,14 +1219,15 @@ def store_step(counts, row, prev, inside_before, carried, end_known, e_end, vpea
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)
-def run(Lfac, Lm, Ms, Cs, Ks, has_damping, rows, Y, Z, CZ, DA, DM, DCZ,
-        kind, has_t, kf, ks, gap, wsurf, cgamma, ca, cb, cbeta, fn_grid, load_grid, load_vecs,
-        load_sig, load_mode, dt, beta0, beta1, u0, v0, a_free0, st_v0, vslip0, kfe0, tol_v0,
-        rest_from, rest_tol, max_iter, paper_step, events,
-        U, V, A, ST, SG, FN, FT, SN, STI, L0, L1, ITERS, plan, keep, ext, ext_step, pair_tot,
-        pair_cnt, iter_hist, wn, wr, wc, wci, wcb, wsf, wsi, whi, whf, li, lf, wn2, counts, Mm, T, fv, iv):
-    """Integrate from step 0 to step ``plan[0]``, storing the kept steps (:func:`keep_step`).
+def run(bands, step, mass, pairs, loads, dt, beta0, beta1, u0, v0, a_free0, st_v0, vslip0, kfe0,
+        tol_v0, rest_from, rest_tol, max_iter, paper_step, events, saved, work):
+    """Integrate from step 0 to step ``saved.plan[0]``, storing the kept steps into ``saved``
+    (:func:`~vibrocontact.loop_parts.keep_step`).
 
+    The records (:mod:`vibrocontact.records`): ``bands`` the structure's band matrices,
+    ``step`` GN22's step matrix and its response to the contact rows, ``mass`` the mass
+    matrix's responses, ``pairs`` the pairs, ``loads`` the load and prescribed forces on the
+    grid, ``saved`` the rows it stores; ``work`` the scratch of :func:`workspace`.
     The initial contact forces come from the acceleration level with the free accelerations
     ``a_free0`` and the closed pairs ``st_v0``. Returns (status, last_step, info_pair,
     impulse_level_resolutions). ``paper_step``: 0 the loop checked, with the LCP fall-back;
@@ -1221,7 +1247,14 @@ def run(Lfac, Lm, Ms, Cs, Ks, has_damping, rows, Y, Z, CZ, DA, DM, DCZ,
     pass did not remove here, and those were most of the cost of a step (0.8 of 0.9 us on one
     DOF, found with perf). So nothing in here allocates; the scratch comes from :func:`workspace`.
     """
-    nsteps = plan[0]
+    rows, Z, DM = step.rows, mass.Z, mass.DM
+    kind, has_t, kf, ks, wsurf, cgamma = (pairs.kind, pairs.has_t, pairs.kf, pairs.ks,
+                                          pairs.wsurf, pairs.cgamma)
+    U, V, A, ST, SG, FN, FT, ITERS = (saved.U, saved.V, saved.A, saved.ST, saved.SG, saved.FN,
+                                      saved.FT, saved.ITERS)
+    wn, wr, wc, wci, wcb, wsf, wsi, whi, whf, li, lf, wn2, counts, Mm, T, fv, iv = work
+    fn_grid = loads.normal_forces
+    nsteps = saved.plan[0]
     n = U.shape[1]
     c = kind.shape[0]
     b0 = 0.5 * beta0 * dt * dt
@@ -1230,8 +1263,8 @@ def run(Lfac, Lm, Ms, Cs, Ks, has_damping, rows, Y, Z, CZ, DA, DM, DCZ,
     # every array of the loop is a row of the workspace (zeros, from :func:`workspace`): this
     # function allocates nothing, so it is compiled without numba's reference counting
     u, v, a, G, dfree, R, q0, q1 = wn[0], wn[1], wn[2], wn[3], wn[4], wn[5], wn[6], wn[7]
-    (g2_0, acc_rows0, g2_prev, g0, g1, g2, g_known, rfree, rq0, rq1, ra, rv, ru, g1_known,
-     target, vrow, vtarget, S, accrow, acc_known, acc_target, rnorm) = (
+    (f_start, acc_rows0, f_prev, lam0, lam1, f_end, lam0_known, rfree, rq0, rq1, ra, rv, ru,
+     lam1_known, target, vrow, vtarget, S, accrow, acc_known, acc_target, rnorm) = (
         wr[0], wr[1], wr[2], wr[3], wr[4], wr[5], wr[6], wr[7], wr[8], wr[9], wr[10], wr[11],
         wr[12], wr[13], wr[14], wr[15], wr[16], wr[17], wr[18], wr[19], wr[20], wr[21])
     sg0, fn0, sg_prev, fn_prev, sg, sg_acc, fn1, kfe, kfe_n, vslip, tol_v = (
@@ -1265,7 +1298,7 @@ def run(Lfac, Lm, Ms, Cs, Ks, has_damping, rows, Y, Z, CZ, DA, DM, DCZ,
         for i in range(n):
             acc_rows0[r] += rows[r, i] * a_free0[i]
     if acceleration_level(DM, st_v0, vslip0, kind, kfe0, ks, frictional, fn0, acc_rows0, tol_v0,
-                          max_iter, st0, sg0, g2_0, wsf, wsi, moving, acc_known, acc_target,
+                          max_iter, st0, sg0, f_start, wsf, wsi, moving, acc_known, acc_target,
                           acc_hist_st, acc_hist_sg, li, lf, Mm, T, fv, iv, counts) < 0:
         return 6, 0, -1, 0
     for i in range(n):
@@ -1273,23 +1306,22 @@ def run(Lfac, Lm, Ms, Cs, Ks, has_damping, rows, Y, Z, CZ, DA, DM, DCZ,
         v[i] = v0[i]
         a[i] = a_free0[i]
         for r in range(2 * c):
-            a[i] -= Z[i, r] * g2_0[r]
+            a[i] -= Z[i, r] * f_start[r]
         U[0, i] = u[i]
         V[0, i] = v[i]
         A[0, i] = a[i]
     for r in range(2 * c):
-        g2_prev[r] = g2_0[r]
+        f_prev[r] = f_start[r]
     for j in range(c):
         st_prev[j] = st0[j]
         sg_prev[j] = sg0[j]
         ST[0, j] = st0[j]
         SG[0, j] = sg0[j]
-        fn_prev[j] = g2_0[2 * j] if kind[j] == NORMAL else fn_grid[0, j]
+        fn_prev[j] = f_start[2 * j] if kind[j] == NORMAL else fn_grid[0, j]
         FN[0, j] = fn_prev[j]
-        FT[0, j] = -g2_0[2 * j + 1]
+        FT[0, j] = -f_start[2 * j + 1]
     prev = 0  # the row of step k, and the row of step k + 1
-    row = keep_step(0, 0, plan, keep, U, ST, SN, STI, ITERS, ext, ext_step, pair_tot, pair_cnt,
-                    iter_hist)
+    row = keep_step(0, 0, saved)
     resting = 0  # consecutive steps at rest
     vpeak = 0.0
     for r in range(2 * c):
@@ -1297,24 +1329,23 @@ def run(Lfac, Lm, Ms, Cs, Ks, has_damping, rows, Y, Z, CZ, DA, DM, DCZ,
             rnorm[r] += abs(rows[r, i])
     for k in range(nsteps):
         t1 = (k + 1) * dt
-        step_loads(k, load_mode, load_grid, load_vecs, load_sig, fn_grid, R, R_prev, fn1, n, c)
+        step_loads(k, loads, R, R_prev, fn1, c)
         inside_before = counts[10] + counts[11]
         for attempt in range(c + 1):  # each redo releases one pair or more at t_n
-            umax = predict(n, c, dt, b0, b1, events, has_damping, Lfac, Ms, Cs, Ks, rows, kind,
-                has_t, kf, gap, wsurf, cgamma, ca, cb, cbeta, a, u, v, G, dfree, R, q0, (q1, rfree,
-                rq0, rq1, ra, rv, ru, g1_known, target, vtarget, sg_prev, fn_prev, sg, fn1, kfe,
-                kfe_n, tol_v, st_prev, st, graze))
-            it, use_lcp = active_set(umax, c, dt, b0, b1, gam, max_iter, paper_step, events, DA,
-                DM, kind, has_t, kf, ks, gap, wsurf, cgamma, ca, cb, cbeta, wsf, wsi, g2_prev, g0,
-                g1, g_known, rfree, (rq0, rq1, rv, g1_known, target, vrow, vtarget, S, rnorm,
-                sg_prev, fn_prev, sg, fn1, kfe, kfe_n, tol_v, st_prev, st, st_vel, frictional,
-                graze, hist_st, hist_sg, turned, theta_turn))
+            umax = predict(n, c, dt, b0, b1, events, bands, step, pairs, a, u, v, G, dfree, R, q0,
+                (q1, rfree, rq0, rq1, ra, rv, ru, lam1_known, target, vtarget, sg_prev, fn_prev,
+                 sg, fn1, kfe, kfe_n, tol_v, st_prev, st, graze))
+            it, use_lcp = active_set(umax, c, dt, b0, b1, gam, max_iter, paper_step, events, step,
+                mass, pairs, wsf, wsi, f_prev, lam0, lam1, lam0_known, rfree, (rq0, rq1, rv,
+                lam1_known, target, vrow, vtarget, S, rnorm, sg_prev, fn_prev, sg, fn1, kfe,
+                kfe_n, tol_v, st_prev, st, st_vel, frictional, graze, hist_st, hist_sg, turned,
+                theta_turn))
             status, released, lcp_used, end_known, e_end = resolve_step(counts, umax, use_lcp,
                 attempt, e_valid, e_last, e_end, n, c, dt, b0, b1, gam, paper_step, events,
-                passive, Ms, Ks, Y, Z, DA, DM, kind, kf, ks, gap, wsurf, li, (lf, Mm, T, fv, iv, a,
-                u, v, dfree, R, q0, q1, g2_prev, g0, g1, rfree, rq0, rq1, rv, ru, vrow, S, rnorm,
-                sg_prev, fn_prev, sg, fn1, kfe, kfe_n, st_prev, st, frictional, graze, u_end,
-                v_end, u_fr, v_fr, R_prev, d_end))
+                passive, bands, step, mass, pairs, li, (lf, Mm, T, fv, iv, a, u, v, dfree, R, q0,
+                q1, f_prev, lam0, lam1, rfree, rq0, rq1, rv, ru, vrow, S, rnorm, sg_prev, fn_prev,
+                sg, fn1, kfe, kfe_n, st_prev, st, frictional, graze, u_end, v_end, u_fr, v_fr,
+                R_prev, d_end))
             if status != 0:
                 return status, k + 1, -1, counts[2]
             if not released:
@@ -1322,22 +1353,21 @@ def run(Lfac, Lm, Ms, Cs, Ks, has_damping, rows, Y, Z, CZ, DA, DM, DCZ,
             counts[12] += 1
         ITERS[row] = it
         status, end_known = end_forces(counts, lcp_used, end_known, c, dt, gam, max_iter,
-            paper_step, events, DA, DM, DCZ, kind, kf, ks, wsurf, cgamma, ca, cb, cbeta, wsf, wsi,
-            li, lf, Mm, T, fv, iv, (g2_prev, g0, g1, g2, rfree, rq1, ra, g1_known, vrow, vtarget,
-            S, accrow, acc_known, acc_target, fn_prev, sg, sg_acc, fn1, kfe, vslip, tol_v, st_prev,
-            st, st_acc, frictional, moving, graze, acc_hist_st, acc_hist_sg))
+            paper_step, events, step, mass, pairs, wsf, wsi, li, lf, Mm, T, fv, iv, (f_prev,
+            lam0, lam1, f_end, rfree, rq1, ra, lam1_known, vrow, vtarget, S, accrow, acc_known,
+            acc_target, fn_prev, sg, sg_acc, fn1, kfe, vslip, tol_v, st_prev, st, st_acc,
+            frictional, moving, graze, acc_hist_st, acc_hist_sg))
         if status != 0:
             return status, k + 1, -1, counts[2]
-        if not new_state(end_known, n, c, b0, b1, Y, Z, CZ, a, u, v, dfree, q0, q1, g0, g1, g2,
-            u_end, v_end, d_end):
+        if not new_state(end_known, n, c, b0, b1, step, mass, a, u, v, dfree, q0, q1, lam0, lam1,
+                         f_end, u_end, v_end, d_end):
             return 5, k + 1, -1, counts[2]
         e_valid, e_last, carried, vpeak = store_step(counts, row, prev, inside_before, carried,
-            end_known, e_end, vpeak, n, c, dt, gam, passive, Ms, Ks, rows, Z, DM, kind, gap, U, V,
-            A, ST, SG, FN, FT, SN, (STI, L0, L1, wsf, wsi, a, u, v, G, R, q0, q1, g2_prev, g0, g1,
-            g2, S, rnorm, sg_prev, fn_prev, sg_acc, fn1, st_prev, st_acc, R_prev))
+            end_known, e_end, vpeak, n, c, dt, gam, passive, bands, step, mass, pairs, saved, (wsf,
+            wsi, a, u, v, G, R, q0, q1, f_prev, lam0, lam1, f_end, S, rnorm, sg_prev, fn_prev,
+            sg_acc, fn1, st_prev, st_acc, R_prev))
         prev = row
-        row = keep_step(k + 1, row, plan, keep, U, ST, SN, STI, ITERS, ext, ext_step, pair_tot,
-                        pair_cnt, iter_hist)
+        row = keep_step(k + 1, row, saved)
         if t1 >= rest_from:
             resting = rest_count(resting, largest_speed(v), vpeak, rest_tol, st_acc, has_t, kf,
                                  SLIP)

@@ -6,8 +6,9 @@ the saved rows) and hands it over as a :class:`Prepared`. The driver owns the re
 for every family:
 
 * the options every family has: ``energy_tolerance``, ``stop_at_rest``, ``rest_velocity``;
-* the compiled loop's call, laid out as ``loop(*head, *storage, *tail)`` with the storage of
-  :mod:`vibrocontact.result` in the middle, loaded from numba's cache before the timer starts;
+* the compiled loop's call, laid out as ``loop(*head, saved, *tail)`` with the
+  :class:`~vibrocontact.records.SavedRows` of the run in the middle, loaded from numba's cache
+  before the timer starts;
 * the error mapping: a loop returns ``(status, last_step, *more)``; status 0 ran to the end,
   1 stopped at rest, anything else is the family's failure, raised as the exception the
   family names for it;
@@ -41,9 +42,11 @@ DRIVER_OPTIONS = ("energy_tolerance", "stop_at_rest", "rest_velocity")
 class Prepared:
     """What a family's set-up hands to the driver.
 
-    loop : the compiled time loop, called as ``loop(*head, *storage, *tail)`` where storage is
-        ``(*store.series(), *plan.kernel_arrays(), *store.reductions())``; it returns
-        ``(status, last_step, *more)``.
+    loop : the compiled time loop, called as ``loop(*head, saved, *tail)`` where ``saved`` is
+        the :class:`~vibrocontact.records.SavedRows` of ``store`` (:meth:`RunArrays.saved_rows
+        <vibrocontact.result.RunArrays.saved_rows>`); it returns ``(status, last_step, *more)``.
+        ``head`` and ``tail`` hold the family's records (:mod:`vibrocontact.records`), options
+        and scratch.
     store : the saved rows (:func:`vibrocontact.result.allocate`).
     failure : ``failure(status, where, more) -> Exception`` for a status >= 2 (``where`` names
         the step and its time).
@@ -86,11 +89,6 @@ class Family:
         return drive(self, problem, **options)
 
 
-#: Frames between the caller of ``integrate`` and a warning raised in the energy check
-#: (check_energy, the ledger, build_result, drive, Family.__call__, integrate).
-ENERGY_WARNING_LEVEL = 7
-
-
 def drive(family: Family, problem: Problem, *, energy_tolerance: float = 1e-2,
           stop_at_rest: float | None = None, rest_velocity: float | None = None,
           **options) -> Result:
@@ -101,7 +99,7 @@ def drive(family: Family, problem: Problem, *, energy_tolerance: float = 1e-2,
             -1.0 if rest_velocity is None else check_scalar("rest_velocity", rest_velocity))
     run = family.setup(problem, rest, **options)
     plan, store = problem.plan, run.store
-    args = (*run.head, *store.series(), *plan.kernel_arrays(), *store.reductions(), *run.tail)
+    args = (*run.head, store.saved_rows(plan), *run.tail)
     loop = ready(run.loop, *args)  # numba's cache loaded before the timer starts
     setup_time = time.perf_counter() - t_setup
     t_run = time.perf_counter()
@@ -120,18 +118,20 @@ def drive(family: Family, problem: Problem, *, energy_tolerance: float = 1e-2,
         if not problem.energy_judged:
             return math.nan
         stored = None if run.stored_energy is None else run.stored_energy(res)
-        return check_energy(problem, res, energy_tolerance, stored=stored, method=family.name,
-                            stacklevel=ENERGY_WARNING_LEVEL)
+        return check_energy(problem, res, energy_tolerance, stored=stored, method=family.name)
 
     return build_result(plan, store, last, status, stats, energy=energy)
 
 
 def _type_key(a):
     """What numba's type of an argument depends on, cheaply: for an array its dtype, rank,
-    layout and flags (``numba.typeof`` costs about 50 us an array)."""
+    layout and flags (``numba.typeof`` costs about 50 us an array); for a record (a tuple) its
+    class and its entries' keys."""
     if isinstance(a, np.ndarray):
         f = a.flags
         return (a.dtype.str, a.ndim, f.c_contiguous, f.f_contiguous, f.writeable, f.aligned)
+    if isinstance(a, tuple):
+        return (type(a), tuple(_type_key(x) for x in a))
     return type(a)
 
 

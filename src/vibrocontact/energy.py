@@ -14,7 +14,7 @@ import warnings
 import numpy as np
 from numba import njit
 
-from .result import EnergyGrowthWarning
+from .result import EnergyGrowthWarning, caller_stacklevel
 
 
 def band_quadratic(S: np.ndarray, X: np.ndarray) -> np.ndarray:
@@ -44,7 +44,7 @@ def _band_quadratic_rows(S, X, out):
 
 def mechanical_energy(problem, u: np.ndarray, v: np.ndarray) -> np.ndarray:
     """Kinetic plus strain energy ``v M v / 2 + u K u / 2`` at each saved time (energy units)."""
-    return 0.5 * band_quadratic(problem.Ms, v) + 0.5 * band_quadratic(problem.Ks, u)
+    return 0.5 * band_quadratic(problem.bands.Ms, v) + 0.5 * band_quadratic(problem.bands.Ks, u)
 
 
 def load_work(problem, u: np.ndarray) -> np.ndarray:
@@ -54,15 +54,15 @@ def load_work(problem, u: np.ndarray) -> np.ndarray:
     """
     k = u.shape[0]
     out = np.zeros(k)
-    if problem.load_mode != 0 and k >= 2:
-        _load_work_rows(problem.load_mode, problem.load_grid, problem.load_vecs,
-                        problem.load_sig, np.asarray(u, dtype=float), out)
+    if problem.loads.mode != 0 and k >= 2:
+        _load_work_rows(problem.loads, np.asarray(u, dtype=float), out)
     return out
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)
-def _load_work_rows(load_mode, load_grid, load_vecs, load_sig, u, out):
+def _load_work_rows(loads, u, out):
     # in compiled code: numpy formed the whole load history and its differences first
+    load_mode, load_grid, load_vecs, load_sig = loads.mode, loads.grid, loads.vectors, loads.signals
     k, n = u.shape
     work = 0.0
     for s in range(1, k):
@@ -145,7 +145,7 @@ def energy_growth(problem, u, v, stored=None) -> float:
     Positive values are energy created by the scheme. Returns NaN for an active system (a moving
     belt can feed energy through friction).
     """
-    if np.any(problem.wsurf != 0.0) or np.any(problem.cgamma > 0.0):
+    if np.any(problem.per_pair.wsurf != 0.0) or np.any(problem.per_pair.cgamma > 0.0):
         return math.nan  # a belt, or the falling branch of (20), can feed energy in
     with np.errstate(over="ignore", invalid="ignore"):
         E = mechanical_energy(problem, u, v)
@@ -162,31 +162,33 @@ def natural_energy(problem) -> float:
     """An energy scale of the problem independent of its motion: the strain energy the largest load
     or prescribed normal force would store in the stiffest DOF, or give a free mass in the run's
     duration. Keeps the growth check from judging round-off of a structure at rest."""
-    if problem.load_mode == 1:
-        force = float(np.abs(problem.load_grid).max(initial=0.0))
-    elif problem.load_mode == 2:
+    loads, bands = problem.loads, problem.bands
+    if loads.mode == 1:
+        force = float(np.abs(loads.grid).max(initial=0.0))
+    elif loads.mode == 2:
         # column by column: numpy's max along axis 0 of a tall (steps, k) array with few
         # columns is ~20 times slower (2 ms for a 55000-step grid)
-        signal = np.array([np.abs(column).max(initial=0.0) for column in problem.load_sig.T])
-        force = float((signal * np.abs(problem.load_vecs).max(axis=0, initial=0.0))
+        signal = np.array([np.abs(column).max(initial=0.0) for column in loads.signals.T])
+        force = float((signal * np.abs(loads.vectors).max(axis=0, initial=0.0))
                       .max(initial=0.0))
     else:
         force = 0.0
-    force = max(force, float(np.abs(problem.fn_grid).max(initial=0.0) * problem.kf.max(initial=0.0)))
-    k = float(problem.Ks[0].max(initial=0.0))
-    m = float(problem.Ms[0].min(initial=1.0))
+    force = max(force, float(np.abs(loads.normal_forces).max(initial=0.0)
+                             * problem.per_pair.kf.max(initial=0.0)))
+    k = float(bands.Ks[0].max(initial=0.0))
+    m = float(bands.Ms[0].min(initial=1.0))
     duration = problem.t_end  # not problem.t: that allocates the whole grid
     return (force * force / k if k > 0 else 0.0) + (force * duration) ** 2 / m
 
 
-def check_energy(problem, result, tolerance: float, stored=None, method: str = "",
-                 stacklevel: int = 4) -> float:
-    """Warn :class:`EnergyGrowthWarning` when :func:`energy_growth` exceeds ``tolerance``."""
+def check_energy(problem, result, tolerance: float, stored=None, method: str = "") -> float:
+    """Warn :class:`EnergyGrowthWarning` when :func:`energy_growth` exceeds ``tolerance`` (the
+    warning names the caller outside the package)."""
     growth = energy_growth(problem, result.u, result.v, stored)
     if growth > tolerance:
         warnings.warn(f"{method}: the mechanical energy of this passive system grew by "
                       f"{100 * growth:.3g} % of its scale over the run (tolerance "
                       f"{100 * tolerance:.3g} %): the step dt = {problem.dt:g} is beyond the "
                       "stable range of the scheme or of the contact law", EnergyGrowthWarning,
-                      stacklevel=stacklevel)
+                      stacklevel=caller_stacklevel())
     return growth

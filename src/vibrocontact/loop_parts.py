@@ -15,18 +15,21 @@ from .linalg import band_cho_solve, band_matvec_add
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)
-def load_at(k, load_mode, load_grid, load_vecs, load_sig, out):
-    """The load ``R(t_k)`` (force units) into ``out``: ``load_mode`` 0 no load (zeros),
-    1 a grid ``load_grid[k]``, 2 a separable load ``sum_q load_vecs[:, q] load_sig[k, q]``."""
+def load_at(k, loads, out):
+    """The load ``R(t_k)`` (force units) into ``out``, from the
+    :class:`~vibrocontact.records.GridLoads` ``loads``: mode 0 no load (zeros), 1 the tabulated
+    ``grid[k]``, 2 a separable load ``sum_q vectors[:, q] signals[k, q]``."""
     n = out.shape[0]
-    if load_mode == 1:
+    if loads.mode == 1:
+        grid = loads.grid
         for i in range(n):
-            out[i] = load_grid[k, i]
-    elif load_mode == 2:
+            out[i] = grid[k, i]
+    elif loads.mode == 2:
+        vectors, signals = loads.vectors, loads.signals
         for i in range(n):
             s = 0.0
-            for q in range(load_vecs.shape[1]):
-                s += load_vecs[i, q] * load_sig[k, q]
+            for q in range(vectors.shape[1]):
+                s += vectors[i, q] * signals[k, q]
             out[i] = s
     else:
         for i in range(n):
@@ -93,11 +96,13 @@ def rest_count(count, vmax, vpeak, rest_tol, states, has_t, kf, slip):
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)
-def loop_sizes(plan, U, kind, fn_grid):
+def loop_sizes(saved, loads):
     """``(steps, dofs, pairs, last fn row)`` of a loop: the number of steps to run
-    (``plan[0]``), the DOF count (columns of the kept rows ``U``), the pair count, and the last
-    row of the prescribed normal forces (0 when no pair has one: the grid has one row)."""
-    return plan[0], U.shape[1], kind.shape[0], fn_grid.shape[0] - 1
+    (``saved.plan[0]``), the DOF count (columns of the kept rows ``saved.U``), the pair count,
+    and the last row of the prescribed normal forces (0 when no pair has one: the grid has one
+    row)."""
+    fn_grid = loads.normal_forces
+    return saved.plan[0], saved.U.shape[1], fn_grid.shape[1], fn_grid.shape[0] - 1
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)
@@ -112,9 +117,9 @@ def add_columns(base, Y, coef, m, out):
 
 
 @njit(cache=True, error_model="numpy", _nrt=False, inline="always")
-def keep_step(step, row, plan, keep, U, ST, SN, STI, ITERS, ext, ext_step, pair_tot, pair_cnt,
-              iter_hist):
-    """After a loop has written step ``step`` into row ``row`` of its result arrays: update the
+def keep_step(step, row, saved):
+    """After a loop has written step ``step`` into row ``row`` of the
+    :class:`~vibrocontact.records.SavedRows` ``saved``: update the
     running reductions over every step (``ext``: min and max of each DOF of U, ``ext_step``
     their first steps; ``pair_tot``: sums of the normal and tangential step impulses;
     ``pair_cnt``: impacts (steps of a pair open at their start that transmit a positive
@@ -125,6 +130,9 @@ def keep_step(step, row, plan, keep, U, ST, SN, STI, ITERS, ext, ext_step, pair_
     ``plan = [nsteps, stride]``: with ``stride >= 1`` every stride-th step and the last are
     kept; with ``stride == 0`` the steps listed in ``keep`` (sorted). Shared by every family's
     compiled loop (:class:`vibrocontact.result.SavePlan`); inlined, so it costs no call."""
+    U, ST, SN, STI, ITERS = saved.U, saved.ST, saved.SN, saved.STI, saved.ITERS
+    plan, keep, ext, ext_step = saved.plan, saved.keep, saved.ext, saved.ext_step
+    pair_tot, pair_cnt, iter_hist = saved.pair_tot, saved.pair_cnt, saved.iter_hist
     for i in range(U.shape[1]):
         x = U[row, i]
         if x < ext[0, i]:

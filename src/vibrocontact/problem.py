@@ -14,6 +14,7 @@ import scipy.sparse as sp
 
 from .model import (Contact, Model, SeparableLoad, _coordinates, _integer, memory_limit,
                     _pattern_bandwidth, _real, _real_array, _type_name, band_storage)
+from .records import Bands, GridLoads, PairArrays
 from .result import SavePlan, result_bytes
 
 NORMAL, PRESCRIBED = 0, 1  # pair kinds (same codes as the compiled kernels)
@@ -56,7 +57,7 @@ def check_vector(name: str, x, n: int) -> np.ndarray:
 def reject_continuous_part(problem: "Problem", method: str) -> None:
     """Methods without the continuous friction part (20) refuse pairs that have one, rather
     than integrate plain Coulomb friction in its place."""
-    pairs = np.nonzero(problem.cgamma > 0.0)[0]
+    pairs = np.nonzero(problem.per_pair.cgamma > 0.0)[0]
     if pairs.size:
         raise ValueError(f"method={method!r} has no continuous friction part (13)/(20), but "
                          f"pair(s) {pairs.tolist()} set friction_gamma > 0: use "
@@ -189,28 +190,10 @@ class Problem:
     dt: float
     steps: int  # the grid t_k = k dt, k = 0..steps (see the property t)
     rows: np.ndarray  # (2c, n)
-    kind: np.ndarray  # NORMAL or PRESCRIBED per pair
-    has_t: np.ndarray
-    kf: np.ndarray
-    ks: np.ndarray
-    gap: np.ndarray
-    wsurf: np.ndarray
-    cgamma: np.ndarray  # continuous friction part (20): gamma, a, b, beta per pair
-    ca: np.ndarray
-    cb: np.ndarray
-    cbeta: np.ndarray
-    fn_grid: np.ndarray  # (N+1, c) prescribed normal forces (zeros for constraint pairs); one
-    # row of zeros when no pair has a prescribed force (the loops read row min(k, rows - 1))
-    load_mode: int  # 0 none, 1 grid, 2 separable
-    load_grid: np.ndarray  # (N+1, n) when load_mode == 1
-    load_vecs: np.ndarray  # (n, k) when load_mode == 2
-    load_sig: np.ndarray  # (N+1, k) when load_mode == 2
+    per_pair: PairArrays  # kinds, friction, gaps, surface speeds, continuous parts (20)
+    loads: GridLoads  # the external load and the prescribed normal forces on the grid
     p: int  # half-bandwidth of M, C, K
-    Ms: np.ndarray  # band storage
-    Cs: np.ndarray
-    Ks: np.ndarray
-    Lm: np.ndarray  # banded Cholesky factor of M
-    has_damping: bool
+    bands: Bands  # M, C, K in band storage and the factor of M
     penetration_tolerance: float
     order: np.ndarray | None = None  # model.dof_order: problem DOF i is model DOF order[i]
     plan: SavePlan | None = None  # which steps are saved (default: every step)
@@ -231,7 +214,7 @@ class Problem:
     def energy_judged(self) -> bool:
         """Whether the energy check can judge the saved rows: every step saved, or no load
         (the load's work needs every step)."""
-        return self.plan is None or self.plan.every_step or self.load_mode == 0
+        return self.plan is None or self.plan.every_step or self.loads.mode == 0
 
     @property
     def n(self) -> int:
@@ -247,20 +230,22 @@ class Problem:
 
     def load_at(self, k: int) -> np.ndarray:
         """External force R(t_k)."""
-        if self.load_mode == 1:
-            return self.load_grid[k].copy()
-        if self.load_mode == 2:
-            return self.load_vecs @ self.load_sig[k]
+        loads = self.loads
+        if loads.mode == 1:
+            return loads.grid[k].copy()
+        if loads.mode == 2:
+            return loads.vectors @ loads.signals[k]
         return np.zeros(self.n)
 
     def solve_mass(self, b: np.ndarray) -> np.ndarray:
-        return sla.cho_solve_banded((self.Lm, True), b)
+        return sla.cho_solve_banded((self.bands.Lm, True), b)
 
     def step_factor(self, b0: float, b1: float) -> np.ndarray:
         """Banded Cholesky factor (C order) of the step matrix ``M + b1 C + b0 K``, from the
         band forms (no matrix of size ``n x n`` is formed); ValueError if not positive definite."""
         try:
-            L = sla.cholesky_banded(self.Ms + b1 * self.Cs + b0 * self.Ks, lower=True)
+            B = self.bands
+            L = sla.cholesky_banded(B.Ms + b1 * B.Cs + b0 * B.Ks, lower=True)
         except np.linalg.LinAlgError:
             raise ValueError("the step matrix M + b1 C + b0 K is not positive definite "
                              "(K strongly indefinite for this dt?)") from None
@@ -423,13 +408,13 @@ def prepare(model, contacts, u0, v0, t_end, dt, penetration_tolerance=1e-9, save
         load_vecs = load_vecs[order] if load_mode == 2 else load_vecs
         load_grid = load_grid[:, order] if load_mode == 1 else load_grid
 
-    has_damping = bool(np.any(Cs))
+    per_pair = PairArrays(kernel_array(kind, np.int64), kernel_array(has_t, np.bool_),
+                          *(kernel_array(x) for x in (kf, ks, gap, wsurf, cgamma, ca, cb, cbeta)))
+    loads = GridLoads(load_mode, *(kernel_array(x) for x in (load_grid, load_vecs, load_sig,
+                                                              fn_grid)))
     problem = Problem(model, contacts, *(kernel_array(x) for x in (u0, v0)), dt, nsteps,
-                      kernel_array(rows), kernel_array(kind, np.int64),
-                      kernel_array(has_t, np.bool_), *(kernel_array(x) for x in (
-                          kf, ks, gap, wsurf, cgamma, ca, cb, cbeta, fn_grid)),
-                      load_mode, *(kernel_array(x) for x in (load_grid, load_vecs, load_sig)),
-                      p, Ms, Cs, Ks, Lm, has_damping, penetration_tolerance, order, plan)
+                      kernel_array(rows), per_pair, loads, p,
+                      Bands(Ms, Cs, Ks, Lm, bool(np.any(Cs))), penetration_tolerance, order, plan)
     problem.initially_closed()  # raises on initial penetration
     return problem
 

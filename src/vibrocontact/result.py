@@ -2,9 +2,26 @@
 from __future__ import annotations
 
 import math
+import os
+import sys
 from dataclasses import dataclass, field
 
 import numpy as np
+
+from .records import SavedRows
+
+
+_PACKAGE_DIR = os.path.dirname(os.path.abspath(__file__)) + os.sep
+
+
+def caller_stacklevel() -> int:
+    """The ``stacklevel`` of a ``warnings.warn`` in the function that calls this one that names
+    the first frame outside this package: the user's call of ``integrate``, or of the scene or
+    study that called it, however many of the package's frames lie between."""
+    frame, level = sys._getframe(1), 1
+    while frame is not None and os.path.abspath(frame.f_code.co_filename).startswith(_PACKAGE_DIR):
+        frame, level = frame.f_back, level + 1
+    return level
 
 
 class ContactSolverError(RuntimeError):
@@ -275,14 +292,13 @@ class RunArrays:
     iteration_counts: np.ndarray
     anchor: np.ndarray
 
-    def series(self) -> tuple:
-        """The per-row arrays the loops store into, in their order (``u`` .. ``iterations``:
-        :data:`SAVED_FIELDS` without the times, which the loops do not store)."""
-        return tuple(getattr(self, name) for name in SAVED_FIELDS if name != "t")
-
-    def reductions(self) -> tuple:
-        return (self.extremes, self.extreme_steps, self.pair_totals, self.pair_counts,
-                self.iteration_counts)
+    def saved_rows(self, plan: SavePlan) -> SavedRows:
+        """The record the compiled loops store into: the per-row arrays (``u`` ..
+        ``iterations``: :data:`SAVED_FIELDS` without the times, which the loops do not store),
+        ``plan``'s kept steps and the running reductions."""
+        return SavedRows(*(getattr(self, name) for name in SAVED_FIELDS if name != "t"),
+                         *plan.kernel_arrays(), self.extremes, self.extreme_steps,
+                         self.pair_totals, self.pair_counts, self.iteration_counts)
 
     def iteration_total(self) -> int:
         """Iterations summed over every step (from ``iteration_counts``)."""

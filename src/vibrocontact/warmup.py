@@ -89,8 +89,10 @@ def cases():
                           method=method, **options)
         return thunk
 
+    # family 4 refuses a problem without a continuous part: its run without pairs is family 1's
     return [(f"{method}, {n} DOF, {'with' if contacts else 'no'} pairs", run(method, n, contacts))
-            for method, _ in FAMILIES for n in (1, 3) for contacts in (True, False)]
+            for method, _ in FAMILIES for n in (1, 3) for contacts in (True, False)
+            if contacts or method != "coulomb-plus"]
 
 
 def dispatchers() -> dict:

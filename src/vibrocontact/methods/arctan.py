@@ -54,7 +54,7 @@ def setup(problem: Problem, rest, *, alpha: float = 1e3, beta0: float = 0.5,
     if not alpha > 0:
         raise ValueError(f"alpha must be > 0 (1/velocity), got {alpha}")
     if normal_stiffness is None:
-        if np.any(problem.kind == NORMAL):
+        if np.any(problem.per_pair.kind == NORMAL):
             raise ValueError("method='arctan' has no normal constraint: contacts with a normal row "
                              "need a penalty spring, normal_stiffness (k_N, force/length)")
         normal_stiffness = 0.0

@@ -11,11 +11,14 @@ from .. import _kernel
 from ..driver import Family, Prepared
 from ..newmark import is_unconditionally_stable, stability_limit
 from ..problem import Problem, band, check_scalar
-from ..result import ContactSolverError, ContactWarning, StabilityWarning, allocate
+from ..records import MassRows, StepMatrices
+from ..result import (ContactSolverError, ContactWarning, StabilityWarning, allocate,
+                      caller_stacklevel)
 
 
-def check_newmark(problem: Problem, beta0, beta1, stacklevel: int = 4) -> tuple[float, float]:
-    """Validate GN22's parameters; warn with the model's step limit when only conditionally stable."""
+def check_newmark(problem: Problem, beta0, beta1) -> tuple[float, float]:
+    """Validate GN22's parameters; warn with the model's step limit when only conditionally stable
+    (the warning names the caller outside the package)."""
     beta0, beta1 = check_scalar("beta0", beta0), check_scalar("beta1", beta1)
     if beta1 < 0.5:
         raise ValueError(f"beta1 = {beta1} < 1/2 amplifies every mode (GN22 needs beta1 >= 1/2)")
@@ -30,7 +33,7 @@ def check_newmark(problem: Problem, beta0, beta1, stacklevel: int = 4) -> tuple[
             f"GN22 with beta0={beta0:g}, beta1={beta1:g} is only conditionally stable: "
             f"omega_max*dt <= {limit:.4g}, i.e. dt <= {limit / w_max if w_max > 0 else math.inf:.4g} "
             f"for this model (omega_max = {w_max:.4g}); dt = {dt:.4g} is {where} the limit",
-            StabilityWarning, stacklevel=stacklevel)
+            StabilityWarning, stacklevel=caller_stacklevel())
     return beta0, beta1
 
 
@@ -90,7 +93,7 @@ def setup(problem: Problem, rest, *, beta0: float = 0.5, beta1: float = 0.5,
     ``lcp_steps`` (steps solved by the LCP), ``loop_failures``, ``loop_rejections`` (loop answers
     that failed a check), ``impulse_level_resolutions``, ``acceleration_lcps``.
     """
-    beta0, beta1 = check_newmark(problem, beta0, beta1, stacklevel=6)  # the caller of integrate
+    beta0, beta1 = check_newmark(problem, beta0, beta1)
     if int(max_iterations) < 1:
         raise ValueError("max_iterations must be >= 1")
     modes = {"checked": 0, "paper": 1, "lcp": 2}
@@ -98,7 +101,7 @@ def setup(problem: Problem, rest, *, beta0: float = 0.5, beta1: float = 0.5,
         raise ValueError(f"contact_solve must be one of {sorted(modes)}, got {contact_solve!r}")
     if not isinstance(event_corrections, (bool, np.bool_)):
         raise TypeError(f"event_corrections must be True or False, got {event_corrections!r}")
-    if beta0 == 0 and np.any(problem.kind == _kernel.NORMAL):
+    if beta0 == 0 and np.any(problem.per_pair.kind == _kernel.NORMAL):
         raise ValueError("beta0 = 0 (explicit) cannot place closed normal pairs at t + dt; "
                          "use beta0 > 0")
     P = problem
@@ -127,20 +130,21 @@ def setup(problem: Problem, rest, *, beta0: float = 0.5, beta1: float = 0.5,
     a_free = P.solve_mass(P.load_at(0) - C @ v0 - P.model.K @ u0)
     closed = P.initially_closed()
     st_v = np.where(closed, _kernel.STICK, _kernel.OPEN).astype(np.int64)
-    vslip = rows[1::2] @ v0 - P.wsurf
-    tol_v = (1e-10 * (np.abs(P.wsurf) + np.abs(rows[1::2] @ v0))
+    pairs = P.per_pair
+    vslip = rows[1::2] @ v0 - pairs.wsurf
+    tol_v = (1e-10 * (np.abs(pairs.wsurf) + np.abs(rows[1::2] @ v0))
              + 1e-12 * P.dt * np.abs(rows @ a_free).max(initial=0.0) + 1e-300)
-    kfe0 = np.array([_kernel.sliding_coefficient(P.kf[j], P.cgamma[j], P.ca[j], P.cb[j],
-                                                 P.cbeta[j], vslip[j]) for j in range(c)], float)
+    kfe0 = np.array([_kernel.sliding_coefficient(pairs.kf[j], pairs.cgamma[j], pairs.ca[j],
+                                                 pairs.cb[j], pairs.cbeta[j], vslip[j])
+                     for j in range(c)], float)
 
     store = allocate(P.plan, n, c, multipliers=True, max_iterations=int(max_iterations))
     scratch = _kernel.workspace(n, c, int(max_iterations))
-    head = tuple(np.ascontiguousarray(x) if isinstance(x, np.ndarray) else x for x in (
-        Lfac, P.Lm, P.Ms, P.Cs, P.Ks, P.has_damping, rows, Y, Z, CZ, DA, DM, DCZ,
-        P.kind, P.has_t, P.kf, P.ks, P.gap, P.wsurf, P.cgamma, P.ca, P.cb, P.cbeta, P.fn_grid,
-        P.load_grid, P.load_vecs, P.load_sig, P.load_mode, dt, beta0, beta1, u0, v0, a_free,
-        st_v, vslip, kfe0, tol_v, *rest, int(max_iterations),
-        modes[contact_solve], bool(event_corrections)))
+    Lfac, Y, Z, CZ, DA, DM, DCZ, a_free, vslip, kfe0, tol_v = (np.ascontiguousarray(x) for x in (
+        Lfac, Y, Z, CZ, DA, DM, DCZ, a_free, vslip, kfe0, tol_v))
+    head = (P.bands, StepMatrices(Lfac, rows, Y, DA), MassRows(Z, CZ, DM, DCZ), P.per_pair,
+            P.loads, dt, beta0, beta1, u0, v0, a_free, st_v, vslip, kfe0, tol_v, *rest,
+            int(max_iterations), modes[contact_solve], bool(event_corrections))
     counts = scratch[12]
 
     def failure(status, where, more):
@@ -174,7 +178,7 @@ def setup(problem: Problem, rest, *, beta0: float = 0.5, beta1: float = 0.5,
                           "Coulomb's law at the acceleration level (a Painleve-type "
                           "inconsistency of frictional contact): the forces of the impulse level "
                           "were used there; a smaller dt usually removes it", ContactWarning,
-                          stacklevel=5)  # the caller of integrate
+                          stacklevel=caller_stacklevel())
         iterations = store.iteration_total()
         return dict(active_set_iterations=iterations, contact_solve=contact_solve,
                     event_corrections=bool(event_corrections),
@@ -193,8 +197,24 @@ def setup(problem: Problem, rest, *, beta0: float = 0.5, beta1: float = 0.5,
                     # the name of earlier versions (closed pairs were held stuck there)
                     forced_stick_steps=painleve)
 
-    return Prepared(_kernel.run, head, store, scratch, failure, report)
+    return Prepared(_kernel.run, head, store, (scratch,), failure, report)
 
+
+def setup_plus(problem: Problem, rest, **options) -> Prepared:
+    """Family 4: Coulomb friction plus the continuous part (13)/(20), on the constraint method
+    (the options of :func:`setup`). The pairs set the part (``Contact(friction_gamma=...,
+    friction_curve=...)``); a problem in which no pair has one is refused, rather than run as
+    plain Coulomb friction (that is family 1, ``"constraint"``) under this family's name."""
+    if not np.any(problem.per_pair.cgamma > 0.0):
+        raise ValueError("method='coulomb-plus' is Coulomb friction plus the continuous part "
+                         "(13)/(20), but no pair sets friction_gamma > 0: set friction_gamma "
+                         "(and friction_curve) on the pairs, or use method='constraint' for "
+                         "plain Coulomb friction")
+    return setup(problem, rest, **options)
+
+
+setup_plus.__wrapped__ = setup  # its options are setup's (Family.options reads the signature)
 
 FAMILY = Family("constraint", setup)
+PLUS_FAMILY = Family("coulomb-plus", setup_plus)
 run = FAMILY  # the family's runner: run(problem, **options) -> Result

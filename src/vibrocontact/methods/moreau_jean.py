@@ -44,21 +44,31 @@ from ..linalg import band_cho_solve, band_matvec_add
 from ..loop_parts import (add_columns, keep_step, largest_speed, load_at, loop_sizes,
                           project_rows, rest_count)
 from ..problem import NORMAL, Problem, band, check_scalar, reject_continuous_part
+from ..records import StepMatrices
 from ..result import ContactSolverError, allocate
 
 
 @njit(cache=True)
-def run_moreau_jean(Lw, Ms, Cs, Ks, has_damping, rows, Yw, D, kind, has_t, kf, ks, gap, wsurf,
-                    fn_grid, load_grid, load_vecs, load_sig, load_mode, h, theta, restitution,
-                    u0, v0, st_start, max_pivots, rest_from, rest_tol,
-                    U, V, A, ST, SG, FN, FT, SN, STI, L0, L1, ITERS, plan, keep, ext, ext_step,
-                    pair_tot, pair_cnt, iter_hist, counts, Mm, T, fv, iv):
+def run_moreau_jean(bands, step, pairs, loads, h, theta, restitution, u0, v0, st_start,
+                    max_pivots, rest_from, rest_tol, saved, counts, lcp_work):
     """Moreau-Jean loop. Returns ``(status, last_step)``: 0 ok, 1 stopped at rest (as in the
     force loop of ``penalty.py``), 3 contact problem unsolved (Lemke's ray or pivot cap),
-    5 non-finite. ``counts``: [contact solves, Lemke pivots, re-solves with k_s at a stop].
-    The kept steps are stored as in the constraint loop (:func:`vibrocontact.loop_parts.keep_step`;
-    ``L0``, ``L1`` are not written: this method has no multipliers)."""
-    nsteps, n, c, fn_last = loop_sizes(plan, U, kind, fn_grid)
+    5 non-finite. The records (:mod:`vibrocontact.records`): ``bands``, ``step`` (the factor
+    of the iteration matrix ``M + h theta C + (h theta)^2 K``, its solve ``Yw`` of the rows and
+    ``D = rows Yw``), ``pairs``, ``loads``, ``saved``; ``lcp_work`` the scratch of
+    :func:`vibrocontact.contact_lcp.workspace`. ``counts``: [contact solves, Lemke pivots,
+    re-solves with k_s at a stop]. The kept steps are stored as in the constraint loop
+    (:func:`vibrocontact.loop_parts.keep_step`; ``L0``, ``L1`` are not written: this method has
+    no multipliers)."""
+    Ms, Cs, Ks, _, has_damping = bands
+    Lw, rows, Yw, D = step
+    kind, has_t, kf, ks, gap, wsurf, _, _, _, _ = pairs
+    U, V, A, ST, SG, FN, FT, SN, STI, ITERS = (saved.U, saved.V, saved.A, saved.ST, saved.SG,
+                                               saved.FN, saved.FT, saved.SN, saved.STI,
+                                               saved.ITERS)
+    Mm, T, fv, iv = lcp_work
+    fn_grid = loads.normal_forces
+    nsteps, n, c, fn_last = loop_sizes(saved, loads)
     m2 = 2 * c
     resting = 0  # consecutive steps at rest
     vpeak = 0.0
@@ -66,8 +76,7 @@ def run_moreau_jean(Lw, Ms, Cs, Ks, has_damping, rows, Yw, D, kind, has_t, kf, k
     v = v0.copy()
     U[0] = u
     V[0] = v
-    row = keep_step(0, 0, plan, keep, U, ST, SN, STI, ITERS, ext, ext_step, pair_tot, pair_cnt,
-                    iter_hist)
+    row = keep_step(0, 0, saved)
     row0 = 0 if row == 1 else -1  # the row of step 0 while it is kept (its A copies step 1's)
     rhs = np.zeros(n)
     vfree = np.zeros(n)
@@ -102,9 +111,9 @@ def run_moreau_jean(Lw, Ms, Cs, Ks, has_damping, rows, Yw, D, kind, has_t, kf, k
         if has_damping:
             band_matvec_add(Cs, v, -h * (1.0 - theta), rhs)
         band_matvec_add(Ks, tmp, -h, rhs)
-        if load_mode != 0:
-            load_at(k, load_mode, load_grid, load_vecs, load_sig, Rn)
-            load_at(k + 1, load_mode, load_grid, load_vecs, load_sig, R1)
+        if loads.mode != 0:
+            load_at(k, loads, Rn)
+            load_at(k + 1, loads, R1)
             for i in range(n):
                 rhs[i] += h * ((1.0 - theta) * Rn[i] + theta * R1[i])
         band_cho_solve(Lw, rhs, vfree)
@@ -188,8 +197,7 @@ def run_moreau_jean(Lw, Ms, Cs, Ks, has_damping, rows, Yw, D, kind, has_t, kf, k
             for i in range(n):
                 A[0, i] = A[row, i]
         cur = row
-        row = keep_step(k + 1, row, plan, keep, U, ST, SN, STI, ITERS, ext, ext_step, pair_tot,
-                        pair_cnt, iter_hist)
+        row = keep_step(k + 1, row, saved)
         vmax = largest_speed(v)
         vpeak = max(vpeak, vmax)
         if (k + 1) * h >= rest_from:
@@ -251,16 +259,16 @@ def setup(problem: Problem, rest, *, theta: float = 0.5, restitution: float = 0.
     store = allocate(P.plan, n, c, multipliers=False, max_iterations=2 * max_pivots)
     if c:
         closed = P.initially_closed()
-        store.state[0] = np.where(closed & ((P.kind == NORMAL) | (P.fn_grid[0] > 0)), STICK, OPEN)
-        store.normal_force[0] = P.fn_grid[0]
+        fn0 = P.loads.normal_forces[0]
+        store.state[0] = np.where(closed & ((P.per_pair.kind == NORMAL) | (fn0 > 0)), STICK, OPEN)
+        store.normal_force[0] = fn0
     if P.nsteps == 0:
         store.a[0] = P.solve_mass(P.load_at(0) - C @ P.v0 - K @ P.u0)
     counts = np.zeros(4, np.int64)
     st_start = np.ascontiguousarray(store.state[0]) if c else np.zeros(0, np.int64)
-    head = tuple(np.ascontiguousarray(x) if isinstance(x, np.ndarray) else x for x in (
-        Lw, P.Ms, P.Cs, P.Ks, P.has_damping, rows, Yw, D, P.kind, P.has_t,
-        P.kf, P.ks, P.gap, P.wsurf, P.fn_grid, P.load_grid, P.load_vecs, P.load_sig, P.load_mode,
-        h, theta, restitution, P.u0, P.v0, st_start, max_pivots, *rest))
+    step = StepMatrices(*(np.ascontiguousarray(x) for x in (Lw, rows, Yw, D)))
+    head = (P.bands, step, P.per_pair, P.loads, h, theta, restitution, P.u0, P.v0, st_start,
+            max_pivots, *rest)
 
     def failure(status, where, more):
         if status == 3:
@@ -274,7 +282,7 @@ def setup(problem: Problem, rest, *, theta: float = 0.5, restitution: float = 0.
                     lemke_pivots=int(counts[1]), contact_solves=int(counts[0]),
                     static_resolves=int(counts[2]), impulse_level_resolutions=0)
 
-    return Prepared(run_moreau_jean, head, store, (counts, *lcp_workspace(c)), failure, report)
+    return Prepared(run_moreau_jean, head, store, (counts, lcp_workspace(c)), failure, report)
 
 
 FAMILY = Family("moreau-jean", setup)

@@ -30,6 +30,7 @@ iterate, a semi-smooth Newton; it converges in a few iterations or the step is r
 """
 from __future__ import annotations
 
+from typing import NamedTuple
 
 import numpy as np
 import scipy.linalg as sla
@@ -41,11 +42,25 @@ from ..driver import Family, Prepared
 from ..loop_parts import (add_columns, gn22_free_step, keep_step, largest_speed, load_at,
                           loop_sizes, project_rows, rest_count)
 from ..problem import NORMAL, Problem, band, check_scalar, reject_continuous_part
+from ..records import StepMatrices
 from ..result import ContactSolverError, allocate
 from .constraint import check_newmark
 
 LAW_SPRING, LAW_ARCTAN = 0, 1  # tangential law codes of the compiled loop
 RESET_SATURATED, RESET_ZERO = 0, 1
+
+
+class ForceLaws(NamedTuple):
+    """The contact laws of families 2 and 3, as the compiled loop takes them."""
+
+    law: int  #: the tangential law: LAW_SPRING (6) or LAW_ARCTAN (3')
+    alpha: float  #: the arctan law's sharpness (time / length)
+    kN: np.ndarray  #: (c,) penalty stiffness of the normal spring (force / length)
+    cN: np.ndarray  #: (c,) its damping (force time / length)
+    kT: np.ndarray  #: (c,) the spring-dashpot law's tangential stiffness k_k
+    cT: np.ndarray  #: (c,) its damping
+    reset: int  #: the anchor after a slip: RESET_SATURATED or RESET_ZERO
+    stick_velocity: float  #: slip speed below which an arctan pair is reported as sticking
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)
@@ -154,13 +169,14 @@ def force_workspace(n: int, c: int):
 # no reference counting (nothing in here allocates): each array argument of a call costs an
 # atomic increment and decrement otherwise, as in the constraint kernel (vibrocontact._kernel)
 @njit(cache=True, error_model="numpy", _nrt=False)
-def run_force_laws(Lfac, Ms, Cs, Ks, has_damping, rows, Y, DA, kind, has_t, kf, gap, wsurf,
-                   fn_grid, load_grid, load_vecs, load_sig, load_mode, dt, beta0, beta1,
-                   u0, v0, a0, phi0, law, alpha, kN, cN, kT, cT, reset, anchor0, newton_tol,
-                   newton_max, stick_velocity, rest_from, rest_tol,
-                   U, V, A, ST, SG, FN, FT, SN, STI, L0, L1, ITERS, plan, keep, ext, ext_step,
-                   pair_tot, pair_cnt, iter_hist, ANCH, wn, wr, wm, wc, wcb, wci):
+def run_force_laws(bands, step, pairs, loads, laws, dt, beta0, beta1, u0, v0, a0, phi0,
+                   anchor0, newton_tol, newton_max, rest_from, rest_tol, saved, ANCH, work):
     """GN22 time loop with contact forces solved by Newton in row space.
+
+    The records (:mod:`vibrocontact.records`): ``bands`` the structure's band matrices,
+    ``step`` GN22's step matrix and its response to the contact rows, ``pairs``, ``loads``,
+    ``laws`` the contact laws (:class:`ForceLaws`), ``saved`` the rows it stores (``ANCH`` the
+    anchors of each saved row); ``work`` the scratch of :func:`force_workspace`.
 
     Returns ``(status, last_step)``: status 0 ok, 1 stopped at rest (after ``rest_from``, all
     speeds below ``rest_tol`` (or 1e-6 of the peak speed when ``rest_tol <= 0``) for three steps,
@@ -168,7 +184,16 @@ def run_force_laws(Lfac, Ms, Cs, Ks, has_damping, rows, Y, DA, kind, has_t, kf, 
     The kept steps are stored as in the constraint loop (:func:`vibrocontact.loop_parts.keep_step`;
     ``L0``, ``L1`` are not written: this family has no multipliers).
     """
-    nsteps, n, c, fn_last = loop_sizes(plan, U, kind, fn_grid)
+    Ms, Cs, Ks, _, has_damping = bands
+    Lfac, rows, Y, DA = step
+    kind, has_t, kf, _, gap, wsurf, _, _, _, _ = pairs
+    law, alpha, kN, cN, kT, cT, reset, stick_velocity = laws
+    U, V, A, ST, SG, FN, FT, SN, STI, ITERS = (saved.U, saved.V, saved.A, saved.ST, saved.SG,
+                                               saved.FN, saved.FT, saved.SN, saved.STI,
+                                               saved.ITERS)
+    wn, wr, wm, wc, wcb, wci = work
+    fn_grid = loads.normal_forces
+    nsteps, n, c, fn_last = loop_sizes(saved, loads)
     m2 = 2 * c
     resting = 0  # consecutive steps at rest
     vpeak = 0.0
@@ -194,13 +219,12 @@ def run_force_laws(Lfac, Ms, Cs, Ks, has_damping, rows, Y, DA, kind, has_t, kf, 
         FN[0, j] = fn_prev[j]
         FT[0, j] = phi0[2 * j + 1]
         ANCH[0, j] = anchor[j]
-    row = keep_step(0, 0, plan, keep, U, ST, SN, STI, ITERS, ext, ext_step, pair_tot, pair_cnt,
-                    iter_hist)
+    row = keep_step(0, 0, saved)
     for k in range(nsteps):
         fk = min(k + 1, fn_last)
         t1 = (k + 1) * dt
-        if load_mode != 0:
-            load_at(k + 1, load_mode, load_grid, load_vecs, load_sig, R)
+        if loads.mode != 0:
+            load_at(k + 1, loads, R)
         gn22_free_step(dt, Lfac, Ms, Cs, Ks, has_damping, a, u, v, R, q0, q1, G, d0)
         project_rows(rows, m2, d0, q0, q1, rfree, rq0, rq1)
         # Newton on phi = F(x(phi), w(phi)), warm-started from the forces at t_n
@@ -293,8 +317,7 @@ def run_force_laws(Lfac, Ms, Cs, Ks, has_damping, rows, Y, DA, kind, has_t, kf, 
                 ST[row, j] = STICK if abs(vs) <= stick_velocity else SLIP
             ANCH[row, j] = anchor[j]
         cur = row
-        row = keep_step(k + 1, row, plan, keep, U, ST, SN, STI, ITERS, ext, ext_step, pair_tot,
-                        pair_cnt, iter_hist)
+        row = keep_step(k + 1, row, saved)
         for r in range(m2):
             phi_prev[r] = phi[r]
         vmax = largest_speed(v)
@@ -313,7 +336,7 @@ def forces_setup(problem: Problem, rest, *, method: str, law: int, beta0: float,
     """Shared set-up of families 2 and 3 (validated options in, the driver's Prepared out)."""
     P = problem
     reject_continuous_part(P, method)
-    beta0, beta1 = check_newmark(P, beta0, beta1, stacklevel=7)  # the caller of integrate
+    beta0, beta1 = check_newmark(P, beta0, beta1)
     newton_tol = check_scalar("newton_tol", newton_tol)
     if not newton_tol > 0:
         raise ValueError(f"newton_tol must be > 0, got {newton_tol}")
@@ -324,11 +347,12 @@ def forces_setup(problem: Problem, rest, *, method: str, law: int, beta0: float,
     cN = _per_pair("normal_damping", normal_damping, c)
     kT = _per_pair("tangent_stiffness", tangent_stiffness, c)
     cT = _per_pair("tangent_damping", tangent_damping, c)
-    normal_pairs = P.kind == NORMAL
+    pairs = P.per_pair
+    normal_pairs = pairs.kind == NORMAL
     if np.any(normal_pairs & (kN <= 0)):
         raise ValueError("contacts with a normal row need normal_stiffness > 0 (the penalty "
                          "spring k_N, force/length)")
-    if law == LAW_SPRING and np.any(P.has_t & (P.kf > 0) & (kT <= 0)):
+    if law == LAW_SPRING and np.any(pairs.has_t & (pairs.kf > 0) & (kT <= 0)):
         raise ValueError("the spring-dashpot law (6) needs tangent_stiffness > 0 (k_k, force/length)")
     b0, b1 = 0.5 * beta0 * dt * dt, beta1 * dt
     M, C, K = P.model.M, P.model.C, P.model.K
@@ -345,7 +369,8 @@ def forces_setup(problem: Problem, rest, *, method: str, law: int, beta0: float,
     anchor0 = x0[1::2].copy()
     phi0 = np.zeros(2 * c)
     if c:
-        contact_forces(x0, w0, 0.0, P.kind, P.has_t, P.kf, P.gap, P.wsurf, P.fn_grid[0], law,
+        contact_forces(x0, w0, 0.0, pairs.kind, pairs.has_t, pairs.kf, pairs.gap, pairs.wsurf,
+                       P.loads.normal_forces[0], law,
                        alpha, kN, cN, kT, cT, anchor0, phi0, np.zeros((2 * c, 2 * c)),
                        np.zeros((2 * c, 2 * c)), np.zeros(c, np.bool_), np.zeros(c, np.int64),
                        np.zeros(c, np.bool_))
@@ -354,12 +379,11 @@ def forces_setup(problem: Problem, rest, *, method: str, law: int, beta0: float,
     store = allocate(P.plan, n, c, multipliers=False, max_iterations=int(newton_max),
                      anchors=True)
     if c:
-        fn0 = np.where(P.kind == NORMAL, -phi0[0::2], P.fn_grid[0])
+        fn0 = np.where(normal_pairs, -phi0[0::2], P.loads.normal_forces[0])
         store.state[0] = np.where(fn0 > 0, STICK, OPEN)
-    head = (Lfac, P.Ms, P.Cs, P.Ks, P.has_damping, rows, Y, DA, P.kind, P.has_t, P.kf, P.gap,
-            P.wsurf, P.fn_grid, P.load_grid, P.load_vecs, P.load_sig, P.load_mode, dt, beta0,
-            beta1, P.u0, P.v0, a0, phi0, law, float(alpha), kN, cN, kT, cT, reset, anchor0,
-            newton_tol, int(newton_max), float(stick_velocity), *rest)
+    laws = ForceLaws(law, float(alpha), kN, cN, kT, cT, reset, float(stick_velocity))
+    head = (P.bands, StepMatrices(np.ascontiguousarray(Lfac), rows, Y, DA), pairs, P.loads, laws,
+            dt, beta0, beta1, P.u0, P.v0, a0, phi0, anchor0, newton_tol, int(newton_max), *rest)
 
     def failure(status, where, more):
         if status == 3:
@@ -376,10 +400,10 @@ def forces_setup(problem: Problem, rest, *, method: str, law: int, beta0: float,
         # stored energy of the contact springs: penalty 1/2 k_N p^2, tangential 1/2 k_T (s - s0)^2
         stored = np.zeros(res.t.size)
         if c:
-            pen = np.clip(res.u @ rows[0::2].T - P.gap, 0.0, None) * normal_pairs
+            pen = np.clip(res.u @ rows[0::2].T - pairs.gap, 0.0, None) * normal_pairs
             stored += 0.5 * (kN * pen**2).sum(axis=1)
             if law == LAW_SPRING:
-                s = res.u @ rows[1::2].T - np.outer(res.t, P.wsurf)
+                s = res.u @ rows[1::2].T - np.outer(res.t, pairs.wsurf)
                 stick = res.state == STICK
                 anchors = store.anchor[:res.t.size]
                 stored += 0.5 * (kT * np.where(stick, s - anchors, 0.0) ** 2).sum(axis=1)
@@ -392,7 +416,7 @@ def forces_setup(problem: Problem, rest, *, method: str, law: int, beta0: float,
                     contact_solver_iterations=newton, lemke_pivots=0,
                     impulse_level_resolutions=0)
 
-    return Prepared(run_force_laws, head, store, (store.anchor, *force_workspace(n, c)),
+    return Prepared(run_force_laws, head, store, (store.anchor, force_workspace(n, c)),
                     failure, report, stored_energy)
 
 
@@ -439,12 +463,12 @@ def setup(problem: Problem, rest, *, beta0: float = 0.5, beta1: float = 0.5,
     Raises ContactSolverError when Newton fails, naming the step.
     """
     if normal_stiffness is None:
-        if np.any(problem.kind == NORMAL):
+        if np.any(problem.per_pair.kind == NORMAL):
             raise ValueError("method='penalty' needs normal_stiffness (k_N, force/length) for "
                              "contacts with a normal row")
         normal_stiffness = 0.0
     if tangent_stiffness is None:
-        if np.any(problem.has_t & (problem.kf > 0)):
+        if np.any(problem.per_pair.has_t & (problem.per_pair.kf > 0)):
             raise ValueError("method='penalty' needs tangent_stiffness (k_k of law (6), "
                              "force/length) for contacts with friction")
         tangent_stiffness = 0.0
