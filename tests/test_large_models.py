@@ -231,3 +231,43 @@ def test_a_100000_dof_bar_sets_up_and_steps():
     assert res.u.shape == (4, n)
     assert np.all(res.u[:, 0] >= -1e-12)  # the wall holds the left node
     assert np.allclose(res.u[-1, n // 2:], -3e-3, rtol=1e-9)  # the far half still flies at -1
+
+
+# ---- the energy check of a step on big models that travel far -----------------------------------
+
+def test_energy_change_keeps_its_digits_where_the_energies_cancel():
+    """A bar's strain energy does not see a rigid translation (K 1 = 0), so E(u1 + s) - E(u0 + s)
+    is E(u1) - E(u0). For a 3000-DOF bar translated by s = 0.2 the difference of the two
+    energies loses most of its digits to the cancellation in u K u; the change computed as such
+    (``_kernel.energy_change``) keeps them."""
+    n = 3000
+    M, K = fe.bar_model(n - 1, sparse=True)
+    Ms, Ks = (vc.problem.band(a, 1) for a in (M, K))
+    rng = np.random.default_rng(3)
+    u0, v0 = 1e-4 * rng.standard_normal(n), rng.standard_normal(n)
+    u1, v1 = u0 + 1e-3 * v0, v0 + 1e-3 * rng.standard_normal(n)
+    exact = _kernel.band_energy(Ms, Ks, u1, v1) - _kernel.band_energy(Ms, Ks, u0, v0)
+    shift = np.full(n, 0.2)
+    moved = _kernel.energy_change(Ms, Ks, u0 + shift, v0, u1 + shift, v1)
+    naive = (_kernel.band_energy(Ms, Ks, u1 + shift, v1)
+             - _kernel.band_energy(Ms, Ks, u0 + shift, v0))
+    scale = _kernel.band_energy(Ms, Ks, u1, v1)
+    assert abs(moved - exact) <= 1e-13 * scale
+    assert abs(naive - exact) > 1e3 * abs(moved - exact)  # what the check used to compare
+    assert _kernel.energy_change(Ms, Ks, u0, v0, u1, v1) == pytest.approx(exact, rel=1e-9)
+
+
+@pytest.mark.parametrize("dofs, dt", [(1000, 1e-4), (3000, 1e-3), (3000, 1e-4)])
+def test_a_big_bar_on_a_wall_keeps_the_paper_step_and_does_not_penetrate(dofs, dt):
+    """The bar of ``dofs`` DOFs moving at unit speed onto a wall: every step is the loop's own,
+    accepted by its checks, and the wall is never penetrated. Before the energy check used the
+    change of the energy over the step, its round-off on the translating bar rejected up to 83 %
+    of the steps, and the projections limited by the same energies left penetrations of up to
+    9e-3."""
+    model, contacts = wall_bar(dofs, sparse=True)
+    res = vc.integrate(model, contacts, np.zeros(dofs), np.full(dofs, -1.0), 0.05, dt)
+    assert res.stats["lcp_steps"] == 0 and res.stats["loop_rejections"] == 0
+    assert res.stats["impulse_only_steps"] == 0
+    gaps = np.array([p.normal @ res.u.T - p.gap for p in contacts])
+    assert gaps.max() <= 1e-12
+    assert res.stats["energy_growth"] <= 1e-12

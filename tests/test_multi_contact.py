@@ -189,15 +189,8 @@ def test_landing_outputs_reading_rule():
     assert out["final_position"] == pytest.approx(0.1, rel=1e-9)
 
 
-PENETRATION_DEFECT = pytest.mark.xfail(
-    reason="known defect: at 8 pairs, after a step solved on the impulse level alone at "
-           "t = 0.335 (its projection onto the floor limited to add no energy), a penetration "
-           "of up to 3.9e-6 stays for 266 steps", strict=True)
-
-
-@pytest.mark.parametrize("pairs, method", [
-    pytest.param(8, "constraint", marks=PENETRATION_DEFECT), (16, "constraint"),
-    (8, "moreau-jean"), (16, "moreau-jean")])
+@pytest.mark.parametrize("pairs, method", [(8, "constraint"), (16, "constraint"),
+                                           (8, "moreau-jean"), (16, "moreau-jean")])
 def test_frame_landing_runs_and_lands(pairs, method):
     """The frame lands, rebounds a little, slides to a stop: no solver error, no warning, no
     penetration, the rebound is below the drop height and the final position is short of the

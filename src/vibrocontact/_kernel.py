@@ -252,17 +252,38 @@ def band_energy(Ms, Ks, u, v):
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)
+def energy_change(Ms, Ks, u0, v0, u1, v1):
+    """``E(u1, v1) - E(u0, v0)`` (:func:`band_energy`), as ``(v1 - v0) M (v1 + v0) / 2 +
+    (u1 - u0) K (u1 + u0) / 2``: equal in exact arithmetic (M, K symmetric), but without the
+    cancellation of ``u K u`` in a structure that has moved far as a rigid body. That
+    cancellation has a round-off of about ``n eps |u| |K| |u|``, which grows with the DOFs and
+    the travel: on a 3000-DOF bar translated by 0.2 it exceeded the energy check's 1e-10 and
+    made it reject correct steps (and the projection onto the surfaces stop short)."""
+    n = u0.shape[0]
+    e = 0.0
+    for j in range(n):
+        e += (Ms[0, j] * (v1[j] - v0[j]) * (v1[j] + v0[j])
+              + Ks[0, j] * (u1[j] - u0[j]) * (u1[j] + u0[j]))
+    for d in range(1, Ms.shape[0]):
+        for j in range(n - d):
+            k = j + d
+            e += (Ms[d, j] * ((v1[k] - v0[k]) * (v1[j] + v0[j])
+                              + (v1[j] - v0[j]) * (v1[k] + v0[k]))
+                  + Ks[d, j] * ((u1[k] - u0[k]) * (u1[j] + u0[j])
+                                + (u1[j] - u0[j]) * (u1[k] + u0[k])))
+    return 0.5 * e
+
+
+@njit(cache=True, error_model="numpy", _nrt=False)
 def step_is_physical(energy_only, c, n, kind, frictional, st, st_prev, graze, gap, rq0, rfree, b0,
                      umax, rnorm, S, ks, kfe, kfe_n, fn_prev, fn1, dt, gam, u, v, a, q0, q1, dfree,
                      Y, Z, lam0, lam1, Ms, Ks, R, R_prev, unew, vnew, ufree, vfree, dnew, passive,
-                     vrow, rv, e0_known, e0_given):
-    """The checks of a step's answer: returns ``(code, e1)``, code 0 passed, else the failed
-    check (1 selection, 2 cone, 3 displacement, 4 energy; the step's LCP then decides), and e1
-    the energy at t+dt (passive systems; else 0).
+                     vrow, rv):
+    """The checks of a step's answer: returns 0 passed, else the failed check (1 selection,
+    2 cone, 3 displacement, 4 energy; the step's LCP then decides).
 
     The state at t+dt is computed here once (``unew``, ``vnew`` and the increment ``dnew``) and
-    reused by the step's update when the answer is taken as it is; ``e0_known``: the energy at
-    t_n is ``e0_given`` (the previous step's e1), not recomputed. ``energy_only``: the energy
+    reused by the step's update when the answer is taken as it is. ``energy_only``: the energy
     check alone (an LCP's answer, which meets the others by construction).
 
     * a pair the step closes is one the free motion (no contact force at t+dt) makes penetrate;
@@ -270,7 +291,8 @@ def step_is_physical(energy_only, c, n, kind, frictional, st, st_prev, graze, ga
     * no DOF moves further than 1.5 x its velocities (before, after, free) and accelerations
       over the step allow;
     * a passive system (no belt, no continuous part (20)) gains no energy: the energy at t+dt
-      minus the load's work over the step is at most the energy at t_n, to 1e-10 relative, plus
+      minus the load's work over the step is at most the energy at t_n (the change computed as
+      such, :func:`energy_change`), to 1e-10 of the energies, plus
       for frictional pairs a second-order allowance (friction impulse x change of the slip speed
       over the step / 2). ``passive``: 0 not passive (no energy check), 2 the trapezoidal rule
       (``beta0 = beta1 = 1/2``, which conserves the balance of a free step exactly), 1 another
@@ -285,7 +307,7 @@ def step_is_physical(energy_only, c, n, kind, frictional, st, st_prev, graze, ga
             if st_prev[j] == OPEN:
                 tol_x = 1e-10 * (abs(gap[j]) + umax * rnorm[2 * j]) + 1e-300
                 if rq0[2 * j] + b0 * rfree[2 * j] - gap[j] < -tol_x:
-                    return 1, 0.0
+                    return 1
             sn = S[2 * j]
         else:
             sn = dt * ((1.0 - gam) * fn_prev[j] + gam * fn1[j])
@@ -293,7 +315,7 @@ def step_is_physical(energy_only, c, n, kind, frictional, st, st_prev, graze, ga
             # |k_f(v)|: on the falling branch of (20) below zero the friction drives the slip
             kmax = max(ks[j], max(abs(kfe[j]), abs(kfe_n[j])))
             if abs(S[2 * j + 1]) > kmax * abs(sn) * (1.0 + 1e-9) + 1e-300:
-                return 2, 0.0
+                return 2
     m2 = 2 * c
     for i in range(n):
         du = dfree[i]
@@ -312,25 +334,27 @@ def step_is_physical(energy_only, c, n, kind, frictional, st, st_prev, graze, ga
         bound = (dt * (abs(v[i]) + abs(vnew[i]) + abs(vfree[i]))
                  + dt * dt * (abs(a[i]) + abs(a[i] + dfree[i])))
         if abs(unew[i] - u[i]) > 1.5 * bound + 1e-12 * (abs(u[i]) + umax) + 1e-300:
-            return 3, 0.0
-    e1 = 0.0
+            return 3
     if passive != 0:
-        e0 = e0_given if e0_known else band_energy(Ms, Ks, u, v)
+        # the changes of the energy over the step, computed as changes (energy_change); the
+        # energies themselves set the scale of round-off only (the free step's too: a
+        # structure held at rest has e0 = e1 = 0 up to it)
+        de1 = energy_change(Ms, Ks, u, v, unew, vnew)
+        def_ = energy_change(Ms, Ks, u, v, ufree, vfree)
         e1 = band_energy(Ms, Ks, unew, vnew)
+        e0 = e1 - de1
+        ef = e0 + def_
         w = 0.0
         for i in range(n):
             w += 0.5 * (R_prev[i] + R[i]) * (unew[i] - u[i])
-        # the free step's energy sets the scale of round-off (a structure held at rest has
-        # e0 = e1 = 0 up to it)
-        ef = band_energy(Ms, Ks, ufree, vfree)
-        ref = e0
+        ref = 0.0  # the balance E - W may not rise over the step
         if passive == 1:
-            # the balance E - W: at most that of t_n, or that of the free step (GN22 other than
-            # the trapezoidal rule does not conserve the free energy exactly)
+            # ... or not beyond that of the free step (GN22 other than the trapezoidal rule
+            # does not conserve the free energy exactly)
             wf = 0.0
             for i in range(n):
                 wf += 0.5 * (R_prev[i] + R[i]) * (ufree[i] - u[i])
-            ref = max(e0, ef - wf)
+            ref = max(0.0, def_ - wf)
         scale = max(max(abs(e0), abs(ef)), max(abs(w), abs(e1)))
         # friction at a state change of a pair in contact (a stop, a breakaway, a reversal
         # inside the step) may move the balance by a second-order amount: the friction impulse
@@ -340,9 +364,9 @@ def step_is_physical(energy_only, c, n, kind, frictional, st, st_prev, graze, ga
         for j in range(c):
             if frictional[j] and st[j] != OPEN and st_prev[j] != OPEN:
                 allow += 0.5 * abs(S[2 * j + 1]) * abs(vrow[2 * j + 1] - rv[2 * j + 1])
-        if e1 - w > ref + 1e-10 * scale + allow:
-            return 4, e1
-    return 0, e1
+        if de1 - w > ref + 1e-10 * scale + allow:
+            return 4
+    return 0
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)
@@ -390,10 +414,9 @@ def place_on_surfaces(c, n, kind, gap, rows, rnorm, Z, DM, Ms, Ks, R, R_prev, u_
         du[i] = s
     frac = 1.0
     if passive != 0:
-        e_n = band_energy(Ms, Ks, u_n, v_n)
-        e_1 = band_energy(Ms, Ks, u, v)
+        rise = energy_change(Ms, Ks, u_n, v_n, u, v)  # of the balance E - W over the step
         for i in range(n):
-            e_1 -= 0.5 * (R_prev[i] + R[i]) * (u[i] - u_n[i])
+            rise -= 0.5 * (R_prev[i] + R[i]) * (u[i] - u_n[i])
             Ku[i] = 0.0
             Kdu[i] = 0.0
         band_matvec_add(Ks, u, 1.0, Ku)
@@ -403,7 +426,7 @@ def place_on_surfaces(c, n, kind, gap, rows, rnorm, Z, DM, Ms, Ks, R, R_prev, u_
         for i in range(n):
             lin += (Ku[i] - 0.5 * (R_prev[i] + R[i])) * du[i]
             quad += 0.5 * du[i] * Kdu[i]
-        room = max(e_n - e_1, 0.0)  # the balance may rise to that of t_n, not beyond
+        room = max(-rise, 0.0)  # the balance may rise to that of t_n, not beyond
         if lin + quad > room:
             if quad > 0.0:
                 frac = (-lin + np.sqrt(lin * lin + 4.0 * quad * room)) / (2.0 * quad)
@@ -946,13 +969,13 @@ def active_set(umax, c, dt, b0, b1, gam, max_iter, paper_step, events, step, mas
 
 
 @njit(cache=True, error_model="numpy", _nrt=False, inline="always")
-def resolve_step(counts, umax, use_lcp, attempt, e_valid, e_last, e_end, n, c, dt, b0, b1, gam,
-                 paper_step, events, passive, bands, step, mass, pairs, li, rest):
+def resolve_step(counts, umax, use_lcp, attempt, n, c, dt, b0, b1, gam, paper_step, events,
+                 passive, bands, step, mass, pairs, li, rest):
     """The loop's answer checked (:func:`step_is_physical`), else the step's LCPs
     (:func:`lcp_step`, then :func:`impulse_step`), and a loaded pair that opens released at
-    t_n for a redo. Returns ``(status, released, lcp_used, end_known, e_end)``: status 0 or
+    t_n for a redo. Returns ``(status, released, lcp_used, end_known)``: status 0 or
     the run's status code (2, 3, 5), released True when the step must be redone, end_known
-    True when the check computed the state at t+dt, and e_end its energy."""
+    True when the check computed the state at t+dt."""
     (lf, Mm, T, fv, iv, a, u, v, dfree, R, q0, q1, f_prev, lam0, lam1, rfree, rq0, rq1, rv, ru,
      vrow, S, rnorm, sg_prev, fn_prev, sg, fn1, kfe, kfe_n, st_prev, st, frictional, graze,
      u_end, v_end, u_fr, v_fr, R_prev, d_end) = rest
@@ -962,7 +985,7 @@ def resolve_step(counts, umax, use_lcp, attempt, e_valid, e_last, e_end, n, c, d
     kind, kf, ks, gap, wsurf = pairs.kind, pairs.kf, pairs.ks, pairs.gap, pairs.wsurf
     end_known = False  # the checked state at t+dt (u_end, v_end, d_end) is the step's
     if use_lcp and paper_step == 1:
-        return 3, False, use_lcp, False, e_end  # the paper's loop alone: its failure ends the run
+        return 3, False, use_lcp, False  # the paper's loop alone: its failure ends the run
     # a loaded pair that opens: the step is redone below with its release at t_n, and
     # the redone step is the one checked
     releasing = False
@@ -977,11 +1000,10 @@ def resolve_step(counts, umax, use_lcp, attempt, e_valid, e_last, e_end, n, c, d
         # the loop's answer must be physical: a pair it closes is one the free motion
         # makes penetrate, friction inside the cone, no energy created, no DOF moved
         # further than its motion over the step allows; else the step's LCP decides
-        failed, e_end = step_is_physical(
+        failed = step_is_physical(
             use_lcp, c, n, kind, frictional, st, st_prev, graze, gap, rq0, rfree, b0, umax,
             rnorm, S, ks, kfe, kfe_n, fn_prev, fn1, dt, gam, u, v, a, q0, q1, dfree, Y, Z,
-            lam0, lam1, Ms, Ks, R, R_prev, u_end, v_end, u_fr, v_fr, d_end, passive, vrow, rv,
-            e_valid, e_last)
+            lam0, lam1, Ms, Ks, R, R_prev, u_end, v_end, u_fr, v_fr, d_end, passive, vrow, rv)
         end_known = failed == 0
         if failed != 0:
             use_lcp = True
@@ -1002,11 +1024,11 @@ def resolve_step(counts, umax, use_lcp, attempt, e_valid, e_last, e_end, n, c, d
         if paper_step == 0 and ok and not releasing:
             # the energy check alone: the LCP meets the others by construction (and a
             # failed earlier check must not hide an energy rise)
-            failed, e_end = step_is_physical(
+            failed = step_is_physical(
                 use_lcp, c, n, kind, frictional, st, st_prev, graze, gap, rq0, rfree, b0,
                 umax, rnorm, S, ks, kfe, kfe_n, fn_prev, fn1, dt, gam, u, v, a, q0, q1,
                 dfree, Y, Z, lam0, lam1, Ms, Ks, R, R_prev, u_end, v_end, u_fr, v_fr, d_end,
-                passive, vrow, rv, e_valid, e_last)
+                passive, vrow, rv)
             end_known = failed == 0
             if failed == 4:
                 ok = False
@@ -1022,8 +1044,8 @@ def resolve_step(counts, umax, use_lcp, attempt, e_valid, e_last, e_end, n, c, d
                 for j in range(c):
                     if frictional[j] and not (kfe_n[j] >= 0.0 and kfe[j] >= 0.0):
                         # the falling branch of (20) below zero: the paper's breakdown
-                        return 5, False, use_lcp, False, e_end
-                return 2, False, use_lcp, False, e_end
+                        return 5, False, use_lcp, False
+                return 2, False, use_lcp, False
     # a pair that carried force at t_n and opens in this step: its force, still in a_n,
     # would push for half a step after the release and feed energy in.
     # Redo the step with the release at t_n: that force removed from a_n.
@@ -1039,7 +1061,7 @@ def resolve_step(counts, umax, use_lcp, attempt, e_valid, e_last, e_end, n, c, d
                 fn_prev[j] = 0.0
                 st_prev[j] = OPEN
                 released = True
-    return 0, released, lcp_used, end_known, e_end
+    return 0, released, lcp_used, end_known
 
 
 @njit(cache=True, error_model="numpy", _nrt=False, inline="always")
@@ -1163,12 +1185,11 @@ def new_state(end_known, n, c, b0, b1, step, mass, a, u, v, dfree, q0, q1, lam0,
 
 
 @njit(cache=True, error_model="numpy", _nrt=False, inline="always")
-def store_step(counts, row, prev, inside_before, carried, end_known, e_end, vpeak, n, c, dt, gam,
+def store_step(counts, row, prev, inside_before, carried, vpeak, n, c, dt, gam,
                passive, bands, step, mass, pairs, saved, rest):
     """Pairs placed beyond their surfaces projected onto them (:func:`place_on_surfaces`),
     the step written to row ``row`` of the result arrays, the state at t+dt made the state
-    at t_n of the next step. Returns ``(e_valid, e_last, carried, vpeak)``: the energy at
-    t+dt known to the next step's check and its value, a penetration left for the next
+    at t_n of the next step. Returns ``(carried, vpeak)``: a penetration left for the next
     steps, the peak speed so far."""
     (wsf, wsi, a, u, v, G, R, q0, q1, f_prev, lam0, lam1, f_end, S, rnorm, sg_prev, fn_prev,
      sg_acc, fn1, st_prev, st_acc, R_prev) = rest
@@ -1177,8 +1198,6 @@ def store_step(counts, row, prev, inside_before, carried, end_known, e_end, vpea
     U, V, A, ST, SG, FN, FT, SN, STI, L0, L1 = (saved.U, saved.V, saved.A, saved.ST, saved.SG,
                                                saved.FN, saved.FT, saved.SN, saved.STI,
                                                saved.L0, saved.L1)
-    e_valid = end_known and passive != 0
-    e_last = e_end
     if counts[10] + counts[11] != inside_before or carried:
         # pairs placed beyond their gap (mid-step placement, or the impulse level alone):
         # projected onto it in the step that put them there, the positions alone, as far
@@ -1190,7 +1209,6 @@ def store_step(counts, row, prev, inside_before, carried, end_known, e_end, vpea
         if placed == 1 or placed == 2:
             counts[13] += 1
         carried = placed == 2 or placed == 3
-        e_valid = np.bool_(False)
     for i in range(n):
         U[row, i] = u[i]
         V[row, i] = v[i]
@@ -1215,7 +1233,7 @@ def store_step(counts, row, prev, inside_before, carried, end_known, e_end, vpea
     for j in range(c):
         st_prev[j] = st_acc[j]
         sg_prev[j] = sg_acc[j]
-    return e_valid, e_last, carried, vpeak
+    return carried, vpeak
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)
@@ -1274,12 +1292,7 @@ def run(bands, step, mass, pairs, loads, dt, beta0, beta1, u0, v0, a_free0, st_v
     hist_st, acc_hist_st, hist_sg, acc_hist_sg = whi[0], whi[1], whf[0], whf[1]
     turned, theta_turn = li[4], lf[6]
     u_end, v_end, u_fr, v_fr, R_prev, d_end = wn2[0], wn2[1], wn2[2], wn2[3], wn2[4], wn2[5]
-    # e_last: the energy at t_n, known from the previous step's check when e_valid (a bool, not
-    # the literal False: a literal argument would compile the check once more)
-    e_valid = np.bool_(False)
-    e_last = 0.0
     carried = False  # a penetration that the last projection could not remove (energy)
-    e_end = 0.0
     end_known = False
     # 2: passive, trapezoidal rule; 1: passive, another GN22; 0: not passive
     passive = 2 if (beta0 == 0.5 and beta1 == 0.5) else 1
@@ -1340,9 +1353,9 @@ def run(bands, step, mass, pairs, loads, dt, beta0, beta1, u0, v0, a_free0, st_v
                 lam1_known, target, vrow, vtarget, S, rnorm, sg_prev, fn_prev, sg, fn1, kfe,
                 kfe_n, tol_v, st_prev, st, st_vel, frictional, graze, hist_st, hist_sg, turned,
                 theta_turn))
-            status, released, lcp_used, end_known, e_end = resolve_step(counts, umax, use_lcp,
-                attempt, e_valid, e_last, e_end, n, c, dt, b0, b1, gam, paper_step, events,
-                passive, bands, step, mass, pairs, li, (lf, Mm, T, fv, iv, a, u, v, dfree, R, q0,
+            status, released, lcp_used, end_known = resolve_step(counts, umax, use_lcp,
+                attempt, n, c, dt, b0, b1, gam, paper_step, events, passive, bands, step, mass,
+                pairs, li, (lf, Mm, T, fv, iv, a, u, v, dfree, R, q0,
                 q1, f_prev, lam0, lam1, rfree, rq0, rq1, rv, ru, vrow, S, rnorm, sg_prev, fn_prev,
                 sg, fn1, kfe, kfe_n, st_prev, st, frictional, graze, u_end, v_end, u_fr, v_fr,
                 R_prev, d_end))
@@ -1362,8 +1375,8 @@ def run(bands, step, mass, pairs, loads, dt, beta0, beta1, u0, v0, a_free0, st_v
         if not new_state(end_known, n, c, b0, b1, step, mass, a, u, v, dfree, q0, q1, lam0, lam1,
                          f_end, u_end, v_end, d_end):
             return 5, k + 1, -1, counts[2]
-        e_valid, e_last, carried, vpeak = store_step(counts, row, prev, inside_before, carried,
-            end_known, e_end, vpeak, n, c, dt, gam, passive, bands, step, mass, pairs, saved, (wsf,
+        carried, vpeak = store_step(counts, row, prev, inside_before, carried, vpeak, n, c, dt,
+            gam, passive, bands, step, mass, pairs, saved, (wsf,
             wsi, a, u, v, G, R, q0, q1, f_prev, lam0, lam1, f_end, S, rnorm, sg_prev, fn_prev,
             sg_acc, fn1, st_prev, st_acc, R_prev))
         prev = row
