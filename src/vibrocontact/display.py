@@ -376,10 +376,15 @@ def encode_png(pixels) -> bytes:
         raise ValueError("pixels must be an (height, width, 3 or 4) array of uint8, got "
                          f"{pixels.dtype} of shape {pixels.shape}")
     height, width, channels = pixels.shape
-    rows = np.zeros((height, 1 + width * channels), np.uint8)  # column 0: filter type 0
+    rows = np.empty((height, 1 + width * channels), np.uint8)
+    rows[:, 0] = 0  # filter type 0
     target = rows[:, 1:]
     target.shape = (height, width, channels)  # a view (no copy), or an error
-    target[...] = pixels  # one copy, also of a strided array (RGB out of the RGBA buffer)
+    for channel in range(channels):
+        # one copy per channel, also of a strided array (RGB out of the RGBA buffer): numpy
+        # copies a whole (height, width, 3) block pixel by pixel, three bytes at a time,
+        # about eight times slower (4 ms for 800 x 460)
+        target[..., channel] = pixels[..., channel]
     header = struct.pack(">IIBBBBB", width, height, 8, 2 if channels == 3 else 6, 0, 0, 0)
     return (b"\x89PNG\r\n\x1a\n" + _png_chunk(b"IHDR", header)
             + _png_chunk(b"IDAT", zlib.compress(rows, PNG_COMPRESS_LEVEL))
