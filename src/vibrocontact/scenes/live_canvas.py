@@ -255,6 +255,7 @@ class LiveCanvas(FigureCanvasAgg):
         self._base = None  # pixels of the background without its axes (see _tick_layers)
         self._layer_boxes = {}  # id(axis) -> (x0, y0, x1, y1): where its last draw drew
         self._reach = {}  # tick_label_reach at the last check
+        self._reach_key = None  # what that reach was measured at (see _tick_reach)
         self._key = None
         self._room = None
         self._metrics = {}
@@ -302,6 +303,21 @@ class LiveCanvas(FigureCanvasAgg):
                     axis.set_label_coords(0.5, 0.5)
                     self._labels_pinned.add(id(axis))
 
+    def _tick_reach(self, renderer) -> dict:
+        """:func:`tick_label_reach` of the figure, kept in ``self._reach``: measured again
+        only when it can have changed, i.e. the canvas' size or dpi, an axes' place or limits
+        changed, or an axis (``XAxis``, ``YAxis``) is stale (matplotlib marks it so when its
+        ticks, formatter, fonts or visibility change); a move that changes data only keeps
+        it (measuring the tick labels is about a tenth of such a move's draw)."""
+        fig = self.figure
+        key = (renderer.width, renderer.height, fig.dpi,
+               tuple((ax.bbox.bounds, ax.viewLim.bounds) for ax in fig.axes))
+        if key != self._reach_key or any(axis.stale for ax in fig.axes
+                                         for axis in (ax.xaxis, ax.yaxis)):
+            self._reach = tick_label_reach(fig, renderer, self._metrics)
+            self._reach_key = key
+        return self._reach
+
     def _layout_artists(self):
         """Background artists whose size the layout makes room for (outside the axes)."""
         fig = self.figure
@@ -323,7 +339,7 @@ class LiveCanvas(FigureCanvasAgg):
             return "layout"
         digit = _text_size(renderer, "0", mpl.font_manager.FontProperties(
             size=mpl.rcParams["ytick.labelsize"]), self._metrics)[0]
-        self._reach = tick_label_reach(self.figure, renderer, self._metrics)
+        self._tick_reach(renderer)
         if _needs_new_layout(self._room, self._reach, digit):
             return "layout"
         # the tick labels fit the layout's room (checked above): an axis with new limits,
@@ -342,7 +358,8 @@ class LiveCanvas(FigureCanvasAgg):
         if layout or self._room is None:
             self._room = fit_layout(fig, self.labels, renderer)
             self.layouts += 1
-        self._reach = tick_label_reach(fig, renderer, self._metrics)
+        self._reach_key = None  # measured again at the new layout
+        self._tick_reach(renderer)
         renderer.clear()
         layers = self._tick_layers()
         for axis in layers:  # left out of the base, drawn over it

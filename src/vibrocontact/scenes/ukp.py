@@ -203,7 +203,12 @@ def ukp_model(elements: int = DEFAULT_ELEMENTS, kf_fn: float = PAPER_KF_FN, forc
 
     def burst_sine(t):
         t = np.asarray(t, dtype=float)
-        return np.where(t < burst, np.sin(omega * t), 0.0)
+        # the sine only where the burst lasts: on a run's grid that is a few periods of the
+        # hundreds of time units the grid covers (np.where would take the sine of all of it)
+        out = np.zeros(t.shape)
+        inside = t < burst
+        out[inside] = np.sin(omega * t[inside])
+        return out
 
     def steady(t):
         return np.ones_like(np.asarray(t, dtype=float))

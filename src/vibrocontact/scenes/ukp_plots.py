@@ -83,33 +83,46 @@ def plot_fig2(runs, labels=None):
     return fig
 
 
-def _state_bars(run: UKPRun, states, code, y: float):
-    """Rectangles (as vertex lists) of the time spans in which ``states == code``, at row ``y``."""
+def _state_bars(run: UKPRun, states, code, y: float) -> np.ndarray:
+    """Rectangles of the time spans in which ``states == code``, at row ``y``: an array
+    ``(spans, 4, 2)`` of their corners ``(t~, row)``, counter-clockwise from the lower left;
+    a span is at least ``run.dt`` wide."""
     mask = np.concatenate([[False], states == code, [False]])
     edges = np.flatnonzero(np.diff(mask.astype(np.int8)))
-    bars = []
-    for a, b in zip(edges[0::2], edges[1::2]):
-        t0, width = run.t[a], max(run.t[b - 1] - run.t[a], run.dt)
-        bars.append([(t0, y - 0.3), (t0 + width, y - 0.3), (t0 + width, y + 0.3), (t0, y + 0.3)])
+    start, stop = edges[0::2], edges[1::2]
+    t0 = run.t[start]
+    t1 = t0 + np.maximum(run.t[stop - 1] - t0, run.dt)
+    bars = np.empty((start.size, 4, 2))
+    bars[:, (0, 3), 0] = t0[:, None]
+    bars[:, (1, 2), 0] = t1[:, None]
+    bars[:, :2, 1] = y - 0.3
+    bars[:, 2:, 1] = y + 0.3
     return bars
 
 
 _TIMELINE_ROWS = ((1.0, "left"), (0.0, "right"))
 TIME_LABEL = r"time $\tilde t$"
+#: The timeline's bars ``(end, state code)`` in the order they are drawn, and their colours.
+_BAR_KEYS = tuple((end, code) for _, end in _TIMELINE_ROWS for code in (STICK, SLIP))
+_BAR_COLOURS = {STICK: STICK_COLOUR, SLIP: SLIP_COLOUR}
 
 
-def _timeline_axes(ax, xlabel: bool = True):
-    """Empty stick/slip bars on ``ax`` with the timeline's ticks and legend; returns the bars.
+def _timeline_axes(ax, xlabel: bool = True, merged: bool = False):
+    """Empty stick/slip bars on ``ax`` with the timeline's ticks and legend; returns the bars:
+    a dict of one ``PolyCollection`` per ``(end, state code)``, or with ``merged=True`` one
+    collection for all of them (:func:`_set_merged_timeline`: the same pixels, a quarter of
+    the drawing's overhead).
 
     ``xlabel=False`` leaves the time label to the caller (a live view places its own)."""
     from matplotlib.collections import PolyCollection
     from matplotlib.patches import Patch
 
-    bars = {}
-    for y, end in _TIMELINE_ROWS:
-        for code, colour in ((STICK, STICK_COLOUR), (SLIP, SLIP_COLOUR)):
-            bars[end, code] = ax.add_collection(
-                PolyCollection([], facecolors=colour, edgecolors="none"), autolim=False)
+    if merged:
+        bars = ax.add_collection(PolyCollection([], edgecolors="none"), autolim=False)
+    else:
+        bars = {key: ax.add_collection(PolyCollection([], facecolors=_BAR_COLOURS[key[1]],
+                                                      edgecolors="none"), autolim=False)
+                for key in _BAR_KEYS}
     ax.set_yticks([0, 1], ["right end", "left end"])
     if xlabel:
         ax.set_xlabel(TIME_LABEL)
@@ -134,6 +147,17 @@ def _timeline_verts(run: UKPRun) -> dict:
 def _set_timeline(bars, run: UKPRun):
     for key, verts in _timeline_verts(run).items():
         bars[key].set_verts(verts)
+
+
+def _set_merged_timeline(bars, verts: dict) -> None:
+    """Show the rectangles ``verts`` (:func:`_timeline_verts`) in the one collection ``bars``
+    of ``_timeline_axes(..., merged=True)``: drawn in the order of :data:`_BAR_KEYS`, as the
+    four collections of the unmerged timeline are."""
+    from matplotlib.colors import to_rgba_array
+
+    bars.set_verts(np.concatenate([verts[key] for key in _BAR_KEYS]))
+    bars.set_facecolor(np.repeat(to_rgba_array([_BAR_COLOURS[code] for _, code in _BAR_KEYS]),
+                                 [len(verts[key]) for key in _BAR_KEYS], axis=0))
 
 
 def plot_timeline(run: UKPRun, ax=None):
@@ -497,7 +521,7 @@ class ReplayView:
         # above the axes, where no curve runs under it
         ax.legend(fontsize=8, ncol=3, loc="lower left", bbox_to_anchor=(0.0, 1.0),
                   borderaxespad=0.5)
-        self.bars = _timeline_axes(ax2, xlabel=False)
+        self.bars = _timeline_axes(ax2, xlabel=False, merged=True)
         self.labels = [axis_label(ax, "y", "right end"), axis_label(ax2, "x", TIME_LABEL)]
         ax.yaxis.set_major_locator(MaxNLocator(TICK_BINS))
         # the time axis runs from 0 to a round time after the run's end (time_range), and
@@ -545,8 +569,7 @@ class ReplayView:
                 line.set_data([], [])
             if self.burst.get_visible():
                 self.burst.set_visible(False)
-            for bar in self.bars.values():
-                bar.set_verts([])
+            self.bars.set_verts([])
             self.message.set_text(run)
         else:
             self.message.set_text("")
@@ -562,8 +585,7 @@ class ReplayView:
                 self.stop.set_data([run.stop[0]], [run.stop[1]])
             else:
                 self.stop.set_data([], [])
-            for key, bar in self.bars.items():
-                bar.set_verts(run.bars[key])
+            _set_merged_timeline(self.bars, run.bars)
             span = time_range(run.t_end)
             if ax.get_xlim() != span:
                 ax.set_xlim(span)  # shared by the timeline
