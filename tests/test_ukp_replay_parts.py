@@ -3,6 +3,7 @@ the burst's drive signal, the stick/slip bars (one collection for all four kinds
 live canvas' tick-label measure (kept while only data move)."""
 
 import math
+import sys
 
 import matplotlib
 
@@ -115,3 +116,80 @@ def test_the_tick_label_reach_is_measured_again_only_when_an_axis_changed(monkey
     vd.figure_png(view.figure)
     assert len(calls) > again
     assert not np.array_equal(np.asarray(view.figure.canvas.buffer_rgba()), wide)
+
+
+_TIMINGS = ("wall_time", "setup_time", "us_per_step")
+
+
+def _equal(x, y) -> bool:
+    return x == y or (isinstance(x, float) and math.isnan(x) and math.isnan(y))
+
+
+def _same_run(a, b) -> None:
+    """Bit-for-bit the same run (all but the timings)."""
+    for name in ("t", "u", "v", "a", "state", "slip_sign", "normal_force", "tangent_force",
+                 "normal_impulse", "tangent_impulse", "iterations", "u_min", "u_max"):
+        x, y = np.asarray(getattr(a.result, name)), np.asarray(getattr(b.result, name))
+        assert x.shape == y.shape and np.array_equal(x.view(np.uint8), y.view(np.uint8)), name
+    assert a.result.status == b.result.status
+    assert a.result.stats.keys() == b.result.stats.keys()
+    for key in a.result.stats.keys() - set(_TIMINGS):
+        assert _equal(a.result.stats[key], b.result.stats[key]), key
+    for name in ("psi_max", "t_max", "rest_time", "final_displacement", "at_rest", "started",
+                 "forced_stick_steps", "stick_intervals"):
+        assert _equal(getattr(a, name), getattr(b, name)), name
+    assert a.parameters == b.parameters
+
+
+@pytest.mark.parametrize("parameters, rest_by, used", [
+    ({}, 150.0, True),                       # at rest by the guess: the shorter grid is kept
+    ({}, 60.0, False),                       # not yet at rest: run again to the cap
+    ({"force": 0.0, "periods": 1}, 80.0, True),
+    ({"gamma": 100.0}, 150.0, True),         # the falling branch of (20), warnings recorded
+    ({"gamma": 60.0, "velocity_scale": 0.1}, 150.0, None),  # a runaway slide overflows
+    ({"elements": 3, "alpha": 0.5}, 1e4, False),  # beyond the cap: the one run to the cap
+])
+def test_a_guess_of_the_rest_time_gives_the_same_run(parameters, rest_by, used, monkeypatch):
+    module = sys.modules["vibrocontact.scenes.ukp"]
+    ends = []
+    integrate = module.integrate
+
+    def recorded(model, contacts, u0, v0, t_end, dt, **options):
+        ends.append(t_end)
+        return integrate(model, contacts, u0, v0, t_end, dt, **options)
+
+    plain = ukp(**parameters)
+    monkeypatch.setattr(module, "integrate", recorded)
+    guessed = ukp(**parameters, rest_by=rest_by)
+    _same_run(plain, guessed)
+    cap = plain.parameters["max_time"]
+    if used is None:  # the overflow, found by halving the cap, is the same
+        assert plain.parameters["overflowed"] and ends[0] == rest_by
+    elif used:
+        assert ends == [rest_by] and guessed.result.t.size == plain.result.t.size
+    elif rest_by < cap:
+        assert ends == [rest_by, cap]
+    else:
+        assert ends == [cap]
+
+
+def test_the_replay_view_guesses_the_rest_time_from_its_last_run(monkeypatch):
+    guesses = []
+    simulate = ukp_plots._simulate_replay
+
+    def recorded(**values):
+        guesses.append(values["rest_by"])
+        return simulate(**values)
+
+    monkeypatch.setattr(ukp_plots, "_simulate_replay", recorded)
+    view = ukp_plots.ReplayView()
+    first = view.simulate()
+    assert guesses == [None]
+    view.simulate(force_ratio=0.55)
+    assert guesses[1] == ukp_plots.REPLAY_REST_GUESS * first.t_end
+    # what a fresh view (no guess) shows at the same values
+    again = ukp_plots.ReplayView().simulate(force_ratio=0.55)
+    assert guesses[2] is None
+    moved = view.simulate(force_ratio=0.55)  # the guessed run, kept
+    for name in ("t", "end_displacement", "end_velocity", "mean_velocity"):
+        assert np.array_equal(getattr(again, name), getattr(moved, name))

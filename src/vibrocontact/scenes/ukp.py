@@ -284,7 +284,7 @@ def ukp(elements: int = DEFAULT_ELEMENTS, kf_fn: float = PAPER_KF_FN, force=None
         steps_per_period: int = DEFAULT_STEPS_PER_PERIOD, dt: float | None = None,
         max_time: float | None = None, hold: float | None = None,
         rest_velocity: float = DEFAULT_REST_VELOCITY, max_retries: int = 8,
-        drive_sign: int = 1) -> UKPRun:
+        drive_sign: int = 1, rest_by: float | None = None) -> UKPRun:
     """Simulate one step of the UKP: the burst, then free motion until the rod is at rest.
 
     Model parameters as in :func:`ukp_model` (paper's dimensionless units; defaults: the
@@ -302,6 +302,13 @@ def ukp(elements: int = DEFAULT_ELEMENTS, kf_fn: float = PAPER_KF_FN, force=None
     max_retries : if the integrator's active-set loop cycles (a known limitation when both
         ends reverse their slip in the same step), repeat the run up to this many times with
         ``dt`` shortened by 0.1 %, 0.2 %, ...; the count is ``parameters["retries"]``.
+    rest_by : a time ``t~`` by which the rod is expected to be at rest (e.g. the end of a run
+        at nearby parameters), or None. The run is then integrated to ``rest_by`` first, and
+        again to ``max_time`` only if the rod has not come to rest by then. The result is the
+        same either way (a step depends only on the steps before it, not on where the grid
+        ends); a good guess saves setting up the grid to the cap (allocating its storage,
+        tabulating the load on it: a few ms of a 30 ms run), a bad one costs the discarded
+        first run.
 
     Returns a :class:`UKPRun` with the step ``psi_max``, ``t_max`` and the histories.
     """
@@ -330,8 +337,18 @@ def ukp(elements: int = DEFAULT_ELEMENTS, kf_fn: float = PAPER_KF_FN, force=None
                 warnings.simplefilter("always" if gamma else "default", EnergyGrowthWarning)
                 # a breakdown is a runaway slide (the literal (20) falls without bound): its
                 # energy diagnostics overflow; the run is reported as not at rest instead
-                result = integrate(model, contacts, np.zeros(n), np.zeros(n), max_time, dt,
-                                   stop_at_rest=burst, rest_velocity=rest_velocity)
+                result = None
+                if rest_by is not None and burst < rest_by < max_time:
+                    # its warnings kept apart: if it is not used, the longer run gives its own
+                    with warnings.catch_warnings(record=True) as first_caught:
+                        first = integrate(model, contacts, np.zeros(n), np.zeros(n), rest_by,
+                                          dt, stop_at_rest=burst, rest_velocity=rest_velocity)
+                    if first.status == 1:  # at rest: the run to max_time stops at that step
+                        result = first
+                        caught.extend(first_caught)
+                if result is None:
+                    result = integrate(model, contacts, np.zeros(n), np.zeros(n), max_time,
+                                       dt, stop_at_rest=burst, rest_velocity=rest_velocity)
             energy_growth = any(issubclass(w.category, EnergyGrowthWarning) for w in caught)
             for w in caught:  # pass on everything that is not expected here
                 if not (gamma and issubclass(w.category, EnergyGrowthWarning)):

@@ -416,12 +416,14 @@ REPLAY_CONTROLS = dict(
 
 
 def _simulate_replay(elements, kf_fn, force_ratio, omega, periods, alpha, gamma, damping,
-                     damping_form, velocity_scale):
-    """The run of :func:`replay`, or the message that says why there is none."""
+                     damping_form, velocity_scale, rest_by=None):
+    """The run of :func:`replay`, or the message that says why there is none. ``rest_by``:
+    a guess of when the rod is at rest (:func:`~vibrocontact.scenes.ukp.ukp`; the run is the
+    same with any guess)."""
     try:
         return ukp(elements=int(elements), kf_fn=kf_fn, force=force_ratio * kf_fn, omega=omega,
                    periods=periods, alpha=alpha, gamma=gamma, damping=damping,
-                   damping_form=damping_form, velocity_scale=velocity_scale)
+                   damping_form=damping_form, velocity_scale=velocity_scale, rest_by=rest_by)
     except (ValueError, ContactSolverError, FloatingPointError) as error:
         # a widget must not die on one bad combination of sliders
         return f"no result for these values: {error}"
@@ -443,6 +445,10 @@ def time_range(t_end: float) -> tuple[float, float]:
 #: Runs a :class:`ReplayView` keeps, most recent first (only what it shows: about 0.4 MB a
 #: run at the defaults): a slider moved back to a value it had costs the render only.
 REPLAY_KEPT_RUNS = 32
+#: A :class:`ReplayView` guesses that a run is at rest by this many times the end of the
+#: last run that came to rest (``rest_by`` of :func:`~vibrocontact.scenes.ukp.ukp`: a slider
+#: moved a step changes that end by a few per cent; a wrong guess costs a discarded run).
+REPLAY_REST_GUESS = 1.5
 
 
 @dataclass(frozen=True)
@@ -499,7 +505,9 @@ class ReplayView:
     canvas alone. ``simulate`` and ``draw`` are the two halves of a call (for timing them apart).
     The view keeps what it showed of the last :data:`REPLAY_KEPT_RUNS` runs, so a slider
     moved back to an earlier value is drawn without simulating again (``kept_runs_used``
-    counts those moves; the text line then says that the run was kept).
+    counts those moves; the text line then says that the run was kept). A new run is first
+    integrated to :data:`REPLAY_REST_GUESS` times the end of the last one that came to rest
+    (``rest_by`` of :func:`~vibrocontact.scenes.ukp.ukp`: the same run, on a shorter grid).
     """
 
     def __init__(self, figure=None):
@@ -537,6 +545,7 @@ class ReplayView:
             else None
         self._kept = OrderedDict()
         self.kept_runs_used = 0
+        self._rest_end = None  # t~ at which the last run that came to rest stopped
 
     def simulate(self, **values):
         """What the view shows of the scene's run at ``values`` (those of :func:`replay`): a
@@ -550,7 +559,10 @@ class ReplayView:
             if isinstance(shown, ShownRun):
                 return replace(shown, text=f"{shown.text}, kept from an earlier move")
             return shown
-        run = _simulate_replay(**values)
+        guess = None if self._rest_end is None else REPLAY_REST_GUESS * self._rest_end
+        run = _simulate_replay(**values, rest_by=guess)
+        if isinstance(run, UKPRun) and run.at_rest:
+            self._rest_end = float(run.t[-1])
         shown = run if isinstance(run, str) else ShownRun.of(run)
         self._kept[key] = shown
         if len(self._kept) > REPLAY_KEPT_RUNS:
