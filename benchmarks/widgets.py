@@ -9,7 +9,7 @@ medians over the moves, in ms:
 * simulate: the scene's run (``view.simulate``);
 * update: moving the data of the existing artists (``view.draw``);
 * render: the PNG of the figure (``display.figure_png``: the view's ``LiveCanvas`` redraws
-  the moving artists over its kept background, then Pillow encodes the pixels);
+  the moving artists over its kept background, then ``display.encode_png`` encodes the pixels);
 * total: the whole callback, measured separately through the widget (wall time), and its
   CPU time ("cpu", ``time.process_time``: on a machine shared with other work, the wall time
   grows with the load, the CPU time much less);
