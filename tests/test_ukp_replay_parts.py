@@ -193,3 +193,23 @@ def test_the_replay_view_guesses_the_rest_time_from_its_last_run(monkeypatch):
     moved = view.simulate(force_ratio=0.55)  # the guessed run, kept
     for name in ("t", "end_displacement", "end_velocity", "mean_velocity"):
         assert np.array_equal(getattr(again, name), getattr(moved, name))
+
+
+def test_the_kept_rod_matrices_are_those_of_their_arguments_and_bounded():
+    module = sys.modules["vibrocontact.scenes.ukp"]
+    kept = module._kept_rod_matrices
+    first = kept(4, 0.1, "mass")
+    assert kept(4, 0.1, "mass") is first  # unchanged arguments: the same, kept matrices
+    for a, b in zip(first, module.rod_matrices(4, 0.1, "mass")):
+        assert np.array_equal(a.view(np.uint8), b.view(np.uint8))
+        assert not a.flags.writeable  # no caller can change what the next model gets
+    # each argument changes the matrices
+    for other in (kept(5, 0.1, "mass"), kept(4, 0.2, "mass"), kept(4, 0.1, "stiffness")):
+        assert any(a.shape != b.shape or not np.array_equal(a, b) for a, b in zip(first, other))
+    for elements in range(1, 3 * module.ROD_MATRICES_KEPT):
+        kept(elements, 0.1, "mass")
+    assert kept.cache_info().currsize <= module.ROD_MATRICES_KEPT
+    # a model built from them is the one built from new matrices
+    model = ukp_model(elements=4)[0]
+    M, K, C = module.rod_matrices(4)
+    assert np.array_equal(model.M, M) and np.array_equal(model.K, K) and np.array_equal(model.C, C)

@@ -23,6 +23,7 @@ the left end and ``-P`` on the right (eq. 17). Friction on each end opposes that
 """
 from __future__ import annotations
 
+import functools
 import itertools
 import math
 import time
@@ -151,6 +152,20 @@ def rod_matrices(elements: int, damping: float = DEFAULT_DAMPING, damping_form: 
     return transducer.dimensionless_rod(int(elements), damping, damping_form)
 
 
+#: Rod matrices :func:`ukp_model` keeps (a slider move that leaves the model's size and
+#: damping alone builds the same ones again): at most this many, least recently used out.
+ROD_MATRICES_KEPT = 16
+
+
+@functools.lru_cache(maxsize=ROD_MATRICES_KEPT)
+def _kept_rod_matrices(elements: int, damping: float, damping_form: str):
+    """:func:`rod_matrices`, read-only (shared by every model built with these arguments)."""
+    matrices = rod_matrices(elements, damping, damping_form)
+    for a in matrices:
+        a.flags.writeable = False
+    return matrices
+
+
 def friction_velocity_factor(velocity_scale: float, beta: float = 10.0) -> float:
     """``beta`` of (20) in 1/velocity units of this scene: ``beta * velocity_scale``."""
     return beta * velocity_scale
@@ -195,7 +210,7 @@ def ukp_model(elements: int = DEFAULT_ELEMENTS, kf_fn: float = PAPER_KF_FN, forc
     if not friction_coefficient > 0:
         raise ValueError(f"friction_coefficient must be > 0, got {friction_coefficient!r}")
     force = kf_fn / 2 if force is None else float(force)
-    M, K, C = rod_matrices(elements, damping, damping_form)
+    M, K, C = _kept_rod_matrices(elements, damping, damping_form)
     n = M.shape[0]
     left, right = np.zeros(n), np.zeros(n)
     left[0], right[-1] = 1.0, 1.0
