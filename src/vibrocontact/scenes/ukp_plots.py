@@ -110,8 +110,8 @@ _BAR_COLOURS = {STICK: STICK_COLOUR, SLIP: SLIP_COLOUR}
 def _timeline_axes(ax, xlabel: bool = True, merged: bool = False):
     """Empty stick/slip bars on ``ax`` with the timeline's ticks and legend; returns the bars:
     a dict of one ``PolyCollection`` per ``(end, state code)``, or with ``merged=True`` one
-    collection for all of them (:func:`_set_merged_timeline`: the same pixels, a quarter of
-    the drawing's overhead).
+    collection for all of them (:func:`_set_merged_timeline`: the same pixels, one
+    collection's drawing overhead instead of four).
 
     ``xlabel=False`` leaves the time label to the caller (a live view places its own)."""
     from matplotlib.collections import PolyCollection
