@@ -193,6 +193,10 @@ def test_the_replay_view_guesses_the_rest_time_from_its_last_run(monkeypatch):
     moved = view.simulate(force_ratio=0.55)  # the guessed run, kept
     for name in ("t", "end_displacement", "end_velocity", "mean_velocity"):
         assert np.array_equal(getattr(again, name), getattr(moved, name))
+    # a pull beyond both ends' friction slides the rod to the cap: no guess after it
+    view.simulate(force_ratio=2.5)
+    view.simulate(force_ratio=2.45)
+    assert guesses[-2] is not None and guesses[-1] is None
 
 
 def test_the_kept_rod_matrices_are_those_of_their_arguments_and_bounded():

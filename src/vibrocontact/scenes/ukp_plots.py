@@ -446,7 +446,7 @@ def time_range(t_end: float) -> tuple[float, float]:
 #: run at the defaults): a slider moved back to a value it had costs the render only.
 REPLAY_KEPT_RUNS = 32
 #: A :class:`ReplayView` guesses that a run is at rest by this many times the end of the
-#: last run that came to rest (``rest_by`` of :func:`~vibrocontact.scenes.ukp.ukp`: a slider
+#: last run, if that one came to rest (``rest_by`` of :func:`~vibrocontact.scenes.ukp.ukp`: a slider
 #: moved a step changes that end by a few per cent; a wrong guess costs a discarded run).
 REPLAY_REST_GUESS = 1.5
 
@@ -505,8 +505,8 @@ class ReplayView:
     canvas alone. ``simulate`` and ``draw`` are the two halves of a call (for timing them apart).
     The view keeps what it showed of the last :data:`REPLAY_KEPT_RUNS` runs, so a slider
     moved back to an earlier value is drawn without simulating again (``kept_runs_used``
-    counts those moves; the text line then says that the run was kept). A new run is first
-    integrated to :data:`REPLAY_REST_GUESS` times the end of the last one that came to rest
+    counts those moves; the text line then says that the run was kept). After a run that came
+    to rest, a new run is first integrated to :data:`REPLAY_REST_GUESS` times its end
     (``rest_by`` of :func:`~vibrocontact.scenes.ukp.ukp`: the same run, on a shorter grid).
     """
 
@@ -545,7 +545,7 @@ class ReplayView:
             else None
         self._kept = OrderedDict()
         self.kept_runs_used = 0
-        self._rest_end = None  # t~ at which the last run that came to rest stopped
+        self._rest_end = None  # t~ at which the last run stopped, if it came to rest
 
     def simulate(self, **values):
         """What the view shows of the scene's run at ``values`` (those of :func:`replay`): a
@@ -561,8 +561,10 @@ class ReplayView:
             return shown
         guess = None if self._rest_end is None else REPLAY_REST_GUESS * self._rest_end
         run = _simulate_replay(**values, rest_by=guess)
-        if isinstance(run, UKPRun) and run.at_rest:
-            self._rest_end = float(run.t[-1])
+        if isinstance(run, UKPRun):
+            # a run that did not come to rest (a slide, a breakdown) says nothing of when the
+            # next one will: no guess until a run comes to rest again
+            self._rest_end = float(run.t[-1]) if run.at_rest else None
         shown = run if isinstance(run, str) else ShownRun.of(run)
         self._kept[key] = shown
         if len(self._kept) > REPLAY_KEPT_RUNS:
