@@ -91,31 +91,32 @@ def test_the_tick_label_reach_is_measured_again_only_when_an_axis_changed(monkey
         return measure(*args, **kwargs)
 
     monkeypatch.setattr(live_canvas, "tick_label_reach", counted)
-    vd.use_book_style()
-    view = ukp_plots.ReplayView()
-    defaults = vd.default_values(view, ukp_plots.REPLAY_CONTROLS)
-    view(**defaults)
-    vd.figure_png(view.figure)
-    first = len(calls)
-    assert first >= 1
-    # data only (the same run drawn again, its lines marked changed): nothing measured
-    for line in view.axes[0].lines:
-        line.set_data(*line.get_data())
-    vd.figure_png(view.figure)
-    assert len(calls) == first
-    # new limits of the value axis: measured again
-    low, high = view.axes[0].get_ylim()
-    view.axes[0].set_ylim(low, 2 * high - low)
-    vd.figure_png(view.figure)
-    assert len(calls) > first  # (more than once if the layout is solved again)
-    again = len(calls)
-    wide = np.asarray(view.figure.canvas.buffer_rgba()).copy()
-    # a formatter set on an axis (its limits unchanged) marks it stale: measured again, and
-    # the new tick labels drawn
-    view.axes[0].yaxis.set_major_formatter(matplotlib.ticker.FormatStrFormatter("%.3f"))
-    vd.figure_png(view.figure)
-    assert len(calls) > again
-    assert not np.array_equal(np.asarray(view.figure.canvas.buffer_rgba()), wide)
+    with matplotlib.rc_context():  # the book's style here only, not in the next tests
+        vd.use_book_style()
+        view = ukp_plots.ReplayView()
+        defaults = vd.default_values(view, ukp_plots.REPLAY_CONTROLS)
+        view(**defaults)
+        vd.figure_png(view.figure)
+        first = len(calls)
+        assert first >= 1
+        # data only (the same run drawn again, its lines marked changed): nothing measured
+        for line in view.axes[0].lines:
+            line.set_data(*line.get_data())
+        vd.figure_png(view.figure)
+        assert len(calls) == first
+        # new limits of the value axis: measured again
+        low, high = view.axes[0].get_ylim()
+        view.axes[0].set_ylim(low, 2 * high - low)
+        vd.figure_png(view.figure)
+        assert len(calls) > first  # (more than once if the layout is solved again)
+        again = len(calls)
+        wide = np.asarray(view.figure.canvas.buffer_rgba()).copy()
+        # a formatter set on an axis (its limits unchanged) marks it stale: measured again, and
+        # the new tick labels drawn
+        view.axes[0].yaxis.set_major_formatter(matplotlib.ticker.FormatStrFormatter("%.3f"))
+        vd.figure_png(view.figure)
+        assert len(calls) > again
+        assert not np.array_equal(np.asarray(view.figure.canvas.buffer_rgba()), wide)
 
 
 _TIMINGS = ("wall_time", "setup_time", "us_per_step")
