@@ -257,13 +257,15 @@ def test_energy_change_keeps_its_digits_where_the_energies_cancel():
     assert _kernel.energy_change(Ms, Ks, u0, v0, u1, v1) == pytest.approx(exact, rel=1e-9)
 
 
-@pytest.mark.parametrize("dofs, dt", [(1000, 1e-4), (3000, 1e-3), (3000, 1e-4)])
+@pytest.mark.parametrize("dofs, dt", [(1000, 1e-4), (3000, 1e-3), (3000, 1e-4), (10_000, 1e-3),
+                                      (100_000, 1e-3)])
 def test_a_big_bar_on_a_wall_keeps_the_paper_step_and_does_not_penetrate(dofs, dt):
     """The bar of ``dofs`` DOFs moving at unit speed onto a wall: every step is the loop's own,
     accepted by its checks, and the wall is never penetrated. Before the energy check used the
-    change of the energy over the step, its round-off on the translating bar rejected up to 83 %
+    change of the energy over the step, its round-off on the translating bar rejected up to 99 %
     of the steps, and the projections limited by the same energies left penetrations of up to
-    9e-3."""
+    0.075 (1e5 DOF); with the change summed entry by entry of the bands, not row by row, they
+    still did from 1e4 DOF on."""
     model, contacts = wall_bar(dofs, sparse=True)
     res = vc.integrate(model, contacts, np.zeros(dofs), np.full(dofs, -1.0), 0.05, dt)
     assert res.stats["lcp_steps"] == 0 and res.stats["loop_rejections"] == 0

@@ -254,23 +254,28 @@ def band_energy(Ms, Ks, u, v):
 @njit(cache=True, error_model="numpy", _nrt=False)
 def energy_change(Ms, Ks, u0, v0, u1, v1):
     """``E(u1, v1) - E(u0, v0)`` (:func:`band_energy`), as ``(v1 - v0) M (v1 + v0) / 2 +
-    (u1 - u0) K (u1 + u0) / 2``: equal in exact arithmetic (M, K symmetric), but without the
+    (u1 - u0) K (u1 + u0) / 2``, each row's product ``(K (u1 + u0))_i`` formed before it is
+    weighted by ``u1_i - u0_i``: equal in exact arithmetic (M, K symmetric), but without the
     cancellation of ``u K u`` in a structure that has moved far as a rigid body. That
     cancellation has a round-off of about ``n eps |u| |K| |u|``, which grows with the DOFs and
     the travel: on a 3000-DOF bar translated by 0.2 it exceeded the energy check's 1e-10 and
-    made it reject correct steps (and the projection onto the surfaces stop short)."""
+    made it reject correct steps (and the projection onto the surfaces stop short). Here the
+    rows of a rigid translation cancel first, each to ``eps |K| |u|``, and only then meet the
+    small step ``u1 - u0``."""
     n = u0.shape[0]
+    p = Ms.shape[0] - 1
     e = 0.0
-    for j in range(n):
-        e += (Ms[0, j] * (v1[j] - v0[j]) * (v1[j] + v0[j])
-              + Ks[0, j] * (u1[j] - u0[j]) * (u1[j] + u0[j]))
-    for d in range(1, Ms.shape[0]):
-        for j in range(n - d):
-            k = j + d
-            e += (Ms[d, j] * ((v1[k] - v0[k]) * (v1[j] + v0[j])
-                              + (v1[j] - v0[j]) * (v1[k] + v0[k]))
-                  + Ks[d, j] * ((u1[k] - u0[k]) * (u1[j] + u0[j])
-                                + (u1[j] - u0[j]) * (u1[k] + u0[k])))
+    for i in range(n):
+        mv = Ms[0, i] * (v1[i] + v0[i])
+        ku = Ks[0, i] * (u1[i] + u0[i])
+        for d in range(1, p + 1):
+            if i + d < n:
+                mv += Ms[d, i] * (v1[i + d] + v0[i + d])
+                ku += Ks[d, i] * (u1[i + d] + u0[i + d])
+            if i >= d:
+                mv += Ms[d, i - d] * (v1[i - d] + v0[i - d])
+                ku += Ks[d, i - d] * (u1[i - d] + u0[i - d])
+        e += (v1[i] - v0[i]) * mv + (u1[i] - u0[i]) * ku
     return 0.5 * e
 
 
