@@ -13,10 +13,14 @@ shrinks to short, readable numbers and :meth:`System.repro` prints code that reb
 
 A :class:`System` holds plain arrays and small callable objects with readable ``repr``; ``model()``
 and ``contacts()`` build the package's inputs, ``run()`` integrates.
+:func:`regression_system` rebuilds a counterexample the slow profile found (stored as data in
+``regression_systems.json``, with what went wrong).
 """
 from __future__ import annotations
 
+import json
 from dataclasses import dataclass, field
+from pathlib import Path
 
 import numpy as np
 from hypothesis import strategies as st
@@ -541,3 +545,29 @@ def breakdown_between_walls_reproducer() -> System:
                     friction_gamma=16.0)
     return System(np.array([[0.11]]), np.zeros((1, 1)), np.zeros((1, 1)), None, (),
                   wall + [belt], np.zeros(1), np.array([-1.784]), 0.05, 20)
+
+
+# ---- counterexamples of the slow profile, stored as data (tests/regression_systems.json) -------
+
+REGRESSION_FILE = Path(__file__).with_name("regression_systems.json")
+LOAD_FUNCTIONS = {"Constant": Constant, "Harmonic": Harmonic, "Ramp": Ramp}
+
+
+def _stored_function(spec):
+    if spec is None or isinstance(spec, (int, float)):
+        return spec
+    return LOAD_FUNCTIONS[spec["kind"]](*spec["args"])
+
+
+def regression_system(name: str) -> System:
+    """A counterexample the slow profile found, rebuilt exactly (its ``found`` text in the file
+    says what went wrong)."""
+    data = json.loads(REGRESSION_FILE.read_text())[name]
+    vector = lambda x: None if x is None else np.array(x, dtype=float)  # noqa: E731
+    pairs = [PairSpec(vector(p["normal"]), vector(p["tangent"]), p["gap"], p["friction"],
+                      p["static_friction"], _stored_function(p["normal_force"]),
+                      p["surface_velocity"], p["friction_gamma"]) for p in data["pairs"]]
+    return System(np.array(data["M"]), np.array(data["K"]), np.array(data["C"]),
+                  vector(data["load_vectors"]),
+                  tuple(_stored_function(f) for f in data["load_functions"]), pairs,
+                  vector(data["u0"]), vector(data["v0"]), data["dt"], data["nsteps"])

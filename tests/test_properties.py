@@ -32,12 +32,15 @@ from vibrocontact.methods import constraint
 from vibrocontact import _kernel
 # Properties that the current solver does not yet meet are marked xfail (not strict: a
 # fix shows as XPASS); their counterexamples are printed by hypothesis when they run.
-KNOWN_DEFECT = ("known defect of the step's contact solve (LCP fall-back), found by this property and left open: see CHANGELOG, 'Known defects'")
+KNOWN_DEFECT = ("known defect: the energy rise of a frictional state change (a stop or a "
+                "breakaway, k_s up to 3 k_f) shrinks at an observed order of 1.3-1.7, not 2, "
+                "and not monotonically in dt (the event's place inside the step moves): see "
+                "CHANGELOG, 'Known defects'")
 
 from strategies import (System, awkward_systems, breakdown_between_walls_reproducer,
                         channel_reproducer, frictional_fan_reproducer,
-                        redundant_walls_reproducer, systems, thin_wedge_apex_reproducer,
-                        wedge_reproducer)
+                        redundant_walls_reproducer, regression_system, systems,
+                        thin_wedge_apex_reproducer, wedge_reproducer)
 
 HEALTH = [HealthCheck.too_slow, HealthCheck.data_too_large, HealthCheck.filter_too_much]
 # the number of examples, derandomisation and the example database come from the hypothesis
@@ -88,6 +91,7 @@ def check_invariants(system, res, max_iterations=DEFAULT_CAP) -> list[str]:
     fscale = 1e-300 + np.abs(res.normal_force).max(initial=0) + np.abs(res.tangent_force).max(
         initial=0)
     tolf = RTOL * fscale
+    unresolved = set()  # steps whose sliding friction is off the law but inside the cone
     for j, p in enumerate(contacts):
         fn, ft = res.normal_force[:, j], res.tangent_force[:, j]
         state, sign = res.state[:, j], res.slip_sign[:, j]
@@ -128,8 +132,13 @@ def check_invariants(system, res, max_iterations=DEFAULT_CAP) -> list[str]:
         kfe = np.array([_kernel.sliding_coefficient(p.friction, p.friction_gamma,
                                                     *p.friction_curve, x) for x in vs])
         law = np.abs(ft + sign * kfe * fn)
-        if np.any(law[slip] > tolf):
-            out.append(f"pair {j}: sliding off the friction law by {law[slip].max():.3g}")
+        off_law = slip & (law > tolf)
+        # where no state is Coulomb-consistent at the acceleration level (a Painleve-type
+        # step, counted in stats), the forces are the position level's, inside the cone
+        in_cone = np.abs(ft) <= max(p.static_friction, p.friction) * fn + tolf
+        unresolved.update(np.nonzero(off_law & in_cone)[0].tolist())
+        if np.any(off_law & ~in_cone):
+            out.append(f"pair {j}: sliding off the friction law by {law[off_law].max():.3g}")
         moving = slip & (np.abs(vs) > tolv)
         if np.any(np.sign(vs[moving]) != sign[moving]):
             out.append(f"pair {j}: slip sign disagrees with the slip velocity")
@@ -138,6 +147,9 @@ def check_invariants(system, res, max_iterations=DEFAULT_CAP) -> list[str]:
         opp = moving & (kfe > 0) & (fn > tolf)
         if np.any(ft[opp] * vs[opp] > 0):
             out.append(f"pair {j}: friction does not oppose the slip")
+    if len(unresolved) > res.stats.get("impulse_level_resolutions", 0):
+        out.append(f"sliding off the friction law (inside the cone) at {len(unresolved)} steps, "
+                   f"{res.stats.get('impulse_level_resolutions', 0)} impulse-level resolutions")
     if res.iterations.max(initial=0) > max_iterations:
         out.append(f"active-set iterations {res.iterations.max()} > cap {max_iterations}")
     return out
@@ -211,7 +223,13 @@ def test_contact_laws_other_newmark_parameters(system, betas):
 # length scale L = 1 + max|u0| + max|gap| (a body at rest against a wall moves by ~eps L per step
 # in floating point), so the load's and the springs' potentials carry an absolute round-off of
 # ~eps (|f| L + |K| L^2); S is taken at least |f| L + |K| L^2 (ENERGY_FLOOR guards the all-zero
-# case).
+# case). The contact forces do no work in exact arithmetic (a closed pair's row stays on its
+# surface, a plastic impact leaves no normal velocity), but in floating point each closed pair's
+# term is its force times a round-off of its row: S is taken at least the largest
+# sum_j |F_N,j| (|n_j|.|u| + |gap_j|) + |S_N,j| |n_j|.|v| over the run. It matters in a thin
+# wedge or channel, where nearly antiparallel walls hold the structure with forces ~1/angle times
+# the load (a wedge's mechanical advantage): 2000 against a load of 2 in the regression example
+# below, whose steps then change E by 4e-11 = 1e-11 of the energy scale and 4e-14 of this one.
 ENERGY_RTOL = 1e-12
 ENERGY_FLOOR = 1e-300
 
@@ -230,7 +248,13 @@ def energy_balance(system, res):
     gaps = [abs(p.gap) for p in system.pairs if p.normal is not None]
     L = 1.0 + np.abs(system.u0).max(initial=0.0) + max(gaps, default=0.0)
     floor = np.abs(f).sum() * L + np.abs(K).max(initial=0.0) * L * L
-    return E, max(float(S.max(initial=0.0)), floor)
+    contact = np.zeros(res.t.size)
+    for j, p in enumerate(system.pairs):
+        if p.normal is not None:
+            n = np.abs(p.normal)
+            contact += (np.abs(res.normal_force[:, j]) * (au @ n + abs(p.gap))
+                        + np.abs(res.normal_impulse[:, j]) * (av @ n))
+    return E, max(float(S.max(initial=0.0)), float(contact.max(initial=0.0)), floor)
 
 
 def energy_rises(system, res):
@@ -251,8 +275,10 @@ def run_passive(system, **options):
 @example(wedge_reproducer(0.01))
 @example(redundant_walls_reproducer())
 @example(thin_wedge_apex_reproducer())
+@example(regression_system("thin_channel_projected_to_apex"))
+@example(regression_system("redundant_slab_lemke_ray"))
+@example(regression_system("wedge_squeeze_round_off"))
 @given(awkward_systems(friction=False, prescribed=False))
-@pytest.mark.xfail(reason=KNOWN_DEFECT, strict=False)
 def test_passive_frictionless_energy_never_rises_at_any_step(system):
     """Wedges, channels, fans of redundant walls, grazing starts, up to 16 pairs, every step."""
     res = run_passive(system)
@@ -316,13 +342,50 @@ def test_passive_energy_never_increases_frictionless(system):
 @example(channel_reproducer(nsteps=200))
 @example(redundant_walls_reproducer())
 @example(frictional_fan_reproducer())
+@example(regression_system("jammed_wedge_forces_1e11"))
+@example(regression_system("static_cone_slip_at_acceleration_level"))
+@example(regression_system("painleve_steps_inside_the_cone"))
+@example(regression_system("projection_leaves_a_closed_pair"))
 @given(awkward_systems())
-@pytest.mark.xfail(reason=KNOWN_DEFECT, strict=False)
 def test_contact_laws_awkward_configurations(system):
     """Wedges, channels, fans, grazing, k_s > k_f, prescribed-force pairs, up to 16 pairs: every
     run ends without a solver error and obeys the contact laws at every step."""
     res = run_passive(system)
     assert check_invariants(system, res) == [], system.repro()
+
+
+# the counterexamples the slow profile found, in the ordinary suite too (what each broke: its
+# "found" text in regression_systems.json)
+ENERGY_REGRESSIONS = ("thin_channel_projected_to_apex", "redundant_slab_lemke_ray",
+                      "wedge_squeeze_round_off")
+LAW_REGRESSIONS = ("jammed_wedge_forces_1e11", "static_cone_slip_at_acceleration_level",
+                   "painleve_steps_inside_the_cone", "projection_leaves_a_closed_pair",
+                   "redundant_slab_lemke_ray", "wedge_squeeze_round_off")
+
+
+@pytest.mark.parametrize("name", ENERGY_REGRESSIONS)
+def test_frictionless_regressions_create_no_energy(name):
+    system = regression_system(name)
+    rise, _ = energy_rises(system, run_passive(system))
+    assert rise.max(initial=0.0) <= ENERGY_RTOL
+
+
+def test_a_projection_does_not_carry_the_structure_to_a_wedges_apex():
+    """Between walls 4e-7 apart that are nearly antiparallel, the structure penetrated by 1e-4
+    and the projection onto the penetrating pairs' surfaces moved it by 0.43 (where those
+    surfaces meet); no step may now move it further than its motion over the step allows."""
+    system = regression_system("thin_channel_projected_to_apex")
+    res = run_passive(system)
+    dt = system.dt
+    reach = (dt * (np.abs(res.v[1:]) + np.abs(res.v[:-1]))
+             + dt * dt * (np.abs(res.a[1:]) + np.abs(res.a[:-1])))
+    assert np.all(np.abs(np.diff(res.u, axis=0)) <= 1.5 * reach + 1e-12)
+
+
+@pytest.mark.parametrize("name", LAW_REGRESSIONS)
+def test_regressions_obey_the_contact_laws(name):
+    system = regression_system(name)
+    assert check_invariants(system, run_passive(system)) == []
 
 
 # ---- the active-set loop ------------------------------------------------------------------------

@@ -26,8 +26,8 @@ step's contact problem is solved as LCPs by Lemke's method (:func:`lcp_step`, an
 the forces at t+dt from an acceleration-level complementarity solve (the loop, else an LCP; where
 none exists, a Painleve-type case, the position-level forces are kept and the step is counted).
 A step that leaves pairs beyond their surfaces (placed at mid-step, or the impulse level alone)
-ends with its positions projected onto them (:func:`place_on_surfaces`), as far as that adds no
-energy. With ``events=False`` no event inside a step is located or corrected.
+ends with its positions projected onto the admissible set of the normal pairs (an LCP,
+:func:`place_on_surfaces`), as far as that adds no energy. With ``events=False`` no event inside a step is located or corrected.
 
 Pair state codes: 0 open, 1 stick, 2 slip (``sign`` gives the slip direction).
 Status codes returned: 0 ok, 1 stopped at rest, 2 the step's LCP unsolved (or, with the paper's
@@ -41,7 +41,7 @@ from . import contact_lcp
 from .contact_laws import sliding_coefficient  # law (20), its one definition (inlined)
 from .contact_lcp import solve_contact
 from .contact_states import OPEN, SLIP, STICK
-from .linalg import band_matvec_add, small_solve
+from .linalg import band_cho_solve, band_matvec_add, small_solve
 from .loop_parts import gn22_free_step, keep_step, largest_speed, load_at, rest_count
 
 NORMAL, PRESCRIBED = 0, 1
@@ -226,16 +226,30 @@ def acceleration_level(DM, st_v, vslip, kind, kf, ks, frictional, fn, acc_free_r
             else:
                 ltm[j] = 1
                 lco[j] = ks[j]
-    status, piv = solve_contact(DM, acc_free_rows, lnm, ltm, lco, lgk, lsg, st, sg, f_end, lst,
-                                lsgo, Mm, T, fv, iv, 50 * (4 * c + 1))
-    counts[5] += 1
-    counts[1] += piv
-    if status != 0:
-        return -1
+    total = np.int64(0)
+    for attempt in range(c + 1):
+        status, piv = solve_contact(DM, acc_free_rows, lnm, ltm, lco, lgk, lsg, st, sg, f_end,
+                                    lst, lsgo, Mm, T, fv, iv, 50 * (4 * c + 1))
+        counts[5] += 1
+        counts[1] += piv
+        total += piv
+        if status != 0:
+            return -1
+        # a pair at rest that the k_s cone cannot hold slides with k_f, not on the boundary
+        # of the k_s cone: solved again with it sliding in the direction found
+        again = False
+        for j in range(c):
+            if ltm[j] == 1 and lst[j] == SLIP and kf[j] < ks[j]:
+                ltm[j] = 2
+                lco[j] = kf[j]
+                lsg[j] = lsgo[j]
+                again = True
+        if not again:
+            break
     for j in range(c):
         st[j] = lst[j]
         sg[j] = lsgo[j]
-    return max_iter + piv
+    return max_iter + total
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)
@@ -374,58 +388,108 @@ def step_is_physical(energy_only, c, n, kind, frictional, st, st_prev, graze, ga
     return 0
 
 
+#: the longest projection onto the surfaces, in multiples of what the penetrations need one by one
+PROJECTION_REACH = 10.0
+
+
 @njit(cache=True, error_model="numpy", _nrt=False)
-def place_on_surfaces(c, n, kind, gap, rows, rnorm, Z, DM, Ms, Ks, R, R_prev, u_n, v_n, u, v, wsf,
-                      wsi, du, Ku, Kdu, passive):
-    """Project the positions ``u`` at t+dt onto the surfaces of the normal pairs that
-    penetrate: ``u += s du`` with ``du = -M^-1 N_P^T (N_P M^-1 N_P^T)^-1 (N_P u - gap_P)`` (the
-    closest admissible positions in the kinetic metric; velocities unchanged). For a passive
-    system ``s`` in [0, 1] is the largest for which the energy balance of the step
+def place_on_surfaces(c, n, dt, pairs, rows, rnorm, Z, DM, bands, R, R_prev, u_n, v_n, a_n, u, v,
+                      a, du, Ku, Kdu, passive, st, sg, f_end, li, lf, Mm, T, fv, iv, counts):
+    """Project the positions ``u`` at t+dt onto the admissible set of the normal pairs, when
+    some pair penetrates: the closest admissible positions in the kinetic metric,
+    ``u += s du`` with ``du = -M^-1 N^T x`` and ``0 <= x ⊥ gap - N (u + du) >= 0`` over every
+    normal pair (an LCP in ``W = N M^-1 N^T``, :func:`contact_lcp.solve_contact`); velocities
+    unchanged. Inequalities, not the equalities of the penetrating pairs: where two nearly
+    antiparallel surfaces bound a thin channel or wedge, the equalities meet far away (at the
+    wedge's apex), and projecting onto them moved the structure by 0.4 where it penetrated by
+    1e-4. The accelerations follow the positions with the forces kept, ``a -= s M^-1 K du``, so
+    the next step starts from a state that satisfies its equation of motion (with ``a`` left,
+    the free step saw a spurious force ``K s du`` and its work fed energy in). A closed pair
+    (``st``) that the projection moves clear of its surface opens: its force ``f_end`` leaves
+    ``a`` and the state.
+
+    Beyond the apex of a thin wedge the closest admissible point lies far along it: a
+    projection longer than :data:`PROJECTION_REACH` times what the penetrations need one by one
+    is not made (4) unless the step's motion reaches as far (the bound of
+    :func:`step_is_physical`).
+    For a passive system ``s`` in [0, 1] is the largest for which the energy balance of the step
     ``E(u, v) - (R_n + R_{n+1})/2 (u - u_n)`` stays at most that of t_n (or where it already
     is): the projection adds no energy. ``passive`` as in :func:`step_is_physical`. Returns
     0 where no pair penetrates, 1 when the projection was made in full, 2 when only in part (the
-    energy allowed no more) and 3 when not at all, 4 when the penetrating rows are dependent
-    and inconsistent (nothing moved). After 2 and 3 the step loop projects again in the next
-    steps, as far as their energy balance allows.
+    energy allowed no more) and 3 when not at all, 4 when no admissible position exists near
+    (nothing moved). After 2 and 3 the step loop projects
+    again in the next steps, as far as their energy balance allows.
     """
-    rows_act = wsi[0]
-    m = np.int64(0)  # not the literal 0 (a literal argument is one more compilation)
+    kind, gap = pairs.kind, pairs.gap
+    Ms, Ks, Lm = bands.Ms, bands.Ks, bands.Lm
+    nmode, tmode, st_guess, st_out = li[0], li[1], li[2], li[3]
+    coef, gn_known, sgn, sg_guess, sg_out, y0 = lf[0], lf[1], lf[2], lf[3], lf[4], lf[5]
+    g = lf[7]  # not lf[6]: it holds the loop's turning points across steps
+    umax = 0.0
+    for i in range(n):
+        umax = max(umax, abs(u[i]))
+    penetrates = False
     for j in range(c):
+        nmode[j] = 0
+        tmode[j] = 0
+        st_guess[j] = OPEN
+        coef[j] = 0.0
+        gn_known[j] = 0.0
+        sgn[j] = 1.0
+        sg_guess[j] = 1.0
+        y0[2 * j] = 0.0
+        y0[2 * j + 1] = 0.0
         if kind[j] != NORMAL:
             continue
         s = 0.0
-        umax = 0.0
         for i in range(n):
             s += rows[2 * j, i] * u[i]
-            umax = max(umax, abs(u[i]))
         pen = s - gap[j]
+        nmode[j] = 1
         if pen > 1e-10 * (abs(gap[j]) + umax * rnorm[2 * j]) + 1e-300:
-            rows_act[m] = 2 * j
-            wsf[2 * c, m] = pen
-            m += 1
-    if m == 0:
+            penetrates = True
+            st_guess[j] = SLIP  # closed: the warm start guesses the penetrating pairs placed
+            y0[2 * j] = pen
+        elif pen < 0.0:
+            y0[2 * j] = pen  # clear of its surface: it may not be pushed into it
+    if not penetrates:
         return 0
-    W = wsf[: 2 * c]
-    for a in range(m):
-        for b in range(m):
-            W[a, b] = DM[rows_act[a], rows_act[b]]
-    x = wsf[2 * c + 1]
-    if not small_solve(W, wsf[2 * c], m, x, wsi[1], wsf[2 * c + 2]):
+    status, piv = solve_contact(DM, y0, nmode, tmode, coef, gn_known, sgn, st_guess, sg_guess,
+                                g, st_out, sg_out, Mm, T, fv, iv, 50 * (4 * c + 1))
+    counts[0] += 1
+    counts[1] += piv
+    if status != 0:
         return 4
     for i in range(n):
         s = 0.0
-        for a in range(m):
-            s -= Z[i, rows_act[a]] * x[a]
+        for j in range(c):
+            s -= Z[i, 2 * j] * g[2 * j]
         du[i] = s
+        Kdu[i] = 0.0
+    band_matvec_add(Ks, du, 1.0, Kdu)
+    # the projection's length in the kinetic metric, sqrt(x W x), against what the penetrations
+    # need one by one, sum pen_j / sqrt(W_jj): far more means the nearest admissible point lies
+    # far along a thin wedge (beyond its apex), and the structure is not moved there
+    need = 0.0
+    length = 0.0
+    for j in range(c):
+        if y0[2 * j] > 0.0:
+            need += y0[2 * j] / np.sqrt(DM[2 * j, 2 * j])
+        for jj in range(c):
+            length += g[2 * j] * DM[2 * j, 2 * jj] * g[2 * jj]
+    if np.sqrt(max(length, 0.0)) > PROJECTION_REACH * need:
+        # ... unless the motion over the step reaches that far (the bound of step_is_physical)
+        for i in range(n):
+            reach = dt * (abs(v_n[i]) + abs(v[i])) + dt * dt * (abs(a_n[i]) + abs(a[i]))
+            if abs(u[i] + du[i] - u_n[i]) > 1.5 * reach:
+                return 4
     frac = 1.0
     if passive != 0:
         rise = energy_change(Ms, Ks, u_n, v_n, u, v)  # of the balance E - W over the step
         for i in range(n):
             rise -= 0.5 * (R_prev[i] + R[i]) * (u[i] - u_n[i])
             Ku[i] = 0.0
-            Kdu[i] = 0.0
         band_matvec_add(Ks, u, 1.0, Ku)
-        band_matvec_add(Ks, du, 1.0, Kdu)
         lin = 0.0
         quad = 0.0
         for i in range(n):
@@ -442,8 +506,23 @@ def place_on_surfaces(c, n, kind, gap, rows, rnorm, Z, DM, Ms, Ks, R, R_prev, u_
             frac = min(max(frac, 0.0), 1.0)
     if frac <= 0.0:
         return 3
+    band_cho_solve(Lm, Kdu, Ku)  # M^-1 K du, into Ku (no longer needed)
     for i in range(n):
         u[i] += frac * du[i]
+        a[i] -= frac * Ku[i]
+    for j in range(c):
+        if kind[j] != NORMAL or st[j] == OPEN:
+            continue
+        s = 0.0
+        for i in range(n):
+            s += rows[2 * j, i] * u[i]
+        if s - gap[j] < -1e-10 * (abs(gap[j]) + umax * rnorm[2 * j]) - 1e-300:
+            for i in range(n):
+                a[i] += Z[i, 2 * j] * f_end[2 * j] + Z[i, 2 * j + 1] * f_end[2 * j + 1]
+            f_end[2 * j] = 0.0
+            f_end[2 * j + 1] = 0.0
+            st[j] = OPEN
+            sg[j] = 1.0
     return 1 if frac >= 1.0 else 2
 
 
@@ -456,6 +535,26 @@ def velocity_rows(c, DA, lam0, rq1, rfree, b1, vrow):
         for rr in range(2 * c):
             s += DA[r, rr] * lam0[rr]
         vrow[r] = rq1[r] + b1 * (rfree[r] - s)
+
+
+@njit(cache=True, error_model="numpy", _nrt=False, inline="always")
+def places_pairs(c, lnm, DA, lam0, rq0, rfree, b0, gap_eff, umax, rnorm):
+    """Whether the position level's forces ``lam0`` leave every candidate pair (``lnm == 1``)
+    outside its surface ``gap_eff`` and every pair they push on at it, to 1e-8 of the
+    positions. Lemke's answer is checked: in a jammed configuration (a self-locking frictional
+    wedge hit at speed, where placing the pairs needs unbounded forces) its round-off made an
+    "answer" of forces of 1e11 that left the pairs 5e-3 inside their surfaces."""
+    for j in range(c):
+        if lnm[j] != 1:
+            continue
+        s = 0.0
+        for rr in range(2 * c):
+            s += DA[2 * j, rr] * lam0[rr]
+        off = rq0[2 * j] + b0 * (rfree[2 * j] - s) - gap_eff[j]
+        tol_x = 1e-8 * (abs(gap_eff[j]) + umax * rnorm[2 * j]) + 1e-300
+        if off > tol_x or (lam0[2 * j] > 0.0 and off < -tol_x):
+            return False
+    return True
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)
@@ -525,6 +624,9 @@ def lcp_step(c, kind, frictional, st_prev, sg_prev, st, sg, gap, wsurf, ru, rq0,
                                     Mm, T, fv, iv, maxpiv)
         counts[0] += 1
         counts[1] += piv
+        if status == 0 and not places_pairs(c, lnm, DA, lam0, rq0, rfree, b0, gap_eff, umax,
+                                            rnorm):
+            status = 1
         if status != 0:
             if relaxed:
                 return False
@@ -1196,10 +1298,10 @@ def store_step(counts, row, prev, inside_before, carried, vpeak, n, c, dt, gam,
     the step written to row ``row`` of the result arrays, the state at t+dt made the state
     at t_n of the next step. Returns ``(carried, vpeak)``: a penetration left for the next
     steps, the peak speed so far."""
-    (wsf, wsi, a, u, v, G, R, q0, q1, f_prev, lam0, lam1, f_end, S, rnorm, sg_prev, fn_prev,
-     sg_acc, fn1, st_prev, st_acc, R_prev) = rest
-    Ms, Ks, rows, Z, DM = bands.Ms, bands.Ks, step.rows, mass.Z, mass.DM
-    kind, gap = pairs.kind, pairs.gap
+    (li, lf, Mm, T, fv, iv, a, u, v, G, R, q0, q1, f_prev, lam0, lam1, f_end, S, rnorm, sg_prev,
+     fn_prev, sg_acc, fn1, st_prev, st_acc, R_prev) = rest
+    rows, Z, DM = step.rows, mass.Z, mass.DM
+    kind = pairs.kind
     U, V, A, ST, SG, FN, FT, SN, STI, L0, L1 = (saved.U, saved.V, saved.A, saved.ST, saved.SG,
                                                saved.FN, saved.FT, saved.SN, saved.STI,
                                                saved.L0, saved.L1)
@@ -1209,8 +1311,9 @@ def store_step(counts, row, prev, inside_before, carried, vpeak, n, c, dt, gam,
         # as that adds no energy; what the energy did not allow then is projected in the
         # next steps, each as far as its own balance allows (a step keeps a penetration it
         # starts with, so without this it would stay as long as the pair is closed)
-        placed = place_on_surfaces(c, n, kind, gap, rows, rnorm, Z, DM, Ms, Ks, R, R_prev,
-                                   U[prev], V[prev], u, v, wsf, wsi, G, q0, q1, passive)
+        placed = place_on_surfaces(c, n, dt, pairs, rows, rnorm, Z, DM, bands, R, R_prev,
+                                   U[prev], V[prev], A[prev], u, v, a, G, q0, q1, passive,
+                                   st_acc, sg_acc, f_end, li, lf, Mm, T, fv, iv, counts)
         if placed == 1 or placed == 2:
             counts[13] += 1
         carried = placed == 2 or placed == 3
@@ -1381,9 +1484,9 @@ def run(bands, step, mass, pairs, loads, dt, beta0, beta1, u0, v0, a_free0, st_v
                          f_end, u_end, v_end, d_end):
             return 5, k + 1, -1, counts[2]
         carried, vpeak = store_step(counts, row, prev, inside_before, carried, vpeak, n, c, dt,
-            gam, passive, bands, step, mass, pairs, saved, (wsf,
-            wsi, a, u, v, G, R, q0, q1, f_prev, lam0, lam1, f_end, S, rnorm, sg_prev, fn_prev,
-            sg_acc, fn1, st_prev, st_acc, R_prev))
+            gam, passive, bands, step, mass, pairs, saved, (li, lf, Mm, T, fv, iv, a, u, v, G,
+            R, q0, q1, f_prev, lam0, lam1, f_end, S, rnorm, sg_prev, fn_prev, sg_acc, fn1,
+            st_prev, st_acc, R_prev))
         prev = row
         row = keep_step(k + 1, row, saved)
         if t1 >= rest_from:

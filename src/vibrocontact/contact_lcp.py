@@ -510,6 +510,22 @@ def solve_contact(W, y0, nmode, tmode, coef, gn_known, sgn, st_guess, sg_guess, 
             warm[a] = 1 if st == SLIP else 0
     status, pivots = _lemke(Mm, q, m, warm, z, T, rhs, basis, cand, max_pivots, True, vtype,
                             vpair)
+    if status != SOLVED:
+        # Lemke's termination holds in exact arithmetic; with nearly dependent rows (redundant
+        # walls, a channel whose walls are nearly antiparallel, more pairs than DOFs) the
+        # round-off of W can send it onto a ray of a problem that has a solution. Solved again
+        # with W + eps I (eps = 1e-10 of W's largest diagonal: a compliance that changes the
+        # rows' values by eps g): positive definite, so Lemke terminates on a solution.
+        wmax = 0.0
+        for a in range(m):
+            if vtype[a] != 3:
+                wmax = max(wmax, Mm[a, a])
+        for a in range(m):
+            if vtype[a] != 3:
+                Mm[a, a] += 1e-10 * wmax + 1e-300
+        status, more = _lemke(Mm, q, m, warm, z, T, rhs, basis, cand, max_pivots, True, vtype,
+                              vpair)
+        pivots += more
     for r in range(2 * c):
         g[r] = gfix[r]
     for a in range(m):
