@@ -22,6 +22,7 @@ Adding a family is one module that defines ``FAMILY = Family(name, setup)`` and 
 """
 from __future__ import annotations
 
+import functools
 import inspect
 import math
 import time
@@ -81,12 +82,36 @@ class Family:
 
     def options(self) -> list[str]:
         """The option names, the family's own first."""
-        params = list(inspect.signature(self.setup).parameters.values())[2:]
-        own = [p.name for p in params if p.kind in (p.KEYWORD_ONLY, p.POSITIONAL_OR_KEYWORD)]
-        return own + [o for o in DRIVER_OPTIONS if o not in own]
+        own = keyword_parameters(self.setup, skip=2)
+        return list(own) + [o for o in DRIVER_OPTIONS if o not in own]
 
     def __call__(self, problem: Problem, **options) -> Result:
         return drive(self, problem, **options)
+
+
+def keyword_parameters(function: Callable, skip: int = 0) -> tuple[str, ...]:
+    """Names of the parameters of ``function`` that can be passed by keyword, after its first
+    ``skip`` ones."""
+    params = list(signature(function).parameters.values())[skip:]
+    return tuple(p.name for p in params if p.kind in (p.KEYWORD_ONLY, p.POSITIONAL_OR_KEYWORD))
+
+
+def takes_any_keyword(function: Callable) -> bool:
+    """Whether ``function`` has a ``**kwargs`` parameter."""
+    return any(p.kind == p.VAR_KEYWORD for p in signature(function).parameters.values())
+
+
+def signature(function: Callable) -> inspect.Signature:
+    """``inspect.signature(function)``, cached for the last 64 hashable callables: it costs
+    tens of microseconds, which every ``integrate`` call paid for its method's options (a
+    function's signature does not change once defined; a Signature is immutable)."""
+    try:
+        return _cached_signature(function)
+    except TypeError:  # an unhashable callable: not cached
+        return inspect.signature(function)
+
+
+_cached_signature = functools.lru_cache(maxsize=64)(inspect.signature)
 
 
 def drive(family: Family, problem: Problem, *, energy_tolerance: float = 1e-2,
@@ -128,11 +153,15 @@ def _type_key(a):
     layout and flags (``numba.typeof`` costs about 50 us an array); for a record (a tuple) its
     class and its entries' keys."""
     if isinstance(a, np.ndarray):
-        f = a.flags
-        return (a.dtype.str, a.ndim, f.c_contiguous, f.f_contiguous, f.writeable, f.aligned)
+        return (a.dtype, a.ndim, a.flags.num & _LAYOUT_FLAGS)
     if isinstance(a, tuple):
-        return (type(a), tuple(_type_key(x) for x in a))
+        return (type(a), *map(_type_key, a))
     return type(a)
+
+
+# the bits of ``ndarray.flags.num`` numba's array type depends on: C and F contiguous (1, 2),
+# aligned (256), writeable (1024); one integer read instead of four flag attributes
+_LAYOUT_FLAGS = 1 | 2 | 256 | 1024
 
 
 _READY: set = set()

@@ -30,16 +30,32 @@ def band_quadratic(S: np.ndarray, X: np.ndarray) -> np.ndarray:
 def _band_quadratic_rows(S, X, out):
     # one pass over the rows in compiled code: numpy's band-by-band products allocate
     # temporaries of the whole history and were a sixth of a long run's call
+    _quadratic_rows_by_column(S, X, out)
+
+
+@njit(cache=True, error_model="numpy", _nrt=False, inline="always")
+def _quadratic_rows_by_column(S, X, out):
+    """``out[k] = x^T A x`` of every row ``k`` of ``X``, each summed over the DOFs in order (a
+    DOF's diagonal term, then its off-diagonal ones), with the rows innermost: the rows' sums
+    are independent, so their additions overlap (row by row, each addition waits on the one
+    before it: twice to three times the time)."""
     rows, n = X.shape
     p = S.shape[0]
-    for k in range(rows):
-        s = 0.0
+    for first in range(0, rows, _ROW_BLOCK):  # a block of rows stays in the L1 cache
+        last = min(first + _ROW_BLOCK, rows)
+        for k in range(first, last):
+            out[k] = 0.0
         for i in range(n):
-            xi = X[k, i]
-            s += S[0, i] * xi * xi
+            diagonal = S[0, i]
+            for k in range(first, last):
+                out[k] += diagonal * X[k, i] * X[k, i]
             for d in range(1, min(p, n - i)):
-                s += 2.0 * S[d, i] * xi * X[k, i + d]
-        out[k] = s
+                twice = 2.0 * S[d, i]
+                for k in range(first, last):
+                    out[k] += twice * X[k, i] * X[k, i + d]
+
+
+_ROW_BLOCK = 32
 
 
 def mechanical_energy(problem, u: np.ndarray, v: np.ndarray) -> np.ndarray:
@@ -62,23 +78,57 @@ def load_work(problem, u: np.ndarray) -> np.ndarray:
 @njit(cache=True, error_model="numpy", _nrt=False)
 def _load_work_rows(loads, u, out):
     # in compiled code: numpy formed the whole load history and its differences first
-    load_mode, load_grid, load_vecs, load_sig = loads.mode, loads.grid, loads.vectors, loads.signals
-    k, n = u.shape
     work = 0.0
-    for s in range(1, k):
-        dw = 0.0
-        for i in range(n):
-            if load_mode == 1:
-                r0, r1 = load_grid[s - 1, i], load_grid[s, i]
-            else:
-                r0 = 0.0
-                r1 = 0.0
-                for q in range(load_vecs.shape[1]):
-                    r0 += load_vecs[i, q] * load_sig[s - 1, q]
-                    r1 += load_vecs[i, q] * load_sig[s, q]
-            dw += 0.5 * (r0 + r1) * (u[s, i] - u[s - 1, i])
-        work += dw
+    for s in range(1, u.shape[0]):
+        work += _step_load_work(loads, u, s)
         out[s] = work
+
+
+@njit(cache=True, error_model="numpy", _nrt=False, inline="always")
+def _step_load_work(loads, u, s):
+    """The load's work over step ``s`` (from row ``s - 1`` to row ``s`` of ``u``), trapezoidal."""
+    load_mode, load_grid, load_vecs, load_sig = loads.mode, loads.grid, loads.vectors, loads.signals
+    dw = 0.0
+    for i in range(u.shape[1]):
+        if load_mode == 1:
+            r0, r1 = load_grid[s - 1, i], load_grid[s, i]
+        else:
+            r0 = 0.0
+            r1 = 0.0
+            for q in range(load_vecs.shape[1]):
+                r0 += load_vecs[i, q] * load_sig[s - 1, q]
+                r1 += load_vecs[i, q] * load_sig[s, q]
+        dw += 0.5 * (r0 + r1) * (u[s, i] - u[s - 1, i])
+    return dw
+
+
+@njit(cache=True, error_model="numpy", _nrt=False)
+def _balance_rows(Ms, Ks, u, v, stored, loads, balance, strain):
+    """``balance = E - W`` in compiled code, with ``E`` and ``W`` exactly as
+    :func:`mechanical_energy` (plus ``stored`` when it has a row per saved time) and
+    :func:`load_work` form them (``strain``: scratch of a row per saved time). Returns
+    ``(finite, E[0], max |E|, max |W|)``: ``finite`` is False when an ``E`` or ``W`` is not
+    finite (then the rest is meaningless)."""
+    _quadratic_rows_by_column(Ms, v, balance)  # the kinetic energy's sums, for now
+    _quadratic_rows_by_column(Ks, u, strain)
+    with_stored = stored.shape[0] > 0
+    with_load = loads.mode != 0
+    work = 0.0
+    e_first, e_max, w_max = 0.0, 0.0, 0.0
+    for k in range(u.shape[0]):
+        e = 0.5 * balance[k] + 0.5 * strain[k]
+        if with_stored:
+            e = e + stored[k]
+        if with_load and k >= 1:
+            work += _step_load_work(loads, u, k)
+        if not (np.isfinite(e) and np.isfinite(work)):
+            return False, 0.0, 0.0, 0.0
+        if k == 0:
+            e_first = e
+        e_max = max(e_max, abs(e))
+        w_max = max(w_max, abs(work))
+        balance[k] = e - work
+    return True, e_first, e_max, w_max
 
 
 def _trivial_growth(balance: np.ndarray, scale: float) -> float | None:
@@ -105,23 +155,50 @@ def balance_growth(balance: np.ndarray, scale: float) -> float:
     trivial = _trivial_growth(balance, scale)
     if trivial is not None:
         return trivial
-    k = balance.size
-    # the envelope (maximum over full trailing windows of w = k/4 samples) keeps the
-    # bounded oscillation of the measured energy of GN22 near its stability limit or with
-    # beta0 != 1/2 (it conserves a modified energy) from counting; a trend or a jump after the
-    # first window shows in it, measured from the lowest envelope before it
-    w = max(1, k // 4)
-    if w > 1:
-        # the maximum over every window balance[i:i + w] (O(k), not O(k w): a window of a
-        # quarter of a 10^4-step run costs more than the run's other checks together)
-        from scipy.ndimage import maximum_filter1d
-        env = maximum_filter1d(balance, w)[w // 2: w // 2 + k - w + 1]
-    else:
-        env = balance
-    rise = float((env - np.minimum.accumulate(env)).max())
+    rise, step_rise = _envelope_rise(balance, np.empty(balance.size, np.int64))
     if rise > 0.0:
         return rise / scale
-    return float(np.diff(env).max() / scale) if env.size > 1 else 0.0
+    return step_rise / scale
+
+
+@njit(cache=True, error_model="numpy", _nrt=False)
+def _envelope_rise(balance, queue):
+    """``(max_k (env_k - min_{i<=k} env_i), max_k (env_k - env_{k-1}))`` of the envelope
+    ``env_j = max(balance[j:j + w])``, ``w = max(1, k // 4)``, ``j = 0..k - w`` (the second 0
+    for a single window); ``balance`` finite, at least 2 rows; ``queue`` scratch of its size.
+
+    The envelope keeps the bounded oscillation of the measured energy of GN22 near its
+    stability limit or with beta0 != 1/2 (it conserves a modified energy) from counting; a
+    trend or a jump after the first window shows in it, measured from the lowest envelope
+    before it. The window maxima come from a monotone queue of candidate indices, O(k) (not
+    O(k w): a window of a quarter of a 10^4-step run costs more than the run's other checks
+    together); maxima and differences of the same numbers, so the values are those of the
+    definition exactly."""
+    k = balance.size
+    w = max(1, k // 4)
+    # queue[head:tail]: indices of decreasing values, the window's maximum first
+    head, tail = 0, 0
+    rise, step_rise = 0.0, -np.inf
+    lowest, previous = 0.0, 0.0
+    for i in range(k):
+        while tail > head and balance[queue[tail - 1]] <= balance[i]:
+            tail -= 1
+        queue[tail] = i
+        tail += 1
+        j = i - w + 1  # the window balance[j:i + 1] is full from i = w - 1 on
+        if j < 0:
+            continue
+        if queue[head] < j:
+            head += 1
+        env = balance[queue[head]]
+        if j == 0:
+            lowest = env
+        else:
+            lowest = min(lowest, env)
+            step_rise = max(step_rise, env - previous)
+        rise = max(rise, env - lowest)
+        previous = env
+    return rise, (step_rise if k - w >= 1 else 0.0)
 
 
 def quarter_growth(balance: np.ndarray, scale: float) -> float:
@@ -147,15 +224,20 @@ def energy_growth(problem, u, v, stored=None) -> float:
     """
     if np.any(problem.per_pair.wsurf != 0.0) or np.any(problem.per_pair.cgamma > 0.0):
         return math.nan  # a belt, or the falling branch of (20), can feed energy in
-    with np.errstate(over="ignore", invalid="ignore"):
-        E = mechanical_energy(problem, u, v)
-        if stored is not None:
-            E = E + stored[: E.size]
-        W = load_work(problem, u)
-    if not (np.isfinite(E).all() and np.isfinite(W).all()):
+    u, v = (np.asarray(x, dtype=float) for x in (u, v))
+    rows = u.shape[0]
+    stored = _NO_ROWS if stored is None else np.asarray(stored, dtype=float)[:rows]
+    balance = np.empty(rows)
+    bands = problem.bands
+    finite, e_first, e_max, w_max = _balance_rows(bands.Ms, bands.Ks, u, v, stored,
+                                                  problem.loads, balance, np.empty(rows))
+    if not finite:
         return math.inf
-    scale = max(abs(E[0]), np.abs(E).max(), np.abs(W).max(), 1e-9 * natural_energy(problem))
-    return balance_growth(E - W, scale)
+    scale = max(abs(e_first), e_max, w_max, 1e-9 * natural_energy(problem))
+    return balance_growth(balance, scale)
+
+
+_NO_ROWS = np.zeros(0)
 
 
 def natural_energy(problem) -> float:

@@ -1,11 +1,9 @@
 """`integrate`: one entry point, methods chosen by a string, a plain result object."""
 from __future__ import annotations
 
-import inspect
-
 import numpy as np
 
-from .driver import Family
+from .driver import Family, keyword_parameters, takes_any_keyword
 from .methods import METHODS
 from .model import _integer, _is_number, _real, _real_array, _type_name
 from .problem import prepare
@@ -226,16 +224,14 @@ def method_options(runner) -> list[str]:
     runner's keyword parameters after the problem."""
     if isinstance(runner, Family):
         return runner.options()
-    params = list(inspect.signature(runner).parameters.values())[1:]
-    return [p.name for p in params if p.kind in (p.KEYWORD_ONLY, p.POSITIONAL_OR_KEYWORD)]
+    return list(keyword_parameters(runner, skip=1))
 
 
 def check_options(method: str, runner, options: dict) -> dict:
     """Refuse options the method does not have (TypeError listing its options); check the type
     and range of the known ones (:data:`OPTION_CHECKS`); return them converted (floats, ints)."""
     names = method_options(runner)
-    takes_any = not isinstance(runner, Family) and any(
-        p.kind == p.VAR_KEYWORD for p in inspect.signature(runner).parameters.values())
+    takes_any = not isinstance(runner, Family) and takes_any_keyword(runner)
     unknown = [k for k in options if k not in names]
     if unknown and not takes_any:
         s = "s" if len(unknown) > 1 else ""

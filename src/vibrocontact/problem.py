@@ -6,13 +6,15 @@ returns a :class:`Problem` that each method's runner (``vibrocontact.methods``) 
 from __future__ import annotations
 
 import math
+import weakref
 from dataclasses import dataclass
 
 import numpy as np
 import scipy.linalg as sla
 import scipy.sparse as sp
 
-from .model import (Contact, Model, SeparableLoad, _coordinates, _integer, memory_limit,
+from .model import (Contact, Model, SeparableLoad, _coordinates, _frozen, _frozen_sparse,
+                    _integer, memory_limit,
                     _pattern_bandwidth, _real, _real_array, _type_name, band_storage)
 from .records import Bands, GridLoads, PairArrays
 from .result import SavePlan, result_bytes
@@ -38,6 +40,11 @@ def kernel_array(x: np.ndarray, dtype=np.float64) -> np.ndarray:
     """``x`` as a writeable, aligned, C-contiguous array of ``dtype`` (copied only if needed):
     the one memory layout the compiled kernels are specialised for (a factor in Fortran order
     from LAPACK, or a read-only array, would compile a second specialisation)."""
+    f = getattr(x, "flags", None)
+    if (f is not None and x.dtype == dtype and f.c_contiguous and f.writeable and f.aligned):
+        return x  # already so: np.require's checks cost a few microseconds an array
+    if f is not None:
+        return np.array(x, dtype=dtype, order="C")  # a copy: writeable and aligned
     return np.require(x, dtype=dtype, requirements=("C", "W", "A"))
 
 
@@ -68,6 +75,65 @@ def check_scalar(name: str, x) -> float:
     """``x`` as a finite float: TypeError unless a real number (strings, also numeric ones, and
     bools are refused), ValueError if NaN or infinite."""
     return _real(name, x)
+
+
+# ---- what depends on the model alone, computed once per model -----------------------------------
+
+DERIVED_ENTRIES = 16
+"""Values :func:`derived` keeps per model (the oldest goes first): a sweep over ``dt`` or over
+contact sets keeps its last ones, not every one."""
+
+_DERIVED: "weakref.WeakKeyDictionary[Model, dict]" = weakref.WeakKeyDictionary()
+
+
+def derived(model: Model, key: tuple, compute):
+    """``compute()``, computed once per model and ``key`` and kept while the model lives: the
+    factorisations and solves of a method's set-up, the scales of contact rows.
+
+    A :class:`Model` cannot change once built (frozen, read-only arrays), and neither can a
+    :class:`Contact`, so the value cannot go stale as long as ``key`` holds everything else it
+    depends on: numbers by value, contact pairs as the objects themselves (compared and hashed
+    by identity, and held by the key, so their ids are not reused while it is kept). The arrays
+    of the value (an array, a tuple of them, a Model) are made read-only; a caller that needs
+    writeable ones copies them (:func:`kernel_array` does). A repeated ``integrate`` call on
+    one model then skips them (they were a third of a 2000-step call on a 21-DOF bar)."""
+    cache = _DERIVED.get(model)
+    if cache is None:
+        cache = _DERIVED.setdefault(model, {})
+    try:
+        return cache[key]
+    except KeyError:
+        pass
+    value = compute()
+    for x in value if isinstance(value, tuple) else (value,):
+        if isinstance(x, np.ndarray):
+            x.setflags(write=False)
+    while len(cache) >= DERIVED_ENTRIES:
+        cache.pop(next(iter(cache)))
+    cache[key] = value
+    return value
+
+
+def step_response(problem: "Problem", b0: float, b1: float,
+                  refusal: str) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """``(L, Y, D)`` of a step matrix ``M + b1 C + b0 K`` (GN22's, Moreau-Jean's with
+    ``b1 = h theta``, ``b0 = (h theta)**2``): its banded Cholesky factor ``L``, its solve
+    ``Y = (L L^T)^-1 P^T`` of the contact rows ``P`` and ``D = P Y`` (C order, read-only:
+    computed once per model, pairs and ``b0, b1`` by :func:`derived`). ValueError ``refusal``
+    when the matrix is not positive definite."""
+    def compute():
+        P = problem
+        M, C, K = P.model.M, P.model.C, P.model.K
+        try:
+            L = sla.cholesky_banded(band(M + b1 * C + b0 * K, P.p), lower=True)
+        except np.linalg.LinAlgError:
+            raise ValueError(refusal) from None
+        rows = P.rows
+        Y = (np.ascontiguousarray(sla.cho_solve_banded((L, True), rows.T)) if P.pairs
+             else np.zeros((P.n, 0)))
+        return np.ascontiguousarray(L), Y, rows @ Y
+
+    return derived(problem.model, ("step response", b0, b1, *problem.contacts), compute)
 
 
 # ---- the size of a run, checked before anything is allocated -----------------------------------
@@ -355,7 +421,7 @@ def prepare(model, contacts, u0, v0, t_end, dt, penetration_tolerance=1e-9, save
     p = model.bandwidth
     Ms, Cs, Ks, Lm = (kernel_array(x) for x in model._band)
     if order is not None:
-        model = _reordered(model)
+        model = derived(model, ("reordered",), lambda: _reordered(model))
 
     c = len(contacts)
     rows = np.zeros((2 * c, n))
@@ -377,7 +443,8 @@ def prepare(model, contacts, u0, v0, t_end, dt, penetration_tolerance=1e-9, save
         cgamma[j] = pair.friction_gamma
         ca[j], cb[j], cbeta[j] = pair.friction_curve
 
-    scales = row_scales(rows, model, lambda b: sla.cho_solve_banded((Lm, True), b))
+    scales = derived(model, ("row scales", *contacts),
+                     lambda: row_scales(rows, model, lambda b: sla.cho_solve_banded((Lm, True), b)))
     for i in np.nonzero(rows.any(axis=1))[0]:
         if not ROW_SCALE[0] <= scales[i] <= ROW_SCALE[1]:
             name = ("normal", "tangent")[i % 2]
@@ -426,10 +493,11 @@ def _reordered(model: Model) -> Model:
     out = object.__new__(Model)
     for name in ("M", "K", "C"):
         a = getattr(model, name)
-        a = a[order][:, order] if sp.issparse(a) else np.ascontiguousarray(a[np.ix_(order, order)])
         if sp.issparse(a):
-            a = sp.csr_array(a)
-        object.__setattr__(out, name, a)
+            a = _frozen_sparse(sp.csr_array(a[order][:, order]))
+        else:
+            a = _frozen(np.ascontiguousarray(a[np.ix_(order, order)]))
+        object.__setattr__(out, name, a)  # read-only like the model's own: it is cached
     load = model.load
     if isinstance(load, SeparableLoad):
         load = SeparableLoad(load.vectors[order], load.functions)

@@ -303,7 +303,7 @@ class RunArrays:
     def iteration_total(self) -> int:
         """Iterations summed over every step (from ``iteration_counts``)."""
         h = self.iteration_counts
-        return int((np.arange(h.size) * h).sum())
+        return int(np.arange(h.size) @ h)
 
 
 def allocate(plan: SavePlan, n: int, pairs: int, multipliers: bool, max_iterations: int,

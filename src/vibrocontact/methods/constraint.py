@@ -5,12 +5,11 @@ import math
 import warnings
 
 import numpy as np
-import scipy.linalg as sla
 
 from .. import _kernel
 from ..driver import Family, Prepared
 from ..newmark import is_unconditionally_stable, stability_limit
-from ..problem import Problem, band, check_scalar
+from ..problem import Problem, check_scalar, derived, kernel_array, step_response
 from ..records import MassRows, StepMatrices
 from ..result import (ContactSolverError, ContactWarning, StabilityWarning, allocate,
                       caller_stacklevel)
@@ -105,24 +104,16 @@ def setup(problem: Problem, rest, *, beta0: float = 0.5, beta1: float = 0.5,
         raise ValueError("beta0 = 0 (explicit) cannot place closed normal pairs at t + dt; "
                          "use beta0 > 0")
     P = problem
-    n, c, dt = P.n, P.pairs, P.dt
-    M, C = P.model.M, P.model.C
+    n, c, dt, rows = P.n, P.pairs, P.dt, P.rows
+    C = P.model.C
     b0, b1 = 0.5 * beta0 * dt * dt, beta1 * dt
-    # the step matrix and the constraint-space (Delassus) matrices, once per dt
-    try:
-        Lfac = sla.cholesky_banded(band(M + b1 * C + b0 * P.model.K, P.p), lower=True)
-    except np.linalg.LinAlgError:
-        raise ValueError("the step matrix M + b1 C + b0 K is not positive definite "
-                         "(K strongly indefinite for this dt?)") from None
-    rows = P.rows
-    if c:
-        Y = sla.cho_solve_banded((Lfac, True), rows.T)
-        Z = P.solve_mass(rows.T)
-        CZ = P.solve_mass(C @ Z)
-    else:
-        Y = Z = CZ = np.zeros((n, 0))
-    Y, Z, CZ = (np.ascontiguousarray(x) for x in (Y, Z, CZ))
-    DA, DM, DCZ = rows @ Y, rows @ Z, rows @ CZ
+    # the step matrix and the constraint-space (Delassus) matrices: the model's, the pairs'
+    # and the step's alone, so computed once for them (the model and the pairs are immutable)
+    Lfac, Y, DA = (kernel_array(x) for x in step_response(
+        P, b0, b1, "the step matrix M + b1 C + b0 K is not positive definite (K strongly "
+        "indefinite for this dt?)"))
+    Z, CZ, DM, DCZ = (kernel_array(x) for x in derived(
+        P.model, ("mass response", *P.contacts), lambda: mass_response(P)))
 
     # initial state: the free accelerations and the closed pairs; the kernel finds the contact
     # forces this state needs (acceleration level) and the consistent accelerations
@@ -140,8 +131,7 @@ def setup(problem: Problem, rest, *, beta0: float = 0.5, beta1: float = 0.5,
 
     store = allocate(P.plan, n, c, multipliers=True, max_iterations=int(max_iterations))
     scratch = _kernel.workspace(n, c, int(max_iterations))
-    Lfac, Y, Z, CZ, DA, DM, DCZ, a_free, vslip, kfe0, tol_v = (np.ascontiguousarray(x) for x in (
-        Lfac, Y, Z, CZ, DA, DM, DCZ, a_free, vslip, kfe0, tol_v))
+    a_free, vslip, kfe0, tol_v = (np.ascontiguousarray(x) for x in (a_free, vslip, kfe0, tol_v))
     head = (P.bands, StepMatrices(Lfac, rows, Y, DA), MassRows(Z, CZ, DM, DCZ), P.per_pair,
             P.loads, dt, beta0, beta1, u0, v0, a_free, st_v, vslip, kfe0, tol_v, *rest,
             int(max_iterations), modes[contact_solve], bool(event_corrections))
@@ -180,10 +170,12 @@ def setup(problem: Problem, rest, *, beta0: float = 0.5, beta1: float = 0.5,
                           "were used there; a smaller dt usually removes it", ContactWarning,
                           stacklevel=caller_stacklevel())
         iterations = store.iteration_total()
+        passes = store.iteration_counts  # without its trailing zeros below
         return dict(active_set_iterations=iterations, contact_solve=contact_solve,
                     event_corrections=bool(event_corrections),
                     # passes[m]: steps whose last loop took m passes
-                    loop_passes=np.trim_zeros(store.iteration_counts, "b").tolist(),
+                    loop_passes=passes[: passes.nonzero()[0][-1] + 1 if passes.any() else 0]
+                    .tolist(),
                     event_redos=int(counts[12]), placement_projections=int(counts[13]),
                     contact_solver_iterations=int(iterations + counts[1]),
                     lemke_pivots=int(counts[1]), lcp_solves=int(counts[0] + counts[5]),
@@ -198,6 +190,20 @@ def setup(problem: Problem, rest, *, beta0: float = 0.5, beta1: float = 0.5,
                     forced_stick_steps=painleve)
 
     return Prepared(_kernel.run, head, store, (scratch,), failure, report)
+
+
+def mass_response(P: Problem) -> tuple[np.ndarray, ...]:
+    """``(Z, CZ, DM, DCZ)``: the responses ``Z = M^-1 P^T``, ``CZ = M^-1 C Z`` of the mass to
+    the contact rows ``P`` and their constraint-space matrices ``DM = P Z``, ``DCZ = P CZ``
+    (C order)."""
+    rows, C = P.rows, P.model.C
+    if P.pairs:
+        Z = P.solve_mass(rows.T)
+        CZ = P.solve_mass(C @ Z)
+    else:
+        Z = CZ = np.zeros((P.n, 0))
+    Z, CZ = (np.ascontiguousarray(x) for x in (Z, CZ))
+    return tuple(np.ascontiguousarray(x) for x in (Z, CZ, rows @ Z, rows @ CZ))
 
 
 def setup_plus(problem: Problem, rest, **options) -> Prepared:

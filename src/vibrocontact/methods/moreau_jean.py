@@ -34,7 +34,6 @@ from __future__ import annotations
 
 
 import numpy as np
-import scipy.linalg as sla
 from numba import njit
 
 from ..contact_lcp import solve_contact, workspace as lcp_workspace
@@ -43,7 +42,8 @@ from ..driver import Family, Prepared
 from ..linalg import band_cho_solve, band_matvec_add
 from ..loop_parts import (add_columns, keep_step, largest_speed, load_at, loop_sizes,
                           project_rows, rest_count)
-from ..problem import NORMAL, Problem, band, check_scalar, reject_continuous_part
+from ..problem import (NORMAL, Problem, check_scalar, kernel_array, reject_continuous_part,
+                       step_response)
 from ..records import StepMatrices
 from ..result import ContactSolverError, allocate
 
@@ -246,15 +246,11 @@ def setup(problem: Problem, rest, *, theta: float = 0.5, restitution: float = 0.
     if int(max_sweeps) < 1:
         raise ValueError("max_sweeps must be >= 1")
     n, c, h = P.n, P.pairs, P.dt
-    M, C, K = P.model.M, P.model.C, P.model.K
-    try:
-        Lw = sla.cholesky_banded(band(M + h * theta * C + (h * theta) ** 2 * K, P.p), lower=True)
-    except np.linalg.LinAlgError:
-        raise ValueError("the iteration matrix M + h theta C + (h theta)^2 K is not positive "
-                         "definite") from None
+    C, K = P.model.C, P.model.K
+    Lw, Yw, D = (kernel_array(x) for x in step_response(
+        P, (h * theta) ** 2, h * theta, "the iteration matrix M + h theta C + (h theta)^2 K "
+        "is not positive definite"))
     rows = P.rows
-    Yw = np.ascontiguousarray(sla.cho_solve_banded((Lw, True), rows.T)) if c else np.zeros((n, 0))
-    D = rows @ Yw
     max_pivots = max(int(max_sweeps), 50 * (4 * c + 1))
     store = allocate(P.plan, n, c, multipliers=False, max_iterations=2 * max_pivots)
     if c:
@@ -266,7 +262,7 @@ def setup(problem: Problem, rest, *, theta: float = 0.5, restitution: float = 0.
         store.a[0] = P.solve_mass(P.load_at(0) - C @ P.v0 - K @ P.u0)
     counts = np.zeros(4, np.int64)
     st_start = np.ascontiguousarray(store.state[0]) if c else np.zeros(0, np.int64)
-    step = StepMatrices(*(np.ascontiguousarray(x) for x in (Lw, rows, Yw, D)))
+    step = StepMatrices(Lw, np.ascontiguousarray(rows), Yw, D)
     head = (P.bands, step, P.per_pair, P.loads, h, theta, restitution, P.u0, P.v0, st_start,
             max_pivots, *rest)
 

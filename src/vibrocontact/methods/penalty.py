@@ -33,7 +33,6 @@ from __future__ import annotations
 from typing import NamedTuple
 
 import numpy as np
-import scipy.linalg as sla
 from numba import njit
 
 from ..contact_laws import arctan_shape, arctan_shape_slope
@@ -41,7 +40,8 @@ from ..contact_states import OPEN, SLIP, STICK
 from ..driver import Family, Prepared
 from ..loop_parts import (add_columns, gn22_free_step, keep_step, largest_speed, load_at,
                           loop_sizes, project_rows, rest_count)
-from ..problem import NORMAL, Problem, band, check_scalar, reject_continuous_part
+from ..problem import (NORMAL, Problem, check_scalar, kernel_array, reject_continuous_part,
+                       step_response)
 from ..records import StepMatrices
 from ..result import ContactSolverError, allocate
 from .constraint import check_newmark
@@ -355,14 +355,10 @@ def forces_setup(problem: Problem, rest, *, method: str, law: int, beta0: float,
     if law == LAW_SPRING and np.any(pairs.has_t & (pairs.kf > 0) & (kT <= 0)):
         raise ValueError("the spring-dashpot law (6) needs tangent_stiffness > 0 (k_k, force/length)")
     b0, b1 = 0.5 * beta0 * dt * dt, beta1 * dt
-    M, C, K = P.model.M, P.model.C, P.model.K
-    try:
-        Lfac = sla.cholesky_banded(band(M + b1 * C + b0 * K, P.p), lower=True)
-    except np.linalg.LinAlgError:
-        raise ValueError("the step matrix M + b1 C + b0 K is not positive definite") from None
+    C, K = P.model.C, P.model.K
+    Lfac, Y, DA = (kernel_array(x) for x in step_response(
+        P, b0, b1, "the step matrix M + b1 C + b0 K is not positive definite"))
     rows = P.rows
-    Y = np.ascontiguousarray(sla.cho_solve_banded((Lfac, True), rows.T)) if c else np.zeros((n, 0))
-    DA = rows @ Y
 
     # initial forces from the laws at (u0, v0), anchors at the initial slip displacement
     x0, w0 = rows @ P.u0, rows @ P.v0
@@ -382,7 +378,7 @@ def forces_setup(problem: Problem, rest, *, method: str, law: int, beta0: float,
         fn0 = np.where(normal_pairs, -phi0[0::2], P.loads.normal_forces[0])
         store.state[0] = np.where(fn0 > 0, STICK, OPEN)
     laws = ForceLaws(law, float(alpha), kN, cN, kT, cT, reset, float(stick_velocity))
-    head = (P.bands, StepMatrices(np.ascontiguousarray(Lfac), rows, Y, DA), pairs, P.loads, laws,
+    head = (P.bands, StepMatrices(Lfac, rows, Y, DA), pairs, P.loads, laws,
             dt, beta0, beta1, P.u0, P.v0, a0, phi0, anchor0, newton_tol, int(newton_max), *rest)
 
     def failure(status, where, more):
