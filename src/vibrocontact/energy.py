@@ -22,40 +22,52 @@ def band_quadratic(S: np.ndarray, X: np.ndarray) -> np.ndarray:
     (``S[d, i] = A[i + d, i]``)."""
     X = np.asarray(X, dtype=float)
     out = np.empty(X.shape[0])
-    _band_quadratic_rows(np.asarray(S, dtype=float), X, out)
+    _band_quadratic_rows(np.asarray(S, dtype=float), X, out, row_block(X.shape[1]))
     return out
 
 
+def row_block(n: int) -> np.ndarray:
+    """Scratch for a block of rows of ``n`` entries, transposed (:func:`_quadratic_rows`): 64
+    rows, fewer for long rows (256 KB at most, 8 rows at least)."""
+    return np.empty((n, max(8, min(64, 32768 // max(n, 1)))))
+
+
 @njit(cache=True, error_model="numpy", _nrt=False)
-def _band_quadratic_rows(S, X, out):
+def _band_quadratic_rows(S, X, out, block):
     # one pass over the rows in compiled code: numpy's band-by-band products allocate
     # temporaries of the whole history and were a sixth of a long run's call
-    _quadratic_rows_by_column(S, X, out)
+    _quadratic_rows(S, X, out, block)
 
 
 @njit(cache=True, error_model="numpy", _nrt=False, inline="always")
-def _quadratic_rows_by_column(S, X, out):
+def _quadratic_rows(S, X, out, block):
     """``out[k] = x^T A x`` of every row ``k`` of ``X``, each summed over the DOFs in order (a
-    DOF's diagonal term, then its off-diagonal ones), with the rows innermost: the rows' sums
-    are independent, so their additions overlap (row by row, each addition waits on the one
-    before it: twice to three times the time)."""
+    DOF's diagonal term, then its off-diagonal ones). A block of rows at a time is copied
+    transposed into ``block`` (``(n, rows)``), and the rows are the innermost loop: their sums
+    are independent and now contiguous, so they run side by side in vector registers, each
+    with the additions of its own sum in its own order (row after row, each addition waits on
+    the one before it: three times the time)."""
     rows, n = X.shape
     p = S.shape[0]
-    for first in range(0, rows, _ROW_BLOCK):  # a block of rows stays in the L1 cache
-        last = min(first + _ROW_BLOCK, rows)
-        for k in range(first, last):
-            out[k] = 0.0
+    size = block.shape[1]
+    for first in range(0, rows, size):
+        m = min(size, rows - first)
+        for k in range(m):
+            for i in range(n):
+                block[i, k] = X[first + k, i]
+        sums = out[first:first + m]
+        for k in range(m):
+            sums[k] = 0.0
         for i in range(n):
             diagonal = S[0, i]
-            for k in range(first, last):
-                out[k] += diagonal * X[k, i] * X[k, i]
+            xi = block[i]
+            for k in range(m):
+                sums[k] += diagonal * xi[k] * xi[k]
             for d in range(1, min(p, n - i)):
                 twice = 2.0 * S[d, i]
-                for k in range(first, last):
-                    out[k] += twice * X[k, i] * X[k, i + d]
-
-
-_ROW_BLOCK = 32
+                xd = block[i + d]
+                for k in range(m):
+                    sums[k] += twice * xi[k] * xd[k]
 
 
 def mechanical_energy(problem, u: np.ndarray, v: np.ndarray) -> np.ndarray:
@@ -103,14 +115,15 @@ def _step_load_work(loads, u, s):
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)
-def _balance_rows(Ms, Ks, u, v, stored, loads, balance, strain):
+def _balance_rows(Ms, Ks, u, v, stored, loads, balance, strain, block):
     """``balance = E - W`` in compiled code, with ``E`` and ``W`` exactly as
     :func:`mechanical_energy` (plus ``stored`` when it has a row per saved time) and
-    :func:`load_work` form them (``strain``: scratch of a row per saved time). Returns
+    :func:`load_work` form them (``strain``: scratch of a row per saved time, ``block`` that of
+    :func:`_quadratic_rows`). Returns
     ``(finite, E[0], max |E|, max |W|)``: ``finite`` is False when an ``E`` or ``W`` is not
     finite (then the rest is meaningless)."""
-    _quadratic_rows_by_column(Ms, v, balance)  # the kinetic energy's sums, for now
-    _quadratic_rows_by_column(Ks, u, strain)
+    _quadratic_rows(Ms, v, balance, block)  # the kinetic energy's sums, for now
+    _quadratic_rows(Ks, u, strain, block)
     with_stored = stored.shape[0] > 0
     with_load = loads.mode != 0
     work = 0.0
@@ -230,7 +243,8 @@ def energy_growth(problem, u, v, stored=None) -> float:
     balance = np.empty(rows)
     bands = problem.bands
     finite, e_first, e_max, w_max = _balance_rows(bands.Ms, bands.Ks, u, v, stored,
-                                                  problem.loads, balance, np.empty(rows))
+                                                  problem.loads, balance, np.empty(rows),
+                                                  row_block(u.shape[1]))
     if not finite:
         return math.inf
     scale = max(abs(e_first), e_max, w_max, 1e-9 * natural_energy(problem))

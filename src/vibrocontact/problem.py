@@ -424,34 +424,11 @@ def prepare(model, contacts, u0, v0, t_end, dt, penetration_tolerance=1e-9, save
         model = derived(model, ("reordered",), lambda: _reordered(model))
 
     c = len(contacts)
-    rows = np.zeros((2 * c, n))
-    kind = np.zeros(c, np.int64)
-    has_t = np.zeros(c, np.bool_)
-    kf, ks, gap, wsurf = (np.zeros(c) for _ in range(4))
-    cgamma, ca, cb, cbeta = (np.zeros(c) for _ in range(4))
-    for j, pair in enumerate(contacts):
-        for name, r, k in (("normal", pair.normal, 0), ("tangent", pair.tangent, 1)):
-            if r is not None:
-                if r.size != n:
-                    raise ValueError(f"contacts[{j}].{name} has length {r.size}, "
-                                     f"the model has {n} DOFs")
-                rows[2 * j + k] = r if order is None else r[order]
-        kind[j] = NORMAL if pair.normal is not None else PRESCRIBED
-        has_t[j] = pair.tangent is not None
-        kf[j], ks[j] = pair.friction, pair.static_friction
-        gap[j], wsurf[j] = pair.gap, pair.surface_velocity
-        cgamma[j] = pair.friction_gamma
-        ca[j], cb[j], cbeta[j] = pair.friction_curve
-
-    scales = derived(model, ("row scales", *contacts),
-                     lambda: row_scales(rows, model, lambda b: sla.cho_solve_banded((Lm, True), b)))
-    for i in np.nonzero(rows.any(axis=1))[0]:
-        if not ROW_SCALE[0] <= scales[i] <= ROW_SCALE[1]:
-            name = ("normal", "tangent")[i % 2]
-            raise ValueError(
-                f"contacts[{i // 2}].{name} has size {scales[i]:.3g} in the model's units "
-                f"(sqrt(r M^-1 r^T mean(diag M)), accepted {ROW_SCALE[0]:g}..{ROW_SCALE[1]:g}): "
-                "scale the row, and the pair's gap, normal_force and surface_velocity with it")
+    # the rows and the pairs' numbers depend on the (immutable) pairs and model alone
+    kept = derived(model, ("pair arrays", *contacts),
+                   lambda: pair_arrays(contacts, model, order, Lm))
+    rows, kind, has_t, kf, ks, gap, wsurf, cgamma, ca, cb, cbeta = (kernel_array(x, x.dtype)
+                                                                    for x in kept)
 
     # the grid's times only where something is tabulated on it
     tabulated = prescribed or isinstance(load, SeparableLoad) or callable(load)
@@ -475,15 +452,52 @@ def prepare(model, contacts, u0, v0, t_end, dt, penetration_tolerance=1e-9, save
         load_vecs = load_vecs[order] if load_mode == 2 else load_vecs
         load_grid = load_grid[:, order] if load_mode == 1 else load_grid
 
-    per_pair = PairArrays(kernel_array(kind, np.int64), kernel_array(has_t, np.bool_),
-                          *(kernel_array(x) for x in (kf, ks, gap, wsurf, cgamma, ca, cb, cbeta)))
+    per_pair = PairArrays(kind, has_t, kf, ks, gap, wsurf, cgamma, ca, cb, cbeta)
     loads = GridLoads(load_mode, *(kernel_array(x) for x in (load_grid, load_vecs, load_sig,
                                                               fn_grid)))
     problem = Problem(model, contacts, *(kernel_array(x) for x in (u0, v0)), dt, nsteps,
-                      kernel_array(rows), per_pair, loads, p,
+                      rows, per_pair, loads, p,
                       Bands(Ms, Cs, Ks, Lm, bool(np.any(Cs))), penetration_tolerance, order, plan)
     problem.initially_closed()  # raises on initial penetration
     return problem
+
+
+def pair_arrays(contacts: list, model: Model, order: np.ndarray | None,
+                Lm: np.ndarray) -> tuple[np.ndarray, ...]:
+    """The contact rows ``(2c, n)`` in the model's band order (``order``; ``model`` is in it)
+    and the pairs' numbers, one per pair: ``kind, has_t, kf, ks, gap, wsurf, cgamma, ca, cb,
+    cbeta`` (see :class:`~vibrocontact.records.PairArrays`). ValueError for a row of the wrong
+    length or of a size outside ``ROW_SCALE`` in the model's units (:func:`row_scales`, with
+    ``Lm`` the factor of M)."""
+    n, c = model.n, len(contacts)
+    rows = np.zeros((2 * c, n))
+    kind = np.zeros(c, np.int64)
+    has_t = np.zeros(c, np.bool_)
+    kf, ks, gap, wsurf = (np.zeros(c) for _ in range(4))
+    cgamma, ca, cb, cbeta = (np.zeros(c) for _ in range(4))
+    for j, pair in enumerate(contacts):
+        for name, r, k in (("normal", pair.normal, 0), ("tangent", pair.tangent, 1)):
+            if r is not None:
+                if r.size != n:
+                    raise ValueError(f"contacts[{j}].{name} has length {r.size}, "
+                                     f"the model has {n} DOFs")
+                rows[2 * j + k] = r if order is None else r[order]
+        kind[j] = NORMAL if pair.normal is not None else PRESCRIBED
+        has_t[j] = pair.tangent is not None
+        kf[j], ks[j] = pair.friction, pair.static_friction
+        gap[j], wsurf[j] = pair.gap, pair.surface_velocity
+        cgamma[j] = pair.friction_gamma
+        ca[j], cb[j], cbeta[j] = pair.friction_curve
+
+    scales = row_scales(rows, model, lambda b: sla.cho_solve_banded((Lm, True), b))
+    for i in np.nonzero(rows.any(axis=1))[0]:
+        if not ROW_SCALE[0] <= scales[i] <= ROW_SCALE[1]:
+            name = ("normal", "tangent")[i % 2]
+            raise ValueError(
+                f"contacts[{i // 2}].{name} has size {scales[i]:.3g} in the model's units "
+                f"(sqrt(r M^-1 r^T mean(diag M)), accepted {ROW_SCALE[0]:g}..{ROW_SCALE[1]:g}): "
+                "scale the row, and the pair's gap, normal_force and surface_velocity with it")
+    return rows, kind, has_t, kf, ks, gap, wsurf, cgamma, ca, cb, cbeta
 
 
 def _reordered(model: Model) -> Model:
