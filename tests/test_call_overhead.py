@@ -239,3 +239,16 @@ def test_signature_is_cached_and_takes_unhashable_callables():
             return beta
 
     assert list(signature(Unhashable()).parameters) == ["problem", "beta"]
+
+
+def test_solve_mass_is_cho_solve_banded_bit_for_bit():
+    import scipy.linalg as sla
+
+    P = prepare(_bar(), [_wall()], np.zeros(6), np.zeros(6), 0.1, 1e-3)
+    rng = np.random.default_rng(4)
+    for b in (rng.random(6), rng.random((6, 3)), np.asfortranarray(rng.random((6, 3))),
+              P.rows.T, [1.0, 2.0, 3.0, 4.0, 5.0, 6.0]):
+        np.testing.assert_array_equal(P.solve_mass(b),
+                                      sla.cho_solve_banded((P.bands.Lm, True), b))
+    with pytest.raises(ValueError, match="infs or NaNs"):
+        P.solve_mass(np.full(6, np.nan))

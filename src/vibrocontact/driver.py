@@ -152,10 +152,13 @@ def _type_key(a):
     """What numba's type of an argument depends on, cheaply: for an array its dtype, rank,
     layout and flags (``numba.typeof`` costs about 50 us an array); for a record (a tuple) its
     class and its entries' keys."""
-    if isinstance(a, np.ndarray):
+    if type(a) is np.ndarray:
         return (a.dtype, a.ndim, a.flags.num & _LAYOUT_FLAGS)
-    if isinstance(a, tuple):
-        return (type(a), *map(_type_key, a))
+    if isinstance(a, tuple):  # its arrays inline: a record holds dozens, and calls cost
+        return (type(a), *[(x.dtype, x.ndim, x.flags.num & _LAYOUT_FLAGS)
+                           if type(x) is np.ndarray else _type_key(x) for x in a])
+    if isinstance(a, np.ndarray):  # a subclass
+        return (type(a), a.dtype, a.ndim, a.flags.num & _LAYOUT_FLAGS)
     return type(a)
 
 

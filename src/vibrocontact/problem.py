@@ -20,6 +20,7 @@ from .records import Bands, GridLoads, PairArrays
 from .result import SavePlan, result_bytes
 
 NORMAL, PRESCRIBED = 0, 1  # pair kinds (same codes as the compiled kernels)
+_DPBTRS = sla.get_lapack_funcs("pbtrs", dtype=np.float64)  # what cho_solve_banded calls
 DENSE_EIG_LIMIT = 500  # DOFs up to which the largest frequency comes from a dense eigh
 LANCZOS_STEPS = 2000  # cap of the Lanczos iterations for it above
 
@@ -304,7 +305,17 @@ class Problem:
         return np.zeros(self.n)
 
     def solve_mass(self, b: np.ndarray) -> np.ndarray:
-        return sla.cho_solve_banded((self.bands.Lm, True), b)
+        """``M^-1 b`` by the banded factor of M: LAPACK's ``dpbtrs``, called as
+        ``scipy.linalg.cho_solve_banded`` calls it (the same numbers) without the ten
+        microseconds of its wrapper for a float vector or matrix; anything else goes through
+        it, and so do its errors (a non-finite ``b`` is refused as there)."""
+        L = self.bands.Lm
+        if (isinstance(b, np.ndarray) and b.dtype == np.float64 and b.ndim in (1, 2)
+                and b.size and b.shape[0] == L.shape[1] and np.isfinite(b).all()):
+            x, info = _DPBTRS(L, b, lower=1)
+            if info == 0:
+                return x
+        return sla.cho_solve_banded((L, True), b)
 
     def step_factor(self, b0: float, b1: float) -> np.ndarray:
         """Banded Cholesky factor (C order) of the step matrix ``M + b1 C + b0 K``, from the
