@@ -21,6 +21,7 @@ raises :class:`ValueError`; both name the argument.
 """
 from __future__ import annotations
 
+import functools
 import numbers
 import os
 from dataclasses import dataclass, field
@@ -180,11 +181,17 @@ MEMORY_FRACTION = 0.5  # of the machine's physical memory that one run's arrays 
 def memory_limit() -> int:
     """Largest number of bytes :func:`prepare` lets a run allocate: ``MEMORY_FRACTION`` (one
     half) of the machine's physical memory (8 GiB where the platform does not tell)."""
+    return int(MEMORY_FRACTION * _physical_memory())
+
+
+@functools.lru_cache(maxsize=1)
+def _physical_memory() -> int:
+    """Bytes of the machine's physical memory (16 GiB where the platform does not tell); read
+    once: two system calls that every ``integrate`` call paid otherwise."""
     try:
-        total = os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES")
+        return os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES")
     except (AttributeError, ValueError, OSError):
-        total = 16 * 2**30
-    return int(MEMORY_FRACTION * total)
+        return 16 * 2**30
 
 
 BAND_MEMORY_FRACTION = 0.25
