@@ -105,7 +105,9 @@ def test_frictional_channel_no_jump_no_energy(refine):
     # (measured 1.6e-6, 4.2e-7, none, none for dt/1 .. dt/8)
     assert np.diff(E).max() <= 1e-6 * E[0] / refine ** 2
     assert moves_within_its_motion(res, dt) <= 1.0
-    assert res.stats["lcp_steps"] > 0 and res.stats["energy_growth"] <= 1e-12
+    # the run's own energy check watches every step (the trapezoidal rule): it sees the same
+    # second-order rises, relative to its scale (at least E[0])
+    assert res.stats["lcp_steps"] > 0 and res.stats["energy_growth"] <= 1e-6 / refine ** 2
     for j, (n, g, t, f) in enumerate(CH_PAIRS):
         assert (res.u @ np.array(n) - g).max() <= dt * np.abs(CH_V0).sum()
         closed = res.state[:, j] != 0  # friction inside the cone at every step

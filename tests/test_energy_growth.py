@@ -6,11 +6,11 @@ import pytest
 from vibrocontact.energy import balance_growth
 
 
-def _growth_by_definition(balance, scale):
+def _growth_by_definition(balance, scale, window=None):
     """``max_k (B_k - min_{i<=k} B_i)`` of the envelope ``B_k = max(balance[k:k + w])``,
-    ``w = k/4``, each window's maximum taken one by one."""
+    ``w = k/4`` (or ``window``), each window's maximum taken one by one."""
     k = balance.size
-    w = max(1, k // 4)
+    w = max(1, k // 4) if window is None else min(window, k)
     env = np.array([balance[i:i + w].max() for i in range(k - w + 1)])
     rise = float((env - np.minimum.accumulate(env)).max())
     if rise > 0.0:
@@ -29,6 +29,29 @@ def test_balance_growth_equals_its_definition(size, shape):
     else:  # flat, then energy created late in the run
         balance = np.where(np.arange(size) > 0.8 * size, 1.0, 0.0)
     assert balance_growth(balance, 2.0) == _growth_by_definition(balance, 2.0)
+    for window in (1, 3):
+        assert (balance_growth(balance, 2.0, window)
+                == _growth_by_definition(balance, 2.0, window))
+
+
+def test_a_rise_early_in_a_run_counts_with_the_window_of_one_step():
+    """Energy created at step 5 of 100 and kept: the quarter-run envelope already holds it in
+    its first window and reports no growth; the balance itself (window 1, the trapezoidal
+    rule's check) reports all of it."""
+    balance = np.r_[np.ones(5), 2.0 * np.ones(95)]
+    assert balance_growth(balance, 2.0) == 0.0
+    assert balance_growth(balance, 2.0, window=1) == 0.5
+
+
+@pytest.mark.parametrize("beta0, window", [(0.5, 1), (0.6, None)])
+def test_the_constraint_family_watches_every_step_with_the_trapezoidal_rule(beta0, window):
+    import vibrocontact as vc
+    from vibrocontact.methods import constraint
+    from vibrocontact.problem import prepare
+
+    problem = prepare(vc.Model(np.eye(1), np.eye(1)), [vc.Contact(normal=[1.0], gap=0.5)],
+                      np.zeros(1), np.ones(1), 1.0, 0.01)
+    assert constraint.setup(problem, (np.inf, -1.0), beta0=beta0).energy_window == window
 
 
 def test_natural_energy_of_a_separable_load_takes_the_largest_signal_of_each_column():

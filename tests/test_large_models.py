@@ -272,4 +272,6 @@ def test_a_big_bar_on_a_wall_keeps_the_paper_step_and_does_not_penetrate(dofs, d
     assert res.stats["impulse_only_steps"] == 0
     gaps = np.array([p.normal @ res.u.T - p.gap for p in contacts])
     assert gaps.max() <= 1e-12
-    assert res.stats["energy_growth"] <= 1e-12
+    # the run's ledger sums each saved energy over the DOFs: its round-off grows with them
+    # (4e-12 at 1e5 DOF), and the check now watches every step
+    assert res.stats["energy_growth"] <= 1e-16 * dofs + 1e-12

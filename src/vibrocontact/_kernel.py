@@ -541,7 +541,7 @@ def velocity_rows(c, DA, lam0, rq1, rfree, b1, vrow):
 def places_pairs(c, lnm, DA, lam0, rq0, rfree, b0, gap_eff, umax, rnorm):
     """Whether the position level's forces ``lam0`` leave every candidate pair (``lnm == 1``)
     outside its surface ``gap_eff`` and every pair they push on at it, to 1e-8 of the
-    positions. Lemke's answer is checked: in a jammed configuration (a self-locking frictional
+    positions and the free motion. Lemke's answer is checked: in a jammed configuration (a self-locking frictional
     wedge hit at speed, where placing the pairs needs unbounded forces) its round-off made an
     "answer" of forces of 1e11 that left the pairs 5e-3 inside their surfaces."""
     for j in range(c):
@@ -551,7 +551,10 @@ def places_pairs(c, lnm, DA, lam0, rq0, rfree, b0, gap_eff, umax, rnorm):
         for rr in range(2 * c):
             s += DA[2 * j, rr] * lam0[rr]
         off = rq0[2 * j] + b0 * (rfree[2 * j] - s) - gap_eff[j]
-        tol_x = 1e-8 * (abs(gap_eff[j]) + umax * rnorm[2 * j]) + 1e-300
+        # of the positions, and of the free motion over the step (a structure at rest at the
+        # origin has no other scale)
+        tol_x = 1e-8 * (abs(gap_eff[j]) + umax * rnorm[2 * j] + abs(rq0[2 * j])
+                        + b0 * abs(rfree[2 * j])) + 1e-300
         if off > tol_x or (lam0[2 * j] > 0.0 and off < -tol_x):
             return False
     return True

@@ -55,6 +55,10 @@ class Prepared:
         warn).
     stored_energy : ``stored_energy(result) -> (rows,) array`` of energy held by contact
         springs, for the energy ledger; None: none.
+    energy_window : the window of the growth check's envelope
+        (:func:`vibrocontact.energy.balance_growth`): 1 for a scheme whose free step conserves
+        the balance exactly, so that a rise at any step counts; None (a quarter of the run) for
+        one whose measured energy oscillates.
     """
 
     loop: Any
@@ -64,6 +68,7 @@ class Prepared:
     failure: Callable[[int, str, tuple], Exception]
     report: Callable[[int, tuple], dict]
     stored_energy: Callable[[Result], Any] | None = None
+    energy_window: int | None = None
 
 
 @dataclass(frozen=True)
@@ -143,7 +148,8 @@ def drive(family: Family, problem: Problem, *, energy_tolerance: float = 1e-2,
         if not problem.energy_judged:
             return math.nan
         stored = None if run.stored_energy is None else run.stored_energy(res)
-        return check_energy(problem, res, energy_tolerance, stored=stored, method=family.name)
+        return check_energy(problem, res, energy_tolerance, stored=stored, method=family.name,
+                            window=run.energy_window)
 
     return build_result(plan, store, last, status, stats, energy=energy)
 

@@ -154,31 +154,35 @@ def _trivial_growth(balance: np.ndarray, scale: float) -> float | None:
     return None
 
 
-def balance_growth(balance: np.ndarray, scale: float) -> float:
+def balance_growth(balance: np.ndarray, scale: float, window: int | None = None) -> float:
     """Growth of an energy balance history ``E - W`` (which a passive scheme keeps from rising):
-    the largest rise of its envelope (maximum over trailing windows of ``k/4``
-    samples) above the running minimum of that envelope, ``max_k (B_k - min_{i<=k} B_i)``,
-    relative to ``scale``.
+    the largest rise of its envelope (maximum over windows of ``window`` samples, by default a
+    quarter of the run) above the running minimum of that envelope,
+    ``max_k (B_k - min_{i<=k} B_i)``, relative to ``scale``.
 
-    The whole run is watched: energy created at any step, early or late, counts, and a rise is
-    measured from the lowest value reached before it (energy lost to friction or impacts is not
-    credited against energy created later). Negative values (no rise at all) are the largest
-    fall per step, ``max_k (B_k - B_{k-1})`` when every step falls.
+    ``window = 1`` watches the balance itself: energy created at any step counts, measured from
+    the lowest value reached before it (energy lost to friction or impacts is not credited
+    against energy created later). That is for a scheme whose free step conserves the balance
+    exactly (the trapezoidal rule). A longer window keeps the bounded oscillation of the
+    measured energy of other schemes from counting, at a price: a rise inside the first window
+    is not seen (the first envelope value already holds it). Negative values (no rise at all)
+    are the largest fall per step, ``max_k (B_k - B_{k-1})`` when every step falls.
     """
     trivial = _trivial_growth(balance, scale)
     if trivial is not None:
         return trivial
-    rise, step_rise = _envelope_rise(balance, np.empty(balance.size, np.int64))
+    w = max(1, balance.size // 4) if window is None else max(1, int(window))
+    rise, step_rise = _envelope_rise(balance, w, np.empty(balance.size, np.int64))
     if rise > 0.0:
         return rise / scale
     return step_rise / scale
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)
-def _envelope_rise(balance, queue):
+def _envelope_rise(balance, w, queue):
     """``(max_k (env_k - min_{i<=k} env_i), max_k (env_k - env_{k-1}))`` of the envelope
-    ``env_j = max(balance[j:j + w])``, ``w = max(1, k // 4)``, ``j = 0..k - w`` (the second 0
-    for a single window); ``balance`` finite, at least 2 rows; ``queue`` scratch of its size.
+    ``env_j = max(balance[j:j + w])``, ``1 <= w <= k``, ``j = 0..k - w`` (the second 0 for a
+    single window); ``balance`` finite, at least 2 rows; ``queue`` scratch of its size.
 
     The envelope keeps the bounded oscillation of the measured energy of GN22 near its
     stability limit or with beta0 != 1/2 (it conserves a modified energy) from counting; a
@@ -188,7 +192,7 @@ def _envelope_rise(balance, queue):
     together); maxima and differences of the same numbers, so the values are those of the
     definition exactly."""
     k = balance.size
-    w = max(1, k // 4)
+    w = min(w, k)
     # queue[head:tail]: indices of decreasing values, the window's maximum first
     head, tail = 0, 0
     rise, step_rise = 0.0, -np.inf
@@ -228,9 +232,10 @@ def quarter_growth(balance: np.ndarray, scale: float) -> float:
     return float((balance[-w:].max() - balance[:w].max()) / scale)
 
 
-def energy_growth(problem, u, v, stored=None) -> float:
-    """:func:`balance_growth` of ``E - W``, ``E`` = kinetic + strain + ``stored`` (contact-spring
-    energy per saved time), ``W`` the load work; relative to the run's energy scale.
+def energy_growth(problem, u, v, stored=None, window: int | None = None) -> float:
+    """:func:`balance_growth` of ``E - W`` (with its ``window``), ``E`` = kinetic + strain +
+    ``stored`` (contact-spring energy per saved time), ``W`` the load work; relative to the
+    run's energy scale.
 
     Positive values are energy created by the scheme. Returns NaN for an active system (a moving
     belt can feed energy through friction).
@@ -248,7 +253,7 @@ def energy_growth(problem, u, v, stored=None) -> float:
     if not finite:
         return math.inf
     scale = max(abs(e_first), e_max, w_max, 1e-9 * natural_energy(problem))
-    return balance_growth(balance, scale)
+    return balance_growth(balance, scale, window)
 
 
 _NO_ROWS = np.zeros(0)
@@ -277,10 +282,11 @@ def natural_energy(problem) -> float:
     return (force * force / k if k > 0 else 0.0) + (force * duration) ** 2 / m
 
 
-def check_energy(problem, result, tolerance: float, stored=None, method: str = "") -> float:
-    """Warn :class:`EnergyGrowthWarning` when :func:`energy_growth` exceeds ``tolerance`` (the
-    warning names the caller outside the package)."""
-    growth = energy_growth(problem, result.u, result.v, stored)
+def check_energy(problem, result, tolerance: float, stored=None, method: str = "",
+                 window: int | None = None) -> float:
+    """Warn :class:`EnergyGrowthWarning` when :func:`energy_growth` (with its ``window``)
+    exceeds ``tolerance`` (the warning names the caller outside the package)."""
+    growth = energy_growth(problem, result.u, result.v, stored, window)
     if growth > tolerance:
         warnings.warn(f"{method}: the mechanical energy of this passive system grew by "
                       f"{100 * growth:.3g} % of its scale over the run (tolerance "

@@ -189,7 +189,10 @@ def setup(problem: Problem, rest, *, beta0: float = 0.5, beta1: float = 0.5,
                     # the name of earlier versions (closed pairs were held stuck there)
                     forced_stick_steps=painleve)
 
-    return Prepared(_kernel.run, head, store, (scratch,), failure, report)
+    # the trapezoidal rule conserves the balance of a free step exactly: a rise at any step,
+    # the first quarter's too, is the contact solve's, and counts
+    window = 1 if beta0 == 0.5 and beta1 == 0.5 else None
+    return Prepared(_kernel.run, head, store, (scratch,), failure, report, energy_window=window)
 
 
 def mass_response(P: Problem) -> tuple[np.ndarray, ...]:
