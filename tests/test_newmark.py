@@ -347,15 +347,7 @@ def test_newmark_energy_identity_with_the_slow_budget():
     test_newmark_energy_identity_with_damping_and_loads()
 
 
-ALGORITHMIC_ENERGY_DEFECT = (
-    "known defect: with beta0 = 1 the DOF of a stuck prescribed-force frictional pair moves "
-    "by 1.7e-11 (1.7e-8 of the motion) in the run's last step while the pair stays stuck, so "
-    "that step is not one GN22 step of the reported forces "
-    "(found by the slow profile; see test_a_stuck_prescribed_force_pair_step_is_one_gn22_step)")
-
-
 @pytest.mark.slow
-@pytest.mark.xfail(reason=ALGORITHMIC_ENERGY_DEFECT, strict=False)
 @settings(deadline=None, suppress_health_check=list(HealthCheck))
 @given(system=systems(sparse_rows=None), beta0=st.sampled_from([0.5, 1.0]))
 def test_newmark_half_conserves_its_algorithmic_energy(system, beta0):
@@ -401,9 +393,11 @@ def test_algorithmic_energy_of_a_damped_oscillator_can_rise():
     assert np.all(np.diff(E) <= 0)
 
 
-@pytest.mark.xfail(reason=ALGORITHMIC_ENERGY_DEFECT, strict=True)
 def test_a_stuck_prescribed_force_pair_step_is_one_gn22_step():
-    """The slow profile's counterexample of the property above, kept as a regression test."""
+    """The slow profile's counterexample of the property above, kept as a regression test: with
+    beta0 = 1 the energy check rejected the LCP's (correct) answer of the last step, whose
+    stuck pair's force does work as its DOF alternates by dt^2 a / 2, and the step went to the
+    impulse level, which moved the stuck DOF by 1.7e-11."""
     n = 5
     K = np.zeros((n, n))
     K[:2, :2] = [[8.7e-06, 8.352e-04], [8.352e-04, 8.01792e-02]]

@@ -1140,7 +1140,10 @@ def resolve_step(counts, umax, use_lcp, attempt, n, c, dt, b0, b1, gam, paper_st
                 dfree, Y, Z, lam0, lam1, Ms, Ks, R, R_prev, u_end, v_end, u_fr, v_fr, d_end,
                 passive, vrow, rv)
             end_known = failed == 0
-            if failed == 4:
+            if failed == 4 and passive == 2:
+                # the trapezoidal rule's bound is exact: the LCP's answer raised the energy.
+                # (Another GN22 has no exact bound: there a stuck pair's force does work as
+                # its DOF alternates by dt^2 a / 2, so its LCP answer is taken as it is)
                 ok = False
         if not ok:
             # the position-level LCP has no solution (even placed at mid-step) or its
