@@ -27,7 +27,8 @@ the forces at t+dt from an acceleration-level complementarity solve (the loop, e
 none exists, a Painleve-type case, the position-level forces are kept and the step is counted).
 A step that leaves pairs beyond their surfaces (placed at mid-step, or the impulse level alone)
 ends with its positions projected onto the admissible set of the normal pairs (an LCP,
-:func:`place_on_surfaces`), as far as that adds no energy. With ``events=False`` no event inside a step is located or corrected.
+:func:`place_on_surfaces`), as far as that adds no energy. With ``events=False`` no event
+inside a step is located or corrected.
 
 Pair state codes: 0 open, 1 stick, 2 slip (``sign`` gives the slip direction).
 Status codes returned: 0 ok, 1 stopped at rest, 2 the step's LCP unsolved (or, with the paper's
@@ -411,14 +412,13 @@ def place_on_surfaces(c, n, dt, pairs, rows, rnorm, Z, DM, bands, R, R_prev, u_n
     Beyond the apex of a thin wedge the closest admissible point lies far along it: a
     projection longer than :data:`PROJECTION_REACH` times what the penetrations need one by one
     is not made (4) unless the step's motion reaches as far (the bound of
-    :func:`step_is_physical`).
-    For a passive system ``s`` in [0, 1] is the largest for which the energy balance of the step
-    ``E(u, v) - (R_n + R_{n+1})/2 (u - u_n)`` stays at most that of t_n (or where it already
-    is): the projection adds no energy. ``passive`` as in :func:`step_is_physical`. Returns
+    :func:`step_is_physical`). For a passive system ``s`` in [0, 1] is the largest for which
+    the energy balance of the step ``E(u, v) - (R_n + R_{n+1})/2 (u - u_n)`` stays at most that
+    of t_n (or where it already is): the projection adds no energy. ``passive`` as in :func:`step_is_physical`. Returns
     0 where no pair penetrates, 1 when the projection was made in full, 2 when only in part (the
     energy allowed no more) and 3 when not at all, 4 when no admissible position exists near
-    (nothing moved). After 2 and 3 the step loop projects
-    again in the next steps, as far as their energy balance allows.
+    (nothing moved). After 2 and 3 the step loop projects again in the next steps, as far as
+    their energy balance allows.
     """
     kind, gap = pairs.kind, pairs.gap
     Ms, Ks, Lm = bands.Ms, bands.Ks, bands.Lm
@@ -541,9 +541,10 @@ def velocity_rows(c, DA, lam0, rq1, rfree, b1, vrow):
 def places_pairs(c, lnm, DA, lam0, rq0, rfree, b0, gap_eff, umax, rnorm):
     """Whether the position level's forces ``lam0`` leave every candidate pair (``lnm == 1``)
     outside its surface ``gap_eff`` and every pair they push on at it, to 1e-8 of the
-    positions and the free motion. Lemke's answer is checked: in a jammed configuration (a self-locking frictional
-    wedge hit at speed, where placing the pairs needs unbounded forces) its round-off made an
-    "answer" of forces of 1e11 that left the pairs 5e-3 inside their surfaces."""
+    positions and the free motion. Lemke's answer is checked: in a jammed configuration (a
+    self-locking frictional wedge hit at speed, where placing the pairs needs unbounded forces)
+    its round-off made an "answer" of forces of 1e11 that left pairs up to 0.017 inside their
+    surfaces."""
     for j in range(c):
         if lnm[j] != 1:
             continue
