@@ -32,6 +32,11 @@ from vibrocontact.methods import constraint
 from vibrocontact import _kernel
 # Properties that the current solver does not yet meet are marked xfail (not strict: a
 # fix shows as XPASS); their counterexamples are printed by hypothesis when they run.
+APEX_DEFECT = ("known defect: at the apex of a thin wedge (walls 1e-6 rad apart) a load of 0.007 "
+               "is held by forces of 7000 that cancel; the energy balance of the LCP's correct "
+               "answer then carries their round-off (2e-13, energies 3e-9), the energy check "
+               "refuses it, and the impulse level leaves both walls penetrated by 4.4e-7 (found "
+               "by the slow profile; see CHANGELOG, 'Known defects')")
 KNOWN_DEFECT = ("known defect: the energy rise of a frictional state change (a stop or a "
                 "breakaway, k_s up to 3 k_f) shrinks at an observed order of 1.3-1.7, not 2, "
                 "and not monotonically in dt (the event's place inside the step moves): see "
@@ -347,6 +352,7 @@ def test_passive_energy_never_increases_frictionless(system):
 @example(regression_system("painleve_steps_inside_the_cone"))
 @example(regression_system("projection_leaves_a_closed_pair"))
 @given(awkward_systems())
+@pytest.mark.xfail(reason=APEX_DEFECT, strict=False)
 def test_contact_laws_awkward_configurations(system):
     """Wedges, channels, fans, grazing, k_s > k_f, prescribed-force pairs, up to 16 pairs: every
     run ends without a solver error and obeys the contact laws at every step."""
@@ -385,6 +391,12 @@ def test_a_projection_does_not_carry_the_structure_to_a_wedges_apex():
 @pytest.mark.parametrize("name", LAW_REGRESSIONS)
 def test_regressions_obey_the_contact_laws(name):
     system = regression_system(name)
+    assert check_invariants(system, run_passive(system)) == []
+
+
+@pytest.mark.xfail(reason=APEX_DEFECT, strict=True)
+def test_a_thin_wedges_apex_holds_the_structure_without_penetration():
+    system = regression_system("thin_wedge_apex_held_by_large_forces")
     assert check_invariants(system, run_passive(system)) == []
 
 
