@@ -77,7 +77,11 @@ def integrate(model, contacts, u0, v0, t_end, dt, *, method: str = "constraint",
             ``contact_solve="paper"`` the paper's step as printed.
         energy_tolerance : an :class:`EnergyGrowthWarning` is raised when the energy of a passive
             system (minus the work of the loads) grows by more than this fraction of its scale
-            (finite, >= 0; default 0.01).
+            (finite, >= 0; default 0.01), measured from the lowest value reached before: at
+            every step for ``method="constraint"`` (and ``"coulomb-plus"``) with the trapezoidal
+            rule (whose free step conserves it exactly), on its maximum over windows of a
+            quarter of the run for the others (their measured energy oscillates; a rise within
+            the first quarter is not seen). ``stats["energy_growth"]`` reports the growth.
 
     Returns
     -------
