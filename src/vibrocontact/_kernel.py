@@ -389,6 +389,16 @@ def step_is_physical(energy_only, c, n, kind, frictional, st, st_prev, graze, ga
     return 0
 
 
+@njit(cache=True, error_model="numpy", _nrt=False, inline="always")
+def remove_force(j, n, Z, f, a):
+    """Take pair ``j``'s forces ``f[2j], f[2j+1]`` out of the accelerations ``a`` (which hold
+    ``-Z f``) and out of ``f``: the pair releases."""
+    for i in range(n):
+        a[i] += Z[i, 2 * j] * f[2 * j] + Z[i, 2 * j + 1] * f[2 * j + 1]
+    f[2 * j] = 0.0
+    f[2 * j + 1] = 0.0
+
+
 #: the longest projection onto the surfaces, in multiples of what the penetrations need one by one
 PROJECTION_REACH = 10.0
 
@@ -517,10 +527,7 @@ def place_on_surfaces(c, n, dt, pairs, rows, rnorm, Z, DM, bands, R, R_prev, u_n
         for i in range(n):
             s += rows[2 * j, i] * u[i]
         if s - gap[j] < -1e-10 * (abs(gap[j]) + umax * rnorm[2 * j]) - 1e-300:
-            for i in range(n):
-                a[i] += Z[i, 2 * j] * f_end[2 * j] + Z[i, 2 * j + 1] * f_end[2 * j + 1]
-            f_end[2 * j] = 0.0
-            f_end[2 * j + 1] = 0.0
+            remove_force(j, n, Z, f_end, a)
             st[j] = OPEN
             sg[j] = 1.0
     return 1 if frac >= 1.0 else 2
@@ -1168,10 +1175,7 @@ def resolve_step(counts, umax, use_lcp, attempt, n, c, dt, b0, b1, gam, paper_st
         for j in range(c):
             if (kind[j] == NORMAL and st[j] == OPEN and st_prev[j] != OPEN
                     and f_prev[2 * j] > 0.0):
-                for i in range(n):
-                    a[i] += Z[i, 2 * j] * f_prev[2 * j] + Z[i, 2 * j + 1] * f_prev[2 * j + 1]
-                f_prev[2 * j] = 0.0
-                f_prev[2 * j + 1] = 0.0
+                remove_force(j, n, Z, f_prev, a)
                 fn_prev[j] = 0.0
                 st_prev[j] = OPEN
                 released = True

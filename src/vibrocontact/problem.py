@@ -124,15 +124,11 @@ def step_response(problem: "Problem", b0: float, b1: float,
     when the matrix is not positive definite."""
     def compute():
         P = problem
-        M, C, K = P.model.M, P.model.C, P.model.K
-        try:
-            L = sla.cholesky_banded(band(M + b1 * C + b0 * K, P.p), lower=True)
-        except np.linalg.LinAlgError:
-            raise ValueError(refusal) from None
+        L = P.step_factor(b0, b1, refusal)
         rows = P.rows
         Y = (np.ascontiguousarray(sla.cho_solve_banded((L, True), rows.T)) if P.pairs
              else np.zeros((P.n, 0)))
-        return np.ascontiguousarray(L), Y, rows @ Y
+        return L, Y, rows @ Y
 
     return derived(problem.model, ("step response", b0, b1, *problem.contacts), compute)
 
@@ -317,15 +313,17 @@ class Problem:
                 return x
         return sla.cho_solve_banded((L, True), b)
 
-    def step_factor(self, b0: float, b1: float) -> np.ndarray:
+    def step_factor(self, b0: float, b1: float,
+                    refusal: str = "the step matrix M + b1 C + b0 K is not positive definite "
+                                   "(K strongly indefinite for this dt?)") -> np.ndarray:
         """Banded Cholesky factor (C order) of the step matrix ``M + b1 C + b0 K``, from the
-        band forms (no matrix of size ``n x n`` is formed); ValueError if not positive definite."""
+        band forms (no matrix of size ``n x n`` is formed); ValueError ``refusal`` if not
+        positive definite."""
         try:
             B = self.bands
             L = sla.cholesky_banded(B.Ms + b1 * B.Cs + b0 * B.Ks, lower=True)
         except np.linalg.LinAlgError:
-            raise ValueError("the step matrix M + b1 C + b0 K is not positive definite "
-                             "(K strongly indefinite for this dt?)") from None
+            raise ValueError(refusal) from None
         return kernel_array(L)
 
     def largest_frequency(self) -> float:
