@@ -27,11 +27,12 @@ import platform
 import statistics
 import subprocess
 import sys
-import tempfile
 import time
 from pathlib import Path
 
 import numpy as np
+
+from vibrocontact.studies import big_models
 
 HERE = Path(__file__).resolve().parent
 SIZES = (1, 10, 20, 100, 1000)
@@ -125,21 +126,6 @@ def outside_share(repeat: int) -> list[tuple[str, float, float]]:
         out.append((f"bar, 21 DOF, {steps} steps", calls))
     return [(label, 1e3 * statistics.median(c for c, _ in calls),
              statistics.median(1.0 - k / c for c, k in calls)) for label, calls in out]
-
-
-def first_call_cost(fresh_cache: bool) -> float:
-    """Seconds for the first integrate call in a new interpreter (cache load or full compile)."""
-    code = ("import time; t=time.perf_counter(); import numpy as np; "
-            "from vibrocontact import Model, Contact, integrate; "
-            "integrate(Model([[1.0]], [[1.0]]), [Contact(normal=[1.0], tangent=[1.0], friction=0.1)],"
-            " [0.0], [1.0], 0.1, 0.01); print(time.perf_counter()-t)")
-    env = dict(os.environ)
-    with tempfile.TemporaryDirectory() as tmp:
-        if fresh_cache:
-            env["NUMBA_CACHE_DIR"] = tmp
-        out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env,
-                             check=True)
-    return float(out.stdout.strip().splitlines()[-1])
 
 
 def widget_update_ms(repeat: int) -> dict:
@@ -253,8 +239,8 @@ def main(argv=None) -> int:
     for label, ms, share in outside_share(repeat):
         print(f"{label:<28} {ms:8.2f} {share:17.0%}   {'met' if share <= TARGET_OUTSIDE else 'NOT met'}")
     print()
-    print(f"first call (fresh interpreter): {first_call_cost(False):.2f} s with numba's cache, "
-          f"{first_call_cost(True):.2f} s compiling from scratch")
+    print(f"first call (fresh interpreter): {big_models.first_call_seconds(False):.2f} s with "
+          f"numba's cache, {big_models.first_call_seconds(True):.2f} s compiling from scratch")
     updates = widget_update_ms(3 if args.quick else 7)
     print("widget slider move at the defaults (simulate + update + render; "
           "benchmarks/widgets.py splits it): "

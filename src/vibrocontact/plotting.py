@@ -181,3 +181,42 @@ def per_step_axes(dofs, series: dict, ax=None, fontsize: float = 10, slope_line:
     ax.tick_params(labelsize=fontsize)
     ax.legend(fontsize=fontsize, loc="best")
     return ax
+
+
+def big_model_axes(tables: dict, axes=None, fontsize: float = 10):
+    """Two log-log panels of :func:`vibrocontact.studies.big_models.size_table` rows against
+    the DOFs: the loop's cost per DOF and step [ns] (left) and the peak memory of a call [MB]
+    (right), one line per table (``tables`` maps a label to its rows, in the order drawn),
+    with the set-up time of the first table's calls [ms, model and call] on the right one's
+    twin axis. Returns the two axes."""
+    import matplotlib.pyplot as plt
+    from matplotlib.ticker import FuncFormatter, NullFormatter
+
+    if axes is None:
+        _, axes = plt.subplots(1, 2, figsize=(11, 4.4), layout="constrained")
+    cost_ax, memory_ax = axes
+    fontsize = max(float(fontsize), MIN_FONT)
+    for k, (label, rows) in enumerate(tables.items()):
+        dofs = [r["dofs"] for r in rows]
+        style = dict(marker="os^v"[k % 4], lw=1.6, ms=6, label=label)
+        cost_ax.loglog(dofs, [r["ns_dof_step"] for r in rows], **style)
+        memory_ax.loglog(dofs, [r["peak_mb"] for r in rows], **style)
+    first = next(iter(tables.values()))
+    setup_ax = memory_ax.twinx()
+    setup_ax.loglog([r["dofs"] for r in first],
+                    [1e3 * (r["model_s"] + r["setup_s"]) for r in first], "k:", marker="x",
+                    lw=1.2, label=f"set-up [ms], {next(iter(tables))}")
+    cost_ax.set_ylabel("loop cost per DOF and step [ns]", fontsize=fontsize)
+    memory_ax.set_ylabel("peak memory of a call [MB]", fontsize=fontsize)
+    setup_ax.set_ylabel("model + call set-up [ms]", fontsize=fontsize)
+    setup_ax.yaxis.set_major_formatter(FuncFormatter(lambda y, _: f"{y:g}"))
+    setup_ax.yaxis.set_minor_formatter(NullFormatter())
+    for ax in (cost_ax, memory_ax, setup_ax):
+        ax.tick_params(labelsize=fontsize)
+    for ax in (cost_ax, memory_ax):
+        ax.set_xlabel("degrees of freedom", fontsize=fontsize)
+    cost_ax.legend(fontsize=fontsize, loc="best")
+    lines = memory_ax.get_lines() + setup_ax.get_lines()
+    memory_ax.legend(lines, [line.get_label() for line in lines], fontsize=fontsize,
+                     loc="upper left")
+    return cost_ax, memory_ax

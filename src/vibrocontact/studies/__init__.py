@@ -15,6 +15,8 @@ and arrays) that a chapter renders and a test checks; nothing here draws or prin
   widget timing.
 - :mod:`.speed_timing`: the speed chapter's timed subset of the work-precision benchmark and
   the conclusions written from it.
+- :mod:`.big_models`: set-up, cost per DOF and step, and peak memory of the sparse bar from 1
+  to 10^5 DOF, saving every step or less; a fresh interpreter's first call.
 - :mod:`.friction_law_steps`: the friction chapter's one-block steppers of law (3') and the
   prescribed-slip cycles of law (6).
 - :mod:`.ukp_breakdown`: the UKP's breakdown threshold in gamma (scan and bisection).
