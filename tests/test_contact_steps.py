@@ -136,6 +136,32 @@ def test_coulomb_oscillator_sticks_with_static_friction(method):
         assert np.ptp(x[late]) < 1e-9  # it stays
 
 
+def turning_point_rises(dt):
+    """The Coulomb oscillator of the test above with the trapezoidal rule: the largest one-step
+    rise of the energy 1/2 v^2 + 1/2 x^2 near each turning point t = k pi, k = 1..5 (0: none)."""
+    res = integrate(Model([[1.0]], [[1.0]]),
+                    [Contact(tangent=[1.0], friction=0.1, static_friction=0.3, normal_force=1.0)],
+                    [1.0], [0.0], 5 * math.pi + 1.0, dt, beta0=0.5, beta1=0.5)
+    rise = np.diff(0.5 * res.v[:, 0] ** 2 + 0.5 * res.u[:, 0] ** 2)
+    near = [int(k * math.pi / dt) for k in range(1, 6)]
+    return np.array([max(rise[i - 2:i + 3].max(), 0.0) for i in near])
+
+
+@pytest.mark.parametrize("theta", [0.3, 0.7])
+def test_the_energy_rise_at_a_friction_state_change_is_second_order(theta):
+    """With dt = pi / (N + theta) the k-th turning point falls at the same place inside its step
+    (k theta mod 1) for every N, so the rise of the energy there is a function of dt alone: at
+    the reversals and at the stop (where k_s takes over from k_f) it shrinks 4x per halving
+    (measured 3.76-4.00 from N = 200 to 800). Where the event moves inside its step as dt
+    halves, only the envelope over its place is a function of dt (the next test)."""
+    rises = np.array([turning_point_rises(math.pi / (n + theta)) for n in (200, 400, 800)])
+    seen = rises[0] > 1e-12
+    assert seen.any()
+    ratios = rises[:-1, seen] / rises[1:, seen]
+    assert np.all((3.3 <= ratios) & (ratios <= 4.7)), ratios
+    assert np.all(rises[:, ~seen] <= 1e-12)
+
+
 @pytest.mark.parametrize("method", ["constraint", "moreau-jean"])
 @pytest.mark.parametrize("dt", [0.01, 0.004])
 def test_block_stopping_on_a_slope_stays(method, dt):

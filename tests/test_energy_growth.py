@@ -69,3 +69,39 @@ def test_natural_energy_of_a_separable_load_takes_the_largest_signal_of_each_col
     assert force == 6.0
     expected = force**2 / problem.bands.Ks[0].max() + (force * problem.t_end) ** 2 / problem.bands.Ms[0].min()
     assert natural_energy(problem) == expected
+
+
+def test_the_round_off_of_large_contact_forces_sets_a_floor_and_nothing_more():
+    """``contact_round_off``: ``1e-12 (F dt |n|)^2 / m``; zero without pairs or forces. A
+    structure held at a thin wedge's apex by forces of 7000 (energies ~1e-16, the load's work
+    ~1e-12) raises no EnergyGrowthWarning; a bar that bounces on a wall with forces of order 1
+    keeps the floor far below its energy, so growth there is still judged on its energy."""
+    import sys
+    import warnings
+    from pathlib import Path
+
+    import vibrocontact as vc
+    from vibrocontact.energy import contact_round_off
+    from vibrocontact.problem import prepare
+
+    problem = prepare(vc.Model(np.diag([2.0, 0.5]), np.eye(2)),
+                      [vc.Contact(normal=[0.0, -3.0], gap=0.1)], np.zeros(2), np.zeros(2), 1.0,
+                      0.01)
+    assert contact_round_off(problem, 10.0) == pytest.approx(1e-12 * (10.0 * 0.01 * 3.0) ** 2 / 0.5)
+    assert contact_round_off(problem, 0.0) == 0.0 and contact_round_off(problem, np.nan) == 0.0
+    free = prepare(vc.Model(np.eye(1), np.eye(1)), [], np.zeros(1), np.ones(1), 1.0, 0.01)
+    assert contact_round_off(free, 10.0) == 0.0
+
+    sys.path.insert(0, str(Path(__file__).parent))
+    from strategies import regression_system
+    apex = regression_system("thin_wedge_apex_held_by_large_forces")
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", vc.EnergyGrowthWarning)
+        res = apex.run(beta0=0.5, beta1=0.5)
+    assert np.nanmax(res.normal_force) > 5e3 and res.stats["energy_growth"] < 1e-3
+
+    from vibrocontact.test_problems import bar_on_wall
+    model, contacts, u0, v0, t_end = bar_on_wall(elements=10, speed=1.0, t_end=4.0)
+    res = vc.integrate(model, contacts, u0, v0, t_end, 1e-3)
+    bar = prepare(model, contacts, u0, v0, t_end, 1e-3)
+    assert contact_round_off(bar, np.nanmax(np.abs(res.normal_force))) < 1e-12

@@ -32,11 +32,6 @@ from vibrocontact.methods import constraint
 from vibrocontact import _kernel
 # Properties that the current solver does not yet meet are marked xfail (not strict: a
 # fix shows as XPASS); their counterexamples are printed by hypothesis when they run.
-APEX_DEFECT = ("known defect: at the apex of a thin wedge (walls 1e-6 rad apart) a load of 0.007 "
-               "is held by forces of 7000 that cancel; the energy balance of the LCP's correct "
-               "answer then carries their round-off (2e-13, energies 3e-9), the energy check "
-               "refuses it, and the impulse level leaves both walls penetrated by 4.4e-7 (found "
-               "by the slow profile; see CHANGELOG, 'Known defects')")
 KNOWN_DEFECT = ("known defect: the energy rise of a frictional state change (a stop or a "
                 "breakaway, k_s up to 3 k_f) shrinks at an observed order of 1.3-1.7, not 2, "
                 "and not monotonically in dt (the event's place inside the step moves): see "
@@ -235,6 +230,13 @@ def test_contact_laws_other_newmark_parameters(system, betas):
 # wedge or channel, where nearly antiparallel walls hold the structure with forces ~1/angle times
 # the load (a wedge's mechanical advantage): 2000 against a load of 2 in the regression example
 # below, whose steps then change E by 4e-11 = 1e-11 of the energy scale and 4e-14 of this one.
+# Such forces also carry the round-off of the motion they cancel: a step's new state is a sum of
+# terms of size F dt^2 / m that cancel, so a force F moves E by up to ~eps (F dt |n|)^2 / m in a
+# step (m the smallest mass on M's diagonal, |n| the largest row entry): S is taken at least
+# (max F_N dt |n|)^2 / m, the floor the package's own energy check uses
+# (vibrocontact.energy.contact_round_off). In a well-posed contact F dt^2 / m is about the
+# step's motion and this term is no larger than the others; at a thin wedge's apex, forces 1e6
+# times the load hold the structure at rest, E is zero, and this term is all that is left.
 ENERGY_RTOL = 1e-12
 ENERGY_FLOOR = 1e-300
 
@@ -254,12 +256,15 @@ def energy_balance(system, res):
     L = 1.0 + np.abs(system.u0).max(initial=0.0) + max(gaps, default=0.0)
     floor = np.abs(f).sum() * L + np.abs(K).max(initial=0.0) * L * L
     contact = np.zeros(res.t.size)
+    cancel = 0.0
     for j, p in enumerate(system.pairs):
         if p.normal is not None:
             n = np.abs(p.normal)
             contact += (np.abs(res.normal_force[:, j]) * (au @ n + abs(p.gap))
                         + np.abs(res.normal_impulse[:, j]) * (av @ n))
-    return E, max(float(S.max(initial=0.0)), float(contact.max(initial=0.0)), floor)
+            impulse = np.abs(res.normal_force[:, j]).max(initial=0.0) * system.dt * n.max()
+            cancel = max(cancel, impulse * impulse / np.diag(M).min())
+    return E, max(float(S.max(initial=0.0)), float(contact.max(initial=0.0)), floor, cancel)
 
 
 def energy_rises(system, res):
@@ -314,21 +319,43 @@ def rerun(system, dt):
                   system.pairs, system.u0, system.v0, dt, int(round(system.t_end / dt)))
 
 
+def envelope_rise(system, dt, places=8):
+    """The largest one-step rise of the energy balance over runs at ``dt (1 + j / places)``,
+    ``j < places``: an event's place inside its step goes once round the step."""
+    return max(energy_rises(system, run_passive(rerun(system, dt * (1 + j / places))))[0]
+               .max(initial=0.0) for j in range(places))
+
+
 @pytest.mark.slow
 @settings(deadline=None, suppress_health_check=HEALTH)
 @example(channel_reproducer(nsteps=100))
+@example(regression_system("prescribed_pair_stop_ks_3kf"))
 @given(awkward_systems(friction=True, dts=(0.01, 0.02, 0.05), nsteps=(20, 60)))
 @pytest.mark.xfail(reason=KNOWN_DEFECT, strict=False)
 def test_frictional_energy_rise_is_second_order(system):
-    """The largest one-step rise of the energy balance, at dt, dt/2, dt/4 over the same span.
-    Bound stated: rise(dt/4) <= rise(dt)/8 + ENERGY_RTOL, i.e. an observed order of at least 1.5
-    over two halvings (second order shrinks it 16x; the factor 2 of slack allows the largest
-    rise to move to another event as dt changes). Rises at round-off pass trivially."""
-    rises = []
-    for dt in (system.dt, system.dt / 2, system.dt / 4):
-        r, _ = energy_rises(system, run_passive(rerun(system, dt)))
-        rises.append(r.max(initial=0.0))
-    assert rises[2] <= rises[0] / 8 + ENERGY_RTOL, (rises, system.repro())
+    """The largest one-step rise of the energy balance over the events' places inside their
+    steps (:func:`envelope_rise`, four places), at dt, dt/2, dt/4 over the same span: one run
+    per dt is no measure of order, as an event moves inside its step when dt halves (the
+    counterexample of the next test). Bound: envelope(dt/4) <= envelope(dt)/8 + ENERGY_RTOL, an
+    observed order of at least 1.5 over two halvings (second order shrinks it 16x). Rises at
+    round-off pass trivially."""
+    envelope = [envelope_rise(system, dt, places=4)
+                for dt in (system.dt, system.dt / 2, system.dt / 4)]
+    assert envelope[2] <= envelope[0] / 8 + ENERGY_RTOL, (envelope, system.repro())
+
+
+def test_the_envelope_of_a_frictional_rise_is_second_order():
+    """The slow profile's counterexample of the single-run bound above: a prescribed-force pair
+    with k_s = 3 k_f stops and breaks away. The rise of one run at dt, dt/2, dt/4 went 5.3e-8,
+    9.6e-8, 1.7e-8 of the scale (the events move inside their steps); the envelope over their
+    place in the step shrinks at an observed order of 1.90 over four halvings (ratios 3.1, 3.1,
+    5.6, 3.1)."""
+    system = regression_system("prescribed_pair_stop_ks_3kf")
+    levels = system.dt / 2.0 ** np.arange(5)
+    envelope = np.array([envelope_rise(system, dt) for dt in levels])
+    assert envelope.min() > 1e3 * ENERGY_RTOL  # a discretisation error, not round-off
+    order = np.polyfit(np.log(levels), np.log(envelope), 1)[0]
+    assert order >= 1.7, (order, envelope)
 
 
 @CI
@@ -351,8 +378,9 @@ def test_passive_energy_never_increases_frictionless(system):
 @example(regression_system("static_cone_slip_at_acceleration_level"))
 @example(regression_system("painleve_steps_inside_the_cone"))
 @example(regression_system("projection_leaves_a_closed_pair"))
+@example(regression_system("thin_wedge_apex_held_by_large_forces"))
+@example(regression_system("thin_wedge_apex_hit_head_on"))
 @given(awkward_systems())
-@pytest.mark.xfail(reason=APEX_DEFECT, strict=False)
 def test_contact_laws_awkward_configurations(system):
     """Wedges, channels, fans, grazing, k_s > k_f, prescribed-force pairs, up to 16 pairs: every
     run ends without a solver error and obeys the contact laws at every step."""
@@ -394,10 +422,33 @@ def test_regressions_obey_the_contact_laws(name):
     assert check_invariants(system, run_passive(system)) == []
 
 
-@pytest.mark.xfail(reason=APEX_DEFECT, strict=True)
 def test_a_thin_wedges_apex_holds_the_structure_without_penetration():
+    """Walls 1e-6 rad apart hold a load of 0.007 at their apex with forces of 7000. The energy
+    balance of the LCP's answer carries the round-off of those forces (2e-13, where the energies
+    are 1e-16); an energy check that refused it let the step fall back to the impulse level,
+    which left both walls penetrated by 4.4e-7. The structure stays at the apex."""
     system = regression_system("thin_wedge_apex_held_by_large_forces")
-    assert check_invariants(system, run_passive(system)) == []
+    res = run_passive(system)
+    assert check_invariants(system, res) == []
+    assert res.stats["impulse_only_steps"] == 0
+    assert np.abs(res.u).max() < 1e-8  # held: the round-off of the forces' balance moves it
+    rise, _ = energy_rises(system, res)
+    assert rise.max(initial=0.0) <= ENERGY_RTOL
+
+
+def test_a_structure_moving_into_a_thin_wedges_apex_is_stopped_there():
+    """Walls 1e-6 rad apart, the structure at their apex moving into it at 0.021: a plastic
+    impact must stop it, with forces of 1.7e7. The position level's block (pivot 1e-12 of W's
+    10) was taken as singular and Lemke's regularised retry (W + 1e-9 I) gave forces of 8400,
+    and the velocity level zeroed the row velocity left of the impulses' terms (2e-8 of 4e5) as
+    round-off: the structure passed through the apex. Stopped now, to the round-off of those
+    forces through walls 1e-6 rad apart (measured: 1.3e-3 of its speed is left)."""
+    system = regression_system("thin_wedge_apex_hit_head_on")
+    res = run_passive(system)
+    assert check_invariants(system, res) == []
+    assert np.abs(res.v[1:]).max() < 1e-2 * np.abs(system.v0).max()
+    rise, _ = energy_rises(system, res)
+    assert rise.max(initial=0.0) <= ENERGY_RTOL
 
 
 # ---- the active-set loop ------------------------------------------------------------------------

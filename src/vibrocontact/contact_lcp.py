@@ -288,7 +288,10 @@ def _solve_guess(Mm, q, m, warm, z, A, b, idx, inb, typed, vtype, vpair):
             for c in range(k):
                 A[r, c] = Mm[idx[r], idx[c]]
                 amax = max(amax, abs(A[r, c]))
-        tol = 1e-12 * amax * k
+        # a pivot below the round-off of elimination (a few eps of the block's entries per
+        # row) is a dependent block; a small pivot above it (nearly dependent rows, a thin
+        # wedge) is solved: Lemke would pivot on the same numbers
+        tol = 4.0 * np.finfo(np.float64).eps * amax * k
         for col in range(k):
             p = col
             for r in range(col + 1, k):

@@ -232,10 +232,12 @@ def quarter_growth(balance: np.ndarray, scale: float) -> float:
     return float((balance[-w:].max() - balance[:w].max()) / scale)
 
 
-def energy_growth(problem, u, v, stored=None, window: int | None = None) -> float:
+def energy_growth(problem, u, v, stored=None, window: int | None = None,
+                  contact_force: float = 0.0) -> float:
     """:func:`balance_growth` of ``E - W`` (with its ``window``), ``E`` = kinetic + strain +
     ``stored`` (contact-spring energy per saved time), ``W`` the load work; relative to the
-    run's energy scale.
+    run's energy scale. ``contact_force``: the run's largest normal force, which sets a floor
+    of round-off (:func:`contact_round_off`).
 
     Positive values are energy created by the scheme. Returns NaN for an active system (a moving
     belt can feed energy through friction).
@@ -252,8 +254,20 @@ def energy_growth(problem, u, v, stored=None, window: int | None = None) -> floa
                                                   row_block(u.shape[1]))
     if not finite:
         return math.inf
-    scale = max(abs(e_first), e_max, w_max, 1e-9 * natural_energy(problem))
+    scale = max(abs(e_first), e_max, w_max, 1e-9 * natural_energy(problem),
+                contact_round_off(problem, contact_force))
     return balance_growth(balance, scale, window)
+
+
+def contact_round_off(problem, contact_force: float) -> float:
+    """The energy the round-off of contact forces of size ``contact_force`` can move in a run:
+    ``1e-12 (F dt |n|)^2 / m``, ``m`` the smallest mass on M's diagonal and ``|n|`` the largest
+    row entry. Where forces far above the load cancel (a structure held in a thin wedge's apex),
+    the motion is their balance's round-off, and so is the energy of a structure held at rest."""
+    if not (math.isfinite(contact_force) and contact_force > 0.0) or problem.rows.size == 0:
+        return 0.0
+    impulse = contact_force * problem.dt * float(np.abs(problem.rows).max())
+    return 1e-12 * impulse * impulse / float(problem.bands.Ms[0].min(initial=1.0))
 
 
 _NO_ROWS = np.zeros(0)
@@ -286,7 +300,9 @@ def check_energy(problem, result, tolerance: float, stored=None, method: str = "
                  window: int | None = None) -> float:
     """Warn :class:`EnergyGrowthWarning` when :func:`energy_growth` (with its ``window``)
     exceeds ``tolerance`` (the warning names the caller outside the package)."""
-    growth = energy_growth(problem, result.u, result.v, stored, window)
+    forces = np.abs(result.normal_force)
+    force = float(forces.max(initial=0.0, where=np.isfinite(forces)))
+    growth = energy_growth(problem, result.u, result.v, stored, window, force)
     if growth > tolerance:
         warnings.warn(f"{method}: the mechanical energy of this passive system grew by "
                       f"{100 * growth:.3g} % of its scale over the run (tolerance "
