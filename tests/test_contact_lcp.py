@@ -327,10 +327,13 @@ def test_warm_guess_on_a_degenerate_resting_problem():
     assert np.allclose(1e17 * g_small, g_big, rtol=1e-8, atol=1e-8 * np.abs(g_big).max())
 
 
-def test_warm_guess_with_a_singular_block_falls_back_to_lemke():
+def test_warm_guess_with_a_singular_block_is_solved():
     """Two pairs on the same DOFs (identical rows) guessed both closed: the guessed block is
-    singular, the direct solve declines, and Lemke's lexicographic pivoting solves it."""
+    singular. Where its equations are consistent the direct solve gives the duplicate's
+    dependent unknowns zero (one pivot); where the guess is wrong, Lemke's lexicographic
+    pivoting solves it. Either way the answer is a solution."""
     rng = np.random.default_rng(23)
+    pivots = []
     for trial in range(50):
         W, y0, coef = random_contact(rng, 3, n=4)
         rows = rng.normal(size=(6, 4))
@@ -341,8 +344,10 @@ def test_warm_guess_with_a_singular_block_falls_back_to_lemke():
         nmode, tmode = np.full(3, L.N_UNILATERAL), np.full(3, L.T_CONE)
         guess = (np.full(3, L.STICK), np.ones(3))
         status, piv, g, st, sg = contact(W, y0, nmode, tmode, coef, guess=guess)
-        assert status == L.SOLVED and piv > 1
+        assert status == L.SOLVED
         check_contact(W, y0, nmode, tmode, coef, g)
+        pivots.append(piv)
+    assert min(pivots) == 1 and max(pivots) > 1  # both ways are taken
 
 
 def test_ukp_gamma_60_at_velocity_scale_0_06_runs_without_a_solver_failure():

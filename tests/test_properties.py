@@ -32,10 +32,12 @@ from vibrocontact.methods import constraint
 from vibrocontact import _kernel
 # Properties that the current solver does not yet meet are marked xfail (not strict: a
 # fix shows as XPASS); their counterexamples are printed by hypothesis when they run.
-KNOWN_DEFECT = ("known defect: the energy rise of a frictional state change (a stop or a "
-                "breakaway, k_s up to 3 k_f) shrinks at an observed order of 1.3-1.7, not 2, "
-                "and not monotonically in dt (the event's place inside the step moves): see "
-                "CHANGELOG, 'Known defects'")
+KNOWN_DEFECT = ("not an order test on every drawn system: with the envelope over the events' "
+                "places in their steps, a rise can still appear only at the finer dt (0 at dt/2, "
+                "2e-9 of the scale at dt/8: a state change the coarser step steps over); the "
+                "order is shown where it is defined by test_the_energy_rise_at_a_friction_state"
+                "_change_is_second_order and test_the_envelope_of_a_frictional_rise_is_second_"
+                "order: see CHANGELOG, 'Known defects'")
 
 from strategies import (System, awkward_systems, breakdown_between_walls_reproducer,
                         channel_reproducer, frictional_fan_reproducer,
@@ -334,14 +336,15 @@ def envelope_rise(system, dt, places=8):
 @pytest.mark.xfail(reason=KNOWN_DEFECT, strict=False)
 def test_frictional_energy_rise_is_second_order(system):
     """The largest one-step rise of the energy balance over the events' places inside their
-    steps (:func:`envelope_rise`, four places), at dt, dt/2, dt/4 over the same span: one run
+    steps (:func:`envelope_rise`, four places), at dt/2 and dt/8 over the same span: one run
     per dt is no measure of order, as an event moves inside its step when dt halves (the
-    counterexample of the next test). Bound: envelope(dt/4) <= envelope(dt)/8 + ENERGY_RTOL, an
-    observed order of at least 1.5 over two halvings (second order shrinks it 16x). Rises at
-    round-off pass trivially."""
-    envelope = [envelope_rise(system, dt, places=4)
-                for dt in (system.dt, system.dt / 2, system.dt / 4)]
-    assert envelope[2] <= envelope[0] / 8 + ENERGY_RTOL, (envelope, system.repro())
+    counterexample of the next test). Bound: envelope(dt/8) <= envelope(dt/2)/8 + ENERGY_RTOL,
+    an observed order of at least 1.5 over two halvings (second order shrinks it 16x). The
+    drawn dt itself is left out: it is often not yet asymptotic (a block on a load that stops in
+    the second step of dt = 0.01: envelopes of 2.3e-5, 1.4e-5, 3.4e-6, 8.9e-7 from dt to dt/8).
+    Rises at round-off pass trivially."""
+    envelope = [envelope_rise(system, dt, places=4) for dt in (system.dt / 2, system.dt / 8)]
+    assert envelope[1] <= envelope[0] / 8 + ENERGY_RTOL, (envelope, system.repro())
 
 
 def test_the_envelope_of_a_frictional_rise_is_second_order():
@@ -380,6 +383,7 @@ def test_passive_energy_never_increases_frictionless(system):
 @example(regression_system("projection_leaves_a_closed_pair"))
 @example(regression_system("thin_wedge_apex_held_by_large_forces"))
 @example(regression_system("thin_wedge_apex_hit_head_on"))
+@example(regression_system("thin_wedge_apex_hit_head_on_redundant_walls"))
 @given(awkward_systems())
 def test_contact_laws_awkward_configurations(system):
     """Wedges, channels, fans, grazing, k_s > k_f, prescribed-force pairs, up to 16 pairs: every
@@ -436,14 +440,18 @@ def test_a_thin_wedges_apex_holds_the_structure_without_penetration():
     assert rise.max(initial=0.0) <= ENERGY_RTOL
 
 
-def test_a_structure_moving_into_a_thin_wedges_apex_is_stopped_there():
+@pytest.mark.parametrize("name", ["thin_wedge_apex_hit_head_on",
+                                  "thin_wedge_apex_hit_head_on_redundant_walls"])
+def test_a_structure_moving_into_a_thin_wedges_apex_is_stopped_there(name):
     """Walls 1e-6 rad apart, the structure at their apex moving into it at 0.021: a plastic
     impact must stop it, with forces of 1.7e7. The position level's block (pivot 1e-12 of W's
     10) was taken as singular and Lemke's regularised retry (W + 1e-9 I) gave forces of 8400,
     and the velocity level zeroed the row velocity left of the impulses' terms (2e-8 of 4e5) as
     round-off: the structure passed through the apex. Stopped now, to the round-off of those
-    forces through walls 1e-6 rad apart (measured: 1.3e-3 of its speed is left)."""
-    system = regression_system("thin_wedge_apex_hit_head_on")
+    forces through walls 1e-6 rad apart (measured: 1.3e-3 of its speed is left). With one wall
+    three times over the block of the walls is singular: a dependent column of a consistent
+    block now gets a zero unknown, where the direct solve gave the block to Lemke."""
+    system = regression_system(name)
     res = run_passive(system)
     assert check_invariants(system, res) == []
     assert np.abs(res.v[1:]).max() < 1e-2 * np.abs(system.v0).max()

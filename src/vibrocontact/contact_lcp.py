@@ -263,7 +263,9 @@ def _solve_guess(Mm, q, m, warm, z, A, b, idx, inb, typed, vtype, vpair):
     slides, and no pass leaves a pair's ``sigma`` basic without a facet (a singular block).
     ``warm`` is not changed (``inb``, int scratch, holds the working basis). Writes ``z``
     (zeros off the basis); returns True for a solution, False (z then meaningless) for a
-    singular block or no solution within the passes: then Lemke decides.
+    singular block whose equations are inconsistent or no solution within the passes: then
+    Lemke decides. A dependent column of a consistent block (the same wall twice) gets a zero
+    unknown: the other unknowns carry the force, and its row holds with equality.
 
     Why: on a resting or steadily sliding structure the pair states, hence the basis, rarely
     change from one solve to the next, and one O(k^3 / 3) factorisation replaces pivoting
@@ -289,40 +291,52 @@ def _solve_guess(Mm, q, m, warm, z, A, b, idx, inb, typed, vtype, vpair):
                 A[r, c] = Mm[idx[r], idx[c]]
                 amax = max(amax, abs(A[r, c]))
         # a pivot below the round-off of elimination (a few eps of the block's entries per
-        # row) is a dependent block; a small pivot above it (nearly dependent rows, a thin
+        # row) marks a dependent column; a small pivot above it (nearly dependent rows, a thin
         # wedge) is solved: Lemke would pivot on the same numbers
         tol = 4.0 * np.finfo(np.float64).eps * amax * k
+        bmax = 0.0
+        for r in range(k):
+            bmax = max(bmax, abs(b[r]))
+        prow = 0  # the next pivot row; A[r, m] keeps the column of pivot row r
         for col in range(k):
-            p = col
-            for r in range(col + 1, k):
+            if prow == k:
+                break
+            p = prow
+            for r in range(prow + 1, k):
                 if abs(A[r, col]) > abs(A[p, col]):
                     p = r
             if not abs(A[p, col]) > tol:
-                return False  # singular (dependent rows, a zero cone): Lemke decides
-            if p != col:
+                # a dependent column (a redundant wall: the same row twice): its unknown is
+                # zero if the system is consistent (checked below), the others carry the force
+                continue
+            if p != prow:
                 for c in range(k):
-                    A[col, c], A[p, c] = A[p, c], A[col, c]
-                b[col], b[p] = b[p], b[col]
-            piv = A[col, col]
-            for r in range(col + 1, k):
+                    A[prow, c], A[p, c] = A[p, c], A[prow, c]
+                b[prow], b[p] = b[p], b[prow]
+            piv = A[prow, col]
+            for r in range(prow + 1, k):
                 f = A[r, col] / piv
                 if f != 0.0:
                     for c in range(col + 1, k):
-                        A[r, c] -= f * A[col, c]
-                    b[r] -= f * b[col]
+                        A[r, c] -= f * A[prow, c]
+                    b[r] -= f * b[prow]
+            A[prow, m] = col
+            prow += 1
+        for r in range(prow, k):
+            if abs(b[r]) > 1e-11 * bmax + 1e-300:
+                return False  # singular and inconsistent (a zero cone): Lemke decides
         zmax = 0.0
-        for r in range(k - 1, -1, -1):
+        for r in range(prow - 1, -1, -1):
+            col = int(A[r, m])
             acc = b[r]
-            for c in range(r + 1, k):
-                acc -= A[r, c] * b[c]
-            b[r] = acc / A[r, r]
-            zmax = max(zmax, abs(b[r]))
+            for c in range(col + 1, k):
+                acc -= A[r, c] * z[idx[c]]
+            z[idx[col]] = acc / A[r, col]
+            zmax = max(zmax, abs(z[idx[col]]))
         # round-off of z_B and of w: relative to their own size and to the data's (degenerate
         # problems, e.g. the velocity jump of resting pairs, have z and q at round-off of zero)
         ztol = 1e-11 * max(zmax, qmax / amax) if amax > 0.0 else 0.0
         swaps = 0
-        for r in range(k):
-            z[idx[r]] = b[r]
         # inb: 1 basic, 0 not; during the pass -1 (basic, leaves) and 2 (not, enters)
         for i in range(m):
             if inb[i] == 1:
@@ -332,7 +346,7 @@ def _solve_guess(Mm, q, m, warm, z, A, b, idx, inb, typed, vtype, vpair):
             w = q[i]
             size = abs(q[i])
             for r in range(k):
-                t = Mm[i, idx[r]] * b[r]
+                t = Mm[i, idx[r]] * z[idx[r]]
                 w += t
                 size += abs(t)
             if w < -1e-11 * size - 1e-13 * qmax:
