@@ -124,8 +124,8 @@ LAYERS = {
                 {"studies", "studies.friction_law_steps", "studies.gn22_claims",
                  "studies.multi_contact_runs", "studies.paper_step", "studies.speed_timing",
                  "studies.big_models", "studies.stability_maps", "studies.ukp_breakdown",
-                 "studies.ukp_runs", "studies.verification_runs", "studies.vibromotor_runs", "work_precision",
-                 "multi_contact", "verdicts"}),
+                 "studies.ukp_runs", "studies.verification_runs", "studies.vibromotor_runs",
+                 "work_precision", "multi_contact", "verdicts"}),
     "book helpers": ("widgets, animations and the scenes' figures, for the chapters",
                      {"display", "schematics", "scenes.ukp_plots", "scenes.vibromotor_plots"}),
 }

@@ -384,25 +384,26 @@ def step_is_physical(energy_only, c, n, kind, frictional, st, st_prev, graze, ga
         for j in range(c):
             if frictional[j] and st[j] != OPEN and st_prev[j] != OPEN:
                 allow += 0.5 * abs(S[2 * j + 1]) * abs(vrow[2 * j + 1] - rv[2 * j + 1])
-        # the contact forces' work carries the round-off of the motion they cancel: in a thin
-        # wedge forces far above the load hold the structure, and the new state is a sum of
-        # terms b0 Y lam0 (Z lam1) that cancel to their round-off, which those forces
-        # (impulses) then multiply
-        ucancel = 0.0
-        vcancel = 0.0
-        for i in range(n):
-            su = abs(u[i]) + abs(unew[i])
-            sv = abs(v[i]) + abs(vnew[i])
+        if de1 - w > ref + 1e-10 * scale + allow:
+            # the contact forces' work carries the round-off of the motion they cancel: in a
+            # thin wedge forces far above the load hold the structure, and the new state is a
+            # sum of terms b0 Y lam0 (Z lam1) that cancel to their round-off, which those
+            # forces (impulses) then multiply
+            ucancel = 0.0
+            vcancel = 0.0
+            for i in range(n):
+                su = abs(u[i]) + abs(unew[i])
+                sv = abs(v[i]) + abs(vnew[i])
+                for r in range(m2):
+                    su += b0 * abs(Y[i, r] * lam0[r])
+                    sv += abs(Z[i, r] * lam1[r])
+                ucancel = max(ucancel, su)
+                vcancel = max(vcancel, sv)
+            cancel = 0.0
             for r in range(m2):
-                su += b0 * abs(Y[i, r] * lam0[r])
-                sv += abs(Z[i, r] * lam1[r])
-            ucancel = max(ucancel, su)
-            vcancel = max(vcancel, sv)
-        cancel = 0.0
-        for r in range(m2):
-            cancel += rnorm[r] * (abs(lam0[r]) * ucancel + abs(lam1[r]) * vcancel)
-        if de1 - w > ref + 1e-10 * scale + allow + 4e-15 * cancel:
-            return 4
+                cancel += rnorm[r] * (abs(lam0[r]) * ucancel + abs(lam1[r]) * vcancel)
+            if de1 - w > ref + 1e-10 * scale + allow + 4e-15 * cancel:
+                return 4
     return 0
 
 
