@@ -37,3 +37,11 @@ def test_there_are_notebooks():
 def test_every_code_cell_is_under_twelve_lines(path):
     long = [(i, _lines(t)) for i, t in _code_cells(path) if _lines(t) >= MAX_LINES]
     assert not long, f"{path.name}: cells (index, lines) with >= {MAX_LINES} lines: {long}"
+
+
+@pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.name)
+def test_every_cell_has_an_id(path):
+    """nbformat 4.5 cells carry ids (nbformat warns at build time where one is missing, and
+    will refuse such notebooks)."""
+    cells = json.loads(path.read_text())["cells"]
+    assert all("id" in cell for cell in cells), [i for i, c in enumerate(cells) if "id" not in c]
