@@ -394,11 +394,14 @@ def test_contact_laws_awkward_configurations(system):
 
 # the counterexamples the slow profile found, in the ordinary suite too (what each broke: its
 # "found" text in regression_systems.json)
+APEXES = ("thin_wedge_apex_held_by_large_forces", "thin_wedge_apex_hit_head_on",
+          "thin_wedge_apex_hit_head_on_redundant_walls")
 ENERGY_REGRESSIONS = ("thin_channel_projected_to_apex", "redundant_slab_lemke_ray",
-                      "wedge_squeeze_round_off")
+                      "wedge_squeeze_round_off") + APEXES
 LAW_REGRESSIONS = ("jammed_wedge_forces_1e11", "static_cone_slip_at_acceleration_level",
                    "painleve_steps_inside_the_cone", "projection_leaves_a_closed_pair",
-                   "redundant_slab_lemke_ray", "wedge_squeeze_round_off")
+                   "redundant_slab_lemke_ray", "wedge_squeeze_round_off",
+                   "thin_channel_projected_to_apex", "prescribed_pair_stop_ks_3kf") + APEXES
 
 
 @pytest.mark.parametrize("name", ENERGY_REGRESSIONS)
