@@ -355,12 +355,11 @@ def test_rows_far_from_the_models_scale_are_refused_by_integrate(scale):
         vc.integrate(model, [vc.Contact(normal=[scale], gap=0.5 * scale)], [0.0], [1.0], 1.0, 0.1)
 
 
-@pytest.mark.parametrize("method", [
-    "constraint",
-    pytest.param("moreau-jean", marks=pytest.mark.xfail(
-        strict=False, reason="the rewritten moreau-jean solver (Lemke) is not scale invariant: "
-                             "at 1e-7 its states differ, at 1e7 Lemke ends on a ray"))])
-@pytest.mark.parametrize("s", [1e-7, 1e7])
+@pytest.mark.parametrize("method, s", [
+    ("constraint", 1e-7), ("constraint", 1e7), ("moreau-jean", 1e-7),
+    pytest.param("moreau-jean", 1e7, marks=pytest.mark.xfail(
+        strict=True, reason="known defect: moreau-jean's Lemke is not scale invariant: with "
+                            "rows times 1e7 it ends on a ray"))])
 def test_rows_inside_the_accepted_scale_give_the_same_motion(method, s):
     """Rows times s with the gap times s, the belt speed times s and the prescribed F_N over s
     is the same mechanical problem: inside the accepted 1e-8..1e8 the motion is the same to
