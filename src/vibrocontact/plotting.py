@@ -190,7 +190,7 @@ def big_model_axes(tables: dict, axes=None, fontsize: float = 10):
     with the set-up time of the first table's calls [ms, model and call] on the right one's
     twin axis. Returns the two axes."""
     import matplotlib.pyplot as plt
-    from matplotlib.ticker import FuncFormatter, NullFormatter
+    from matplotlib.ticker import FuncFormatter
 
     if axes is None:
         _, axes = plt.subplots(1, 2, figsize=(11, 4.4), layout="constrained")
@@ -209,8 +209,10 @@ def big_model_axes(tables: dict, axes=None, fontsize: float = 10):
     cost_ax.set_ylabel("loop cost per DOF and step [ns]", fontsize=fontsize)
     memory_ax.set_ylabel("peak memory of a call [MB]", fontsize=fontsize)
     setup_ax.set_ylabel("model + call set-up [ms]", fontsize=fontsize)
+    # plain numbers on the twin axis, its 2s and 5s labelled too (a span of one or two decades)
     setup_ax.yaxis.set_major_formatter(FuncFormatter(lambda y, _: f"{y:g}"))
-    setup_ax.yaxis.set_minor_formatter(NullFormatter())
+    setup_ax.yaxis.set_minor_formatter(FuncFormatter(
+        lambda y, _: f"{y:g}" if f"{y:.0e}"[0] in "25" else ""))
     for ax in (cost_ax, memory_ax, setup_ax):
         ax.tick_params(labelsize=fontsize)
     for ax in (cost_ax, memory_ax):
