@@ -151,8 +151,8 @@ def turning_point_rises(dt):
 def test_the_energy_rise_at_a_friction_state_change_is_second_order(theta):
     """With dt = pi / (N + theta) the k-th turning point falls at the same place inside its step
     (k theta mod 1) for every N, so the rise of the energy there is a function of dt alone: at
-    the reversals and at the stop (where k_s takes over from k_f) it shrinks 4x per halving
-    (measured 3.76-4.00 from N = 200 to 800). Where the event moves inside its step as dt
+    the reversals it shrinks 4x per halving (measured 3.76-4.00 from N = 200 to 800; the final
+    stop, where k_s takes over from k_f, shows no rise). Where the event moves inside its step as dt
     halves, only the envelope over its place is a function of dt (the next test)."""
     rises = np.array([turning_point_rises(math.pi / (n + theta)) for n in (200, 400, 800)])
     seen = rises[0] > 1e-12
