@@ -23,17 +23,26 @@ DIGEST_FILE = "vibrocontact-kernels.sha256"
 MARKER = b"from numba import " + b"njit"  # split: this module is no kernel
 
 
+def _kernel_texts(package: Path):
+    """``(path, bytes)`` of the package's modules with compiled functions (they import numba's
+    ``njit``), sorted by path; each file is read once."""
+    for path in sorted(package.rglob("*.py")):
+        text = path.read_bytes()
+        if MARKER in text:
+            yield path, text
+
+
 def kernel_sources(package: Path = PACKAGE) -> list[Path]:
-    """The package's modules with compiled functions (they import numba's ``njit``), sorted."""
-    return sorted(p for p in package.rglob("*.py") if MARKER in p.read_bytes())
+    """The package's modules with compiled functions, sorted."""
+    return [path for path, _ in _kernel_texts(package)]
 
 
 def sources_digest(package: Path = PACKAGE) -> str:
     """SHA-256 over the kernel modules' relative paths and contents."""
     digest = hashlib.sha256()
-    for path in kernel_sources(package):
+    for path, text in _kernel_texts(package):
         digest.update(path.relative_to(package).as_posix().encode() + b"\0")
-        digest.update(path.read_bytes() + b"\0")
+        digest.update(text + b"\0")
     return digest.hexdigest()
 
 
