@@ -38,6 +38,7 @@ def bar_inputs(dofs: int, gap: float = 0.0):
     import scipy.sparse as sp
 
     from .. import Contact, fe
+    from ..test_problems import wall_row
 
     if int(dofs) < 1:
         raise ValueError(f"dofs must be at least 1, got {dofs!r}")
@@ -46,9 +47,7 @@ def bar_inputs(dofs: int, gap: float = 0.0):
         M, K = sp.csr_array([[1.0]]), sp.csr_array((1, 1))
     else:
         M, K = fe.bar_model(dofs - 1, sparse=True)
-    wall = np.zeros(dofs)
-    wall[0] = -1.0
-    return M, K, [Contact(normal=wall, gap=gap)], np.zeros(dofs), np.full(dofs, -1.0)
+    return M, K, [Contact(normal=wall_row(dofs), gap=gap)], np.zeros(dofs), np.full(dofs, -1.0)
 
 
 @contextlib.contextmanager
