@@ -76,9 +76,7 @@ def test_the_round_off_of_large_contact_forces_sets_a_floor_and_nothing_more():
     structure held at a thin wedge's apex by forces of 7000 (energies ~1e-16, the load's work
     ~1e-12) raises no EnergyGrowthWarning; a bar that bounces on a wall with forces of order 1
     keeps the floor far below its energy, so growth there is still judged on its energy."""
-    import sys
     import warnings
-    from pathlib import Path
 
     import vibrocontact as vc
     from vibrocontact.energy import contact_round_off
@@ -92,7 +90,6 @@ def test_the_round_off_of_large_contact_forces_sets_a_floor_and_nothing_more():
     free = prepare(vc.Model(np.eye(1), np.eye(1)), [], np.zeros(1), np.ones(1), 1.0, 0.01)
     assert contact_round_off(free, 10.0) == 0.0
 
-    sys.path.insert(0, str(Path(__file__).parent))
     from strategies import regression_system
     apex = regression_system("thin_wedge_apex_held_by_large_forces")
     with warnings.catch_warnings():
