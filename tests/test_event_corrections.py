@@ -118,3 +118,24 @@ def test_one_pair_and_the_papers_no_iteration_remark(event_corrections):
         three_or_more += int(passes[3:].sum())
     # the remark, as measured: some single-pair steps need more than one correction
     assert 1 <= three_or_more <= 20, three_or_more
+
+
+@pytest.mark.parametrize("theta", [0.3, 0.7, 0.9])
+def test_a_turn_that_static_friction_cannot_hold_stays_second_order(theta):
+    """``x'' + x = F_T`` with ``k_f F_N = 0.1``, ``k_s F_N = 0.3`` from x = 1: it turns at
+    -0.8, 0.6 and -0.4, where the spring (above 0.3) breaks the static hold at once, and sticks
+    at 0.2 at 4 pi. At ``dt = pi / (N + theta)`` each turn lies at the same place in its step
+    for every N. The try of a static stick at a turn once bounded the whole step's friction
+    impulse by ``theta k_f + (1 - theta) k_s``; the kinetic part before the turn opposes the
+    hold after it, so a hold of 0.6 against a static limit of 0.3 passed, the turn was taken as
+    a stop at the step's end, and the error after it was first order (2.0 per halving)."""
+    model = vc.Model([[1.0]], [[1.0]])
+    pair = vc.Contact(tangent=[1.0], friction=0.1, static_friction=0.3, normal_force=1.0)
+    errors = []
+    for n in (50, 100, 200):
+        res = vc.integrate(model, [pair], [1.0], [0.0], 5 * math.pi, math.pi / (n + theta))
+        x = exact.coulomb_oscillator_x(np.minimum(res.t, 4 * math.pi), 1.0, 1.0, 0.1)
+        errors.append(np.abs(res.u[:, 0] - x).max())
+        assert res.u[-1, 0] == pytest.approx(0.2, abs=2e-3)  # held by static friction
+    ratios = np.array(errors[:-1]) / errors[1:]
+    assert np.all(ratios > 3.5), (errors, ratios)

@@ -1025,15 +1025,21 @@ def active_set(umax, c, dt, b0, b1, gam, max_iter, paper_step, events, step, mas
                 if st[j] == STICK:
                     # a pair stuck at t_n holds up to k_s; a moving one can be stopped by the
                     # friction impulse of the step: k_f at the stop, k_f(v_n) (eq. 20) before
+                    st_imp = S[2 * j + 1]
                     if st_prev[j] == STICK:
                         kt = ks[j]
                     elif turned[j] == 1:
-                        # the slip stopped at theta dt: kinetic friction before, static after
-                        kt = theta_turn[j] * kf[j] + (1.0 - theta_turn[j]) * ks[j]
+                        # the slip stopped at theta dt: the kinetic friction of the old
+                        # direction up to the stop (its impulse known), and after it what holds
+                        # the pair, within k_s over the rest of the step. (A bound on the whole
+                        # impulse would let the kinetic part, which opposes the holding force
+                        # here, pay for a hold that static friction cannot give.)
+                        th = theta_turn[j]
+                        st_imp -= kf[j] * th * sg_prev[j] * abs(sn)
+                        kt = (1.0 - th) * ks[j]
                     else:
                         kt = max(kf[j], (1.0 - gam) * kfe_n[j] + gam * kf[j])
-                    st_imp = S[2 * j + 1]
-                    if abs(st_imp) > kt * abs(sn) + 1e-12 * (abs(st_imp) + 1e-300):
+                    if abs(st_imp) > kt * abs(sn) + 1e-12 * (abs(S[2 * j + 1]) + 1e-300):
                         changed = True
                         if turned[j] == 1:
                             # static friction cannot hold it after the stop: the slip
