@@ -11,7 +11,7 @@ import pytest
 
 import vibrocontact
 
-MODULES = ["vibrocontact.integrate", "vibrocontact.model", "vibrocontact.geometry",
+MODULES = ["vibrocontact.integrate", "vibrocontact.model", "vibrocontact.geometry", "vibrocontact.events",
            "vibrocontact.fe", "vibrocontact.result"]
 FLAGS = doctest.ELLIPSIS | doctest.NORMALIZE_WHITESPACE
 

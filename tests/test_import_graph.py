@@ -109,7 +109,7 @@ LAYERS = {
              {"_paths", "contact_laws", "contact_states", "contact_lcp", "_kernel", "model",
               "problem", "result", "energy", "newmark", "exact", "fe", "geometry",
               "transducer", "eddy", "friction_laws", "derived", "reference", "siconos_peer",
-              "loop_parts", "linalg", "records"}),
+              "loop_parts", "linalg", "records", "events"}),
     "methods": ("the one driver of a run, and each family's set-up and compiled loop",
                 {"driver", "methods", "methods.arctan", "methods.constraint",
                  "methods.moreau_jean", "methods.penalty"}),

@@ -158,17 +158,22 @@ def test_unknown_quantity():
 
 
 def test_bar_outputs_locates_impact_and_release_inside_their_steps():
-    """Linear flight to the wall and away from it: the in-step estimate is exact, the samples
-    alone are off by a fraction of the step."""
+    """Linear flight to the wall and a force that falls linearly to zero: the in-step estimate
+    is exact, the samples alone are off by a fraction of the step; step means (a lag of half a
+    step) are read at their midpoints."""
     t = np.arange(0.0, 2.0001, 0.1)
     t_impact, t_release = 0.33, 1.27
     gap = np.where(t < t_impact, t_impact - t, np.where(t > t_release, 0.5 * (t - t_release), 0.0))
     velocity = np.where(t < t_impact, -1.0, np.where(t > t_release, 0.5, 0.0))
     closed = (t >= t_impact) & (t <= t_release)
-    duration, _ = wp.bar_outputs(t, closed, np.zeros_like(t), gap, velocity)
+    force = np.where(closed, 3.0 * (t_release - t), 0.0)
+    duration, _ = wp.bar_outputs(t, closed, np.zeros_like(t), gap, velocity, force)
     assert abs(duration - (t_release - t_impact)) < 1e-12
     on_grid, _ = wp.bar_outputs(t, closed, np.zeros_like(t))
     assert abs(on_grid - (t_release - t_impact)) > 0.03
+    means = np.where(closed, 3.0 * (t_release - (t - 0.05)), 0.0)
+    late, _ = wp.bar_outputs(t, closed, np.zeros_like(t), gap, velocity, means, lag=0.05)
+    assert abs(late - (t_release - t_impact)) < 1e-12
 
 
 def _measurement(q, curves):

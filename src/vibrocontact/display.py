@@ -855,6 +855,17 @@ def event_orders_markdown(events: Mapping) -> str:
     return "\n".join(rows)
 
 
+def event_instants_markdown(instants: Mapping) -> str:
+    """Table of :func:`vibrocontact.studies.verification_runs.event_instants`: each located
+    instant's observed order and its error at the finest step, then the breakaway's."""
+    rows = ["| event | observed order | error at the finest $\\Delta t$ | finest $\\Delta t$ |",
+            "|---|---:|---:|---:|"]
+    for name, (dts, errors, order) in instants["curves"].items():
+        rows.append(f"| {name} | {order:.2f} | {errors[-1]:.2e} | {dts[-1]:.2e} |")
+    return ("\n".join(rows) + "\n\nThe breakaway under the rising push: largest error "
+            f"{instants['breakaway']:.1e} over the same steps.")
+
+
 def plot_event_convergence(events: Mapping, names: Sequence[str]):
     """Log-log error against the step for ``names``, as printed (squares, dashed) and with
     the event corrections (circles), with slopes 1 and 2 for reference."""

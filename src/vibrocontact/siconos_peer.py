@@ -227,10 +227,13 @@ def _bar_physics(sk, a):
                contact_steps=int(idx.size))
     if lifted:
         # the samples around the release, for the same in-step release estimate as every other
-        # family (vibrocontact.work_precision.bar_outputs)
-        out["release_window"] = dict(t=[float(times[last]), float(times[last + 1])],
-                                     gap=[float(yl[last]), float(yl[last + 1])],
-                                     velocity=[float(vl[last]), float(vl[last + 1])])
+        # family (vibrocontact.work_precision.bar_outputs): the mean forces (impulse / dt) of
+        # the last two steps with an impulse, and the open sample after them
+        before = max(last - 1, 0)
+        out["release_window"] = dict(
+            t=[float(times[before]), float(times[last]), float(times[last + 1])],
+            closed=[bool(active[before]) and before < last, True, False],
+            force=[float(lam[before] / a.dt), float(lam[last] / a.dt), 0.0])
         # free flight after lift-off: momentum is conserved, read it right after
         out["rebound_velocity"] = float(mom[last + 1] / mtot)
         out["rebound_velocity_at_t_end"] = float(mom[-1] / mtot)

@@ -12,8 +12,8 @@ import math
 
 import numpy as np
 
-from . import exact, test_problems
-from .contact_states import OPEN, SLIP, STICK
+from . import events, exact, test_problems
+from .contact_states import SLIP, STICK
 from .integrate import integrate
 from .model import Contact, Model, SeparableLoad
 
@@ -112,14 +112,16 @@ def oblique_impact_case(dt: float, v_tangent: float, v_normal: float = 1.0, fric
 def bar_impact_case(n_elements: int, dt: float, speed: float = 1.0, t_end: float = 4.0):
     """Free elastic bar (``L = EA = rhoA = 1``, ``c = 1``) hitting a rigid wall at its left end.
 
-    Returns the contact duration (first contact to release) and the rebound speed (momentum over
+    Returns the contact duration (first impact to the last release, each located inside its step
+    by :func:`vibrocontact.events.contact_events`) and the rebound speed (momentum over
     mass after release); continuum: ``2 L/c`` and the impact speed.
     """
     setup = test_problems.bar_on_wall(elements=n_elements, speed=speed, t_end=t_end)
     res = integrate(*setup, dt)
-    closed = np.nonzero(res.state[:, 0] != OPEN)[0]
-    released = closed[-1] + 1 if closed.size and closed[-1] + 1 < res.t.size else None
-    duration = float(res.t[released]) if released is not None else math.inf
+    found = events.contact_events(res, setup.contacts)  # located inside their steps
+    impacts = [e.t for e in found if e.kind == "impact"]
+    releases = [e.t for e in found if e.kind == "release"]
+    duration = releases[-1] - impacts[0] if releases else math.inf
     M = setup.model.M
     rebound = float((M @ res.v[-1]).sum() / M.sum())
     T, v_ex = test_problems.bar_on_wall_exact(speed=speed)
@@ -132,21 +134,22 @@ def belt_case(dt: float, kf_fn: float = 0.3, ks_fn: float = 0.5, belt_speed: flo
     """Mass-spring on a belt (``m = k = 1``): stick and slip durations of the limit cycle.
 
     Starts at the beginning of a sticking phase. ``error``: the larger error of the last cycle's
-    extreme positions, relative to the cycle's span. The stick and slip durations
-    are returned too; they are read off the time grid, so they carry an error of up to ``dt``.
+    extreme positions, relative to the cycle's span. The stick and slip durations are returned
+    too, from the stops and breakaways located inside their steps
+    (:func:`vibrocontact.events.contact_events`).
     """
     params = dict(kf_fn=kf_fn, ks_fn=ks_fn, belt_speed=belt_speed, cycles=cycles)
     ref = test_problems.belt_exact(**params)
     period = ref["t_stick"] + ref["t_slip"]
-    res = integrate(*test_problems.belt(**params), dt, **options)
-    stick = res.state[:, 0] == STICK
-    edges = np.nonzero(np.diff(stick.astype(int)))[0] + 1  # indices where stick flips
-    times = res.t[edges]
-    starts = times[~stick[edges - 1] & stick[edges]]  # slip -> stick
-    ends = times[stick[edges - 1] & ~stick[edges]]  # stick -> slip
+    setup = test_problems.belt(**params)
+    belt_pair = setup.contacts[0]
+    res = integrate(*setup, dt, **options)
+    found = events.contact_events(res, [belt_pair])
+    starts = np.array([e.t for e in found if e.kind == "stick"])  # slip -> stick
+    ends = np.array([e.t for e in found if e.kind == "breakaway"])  # stick -> slip
     t_stick = float(ends[-1] - starts[starts < ends[-1]][-1])
     t_slip = float(starts[-1] - ends[ends < starts[-1]][-1])
-    # extreme positions of the last cycle: unlike the durations they are not rounded to the grid
+    # extreme positions of the last cycle (the samples' extremes)
     last = res.t >= res.t[-1] - period
     x_high, x_low = float(res.u[last, 0].max()), float(res.u[last, 0].min())
     scale = ref["x_high"] - ref["x_low"]
@@ -163,15 +166,18 @@ def convergence_study(case, steps, **params):
 
 
 #: The convergence studies of the book's verification chapter: name -> (case, steps, params).
-#: Steps are time steps, except for Den Hartog's case (steps per forcing period).
+#: Steps are time steps, except for Den Hartog's case (steps per forcing period). The unit
+#: oscillators' steps ``2 pi / (n + 0.3)`` put their turning points and stops inside a step,
+#: at the same place for every n (on ``2 pi / n`` they fall on grid points and hide the error
+#: of an event inside a step).
+_UNIT_STEPS = [2 * math.pi / (n + 0.3) for n in (100, 200, 400, 800)]
 CONVERGENCE_STUDIES = {
-    "Coulomb oscillator": (coulomb_oscillator_case,
-                           [2 * math.pi / n for n in (100, 200, 400, 800)], {}),
+    "Coulomb oscillator": (coulomb_oscillator_case, _UNIT_STEPS, {}),
     "ramp, k_s = k_f": (ramp_block_case, [1.1e-2, 5.3e-3, 2.7e-3, 1.3e-3], {}),
     "ramp, k_s > k_f": (ramp_block_case, [1.1e-2, 5.3e-3, 2.7e-3, 1.3e-3], {"ks_fn": 0.7}),
     "impact, slide to rest": (lambda dt, **options: oblique_impact_case(dt, 2.0, **options),
                               [1e-2, 5e-3, 2.5e-3, 1.25e-3], {}),
-    "belt stick-slip": (belt_case, [2 * math.pi / n for n in (100, 200, 400, 800)], {}),
+    "belt stick-slip": (belt_case, _UNIT_STEPS, {}),
     "Den Hartog": (den_hartog_case, [100, 200, 400, 800], {}),
 }
 

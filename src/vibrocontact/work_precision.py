@@ -59,7 +59,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from . import exact, test_problems
+from . import events, exact, test_problems
 from .contact_states import OPEN
 from ._paths import SICONOS_PEER as SICONOS_SCRIPT, siconos_python
 from .siconos_peer import run as siconos_run  # the one launcher of the Siconos peer
@@ -132,27 +132,28 @@ def bar_problem(elements: int = BAR["elements"]):
     return test_problems.bar_on_wall(elements=elements, speed=BAR["speed"], t_end=BAR["t_end"])
 
 
-def bar_outputs(t, state_closed, momentum_over_mass, gap=None, velocity=None):
+def bar_outputs(t, state_closed, momentum_over_mass, gap=None, velocity=None, force=None,
+                lag=0.0):
     """Contact duration and rebound velocity (the last momentum/mass) from a bar run's histories.
 
-    The duration runs from the impact to the release. The impact lies in the step before the
-    first closed sample, the release in the step before the first open sample after the last
-    closed one. With the end node's ``gap`` and ``velocity`` histories both are located inside
-    their steps by free flight (to the wall from the open sample before the impact, back to it
-    from the open sample after the release), else they are those samples. Every family's output
-    goes through this same estimate (Siconos' too).
+    The duration runs from the impact to the release, each located inside its step
+    (:mod:`vibrocontact.events`): the impact by free flight from the open sample before it
+    (with the end node's ``gap`` and ``velocity``), the release where the line through the
+    last two positive samples of the wall's ``force`` reaches zero (``lag``: they stand at
+    ``t - lag``; half a step for step means). Without those histories they are the first closed
+    and the first open sample after the last closed one. Every family's output goes through
+    this same estimate (Siconos' too).
     """
     closed = np.nonzero(state_closed)[0]
     if closed.size == 0 or closed[-1] + 1 >= t.size:
         return math.inf, float(momentum_over_mass[-1])
     first, k = closed[0], closed[-1] + 1
     impact, release = t[first], t[k]
-    if gap is not None:
-        if first > 0 and velocity[first - 1] < 0:
-            step = t[first] - t[first - 1]
-            impact = t[first - 1] + min(max(gap[first - 1] / -velocity[first - 1], 0.0), step)
-        if velocity[k] > 0:
-            release -= min(max(gap[k] / velocity[k], 0.0), t[k] - t[k - 1])
+    if gap is not None and first > 0:
+        impact = events.impact_instant(t[first - 1], t[first] - t[first - 1],
+                                       float(gap[first - 1]), float(velocity[first - 1]))
+    if force is not None:
+        release = events.vanishing_at(t, force, k, k >= 2 and bool(state_closed[k - 2]), lag)
     return float(release - impact), float(momentum_over_mass[-1])
 
 
@@ -261,7 +262,9 @@ def _stiffness_options(method: str, options: dict, normal=None, tangent=None) ->
 def _bar_values(model, res, closed) -> dict:
     M = model.M
     d, r = bar_outputs(res.t, closed, (res.v @ M).sum(axis=1) / M.sum(), res.u[:, 0],
-                       res.v[:, 0])
+                       res.v[:, 0], res.normal_force[:, 0],
+                       0.5 * (res.t[1] - res.t[0]) if res.stats["method"] in
+                       events.STEP_MEAN_FORCES else 0.0)
     return {"bar_duration": d, "bar_rebound": r}
 
 
@@ -410,11 +413,10 @@ def _siconos_scene(scene: str, dt: float, repeat: int, theta: float = 0.5):
         if o.get("release_window") is None:
             duration = math.inf  # never released
         else:  # the release located in its step as for every family: bar_outputs
-            w = o["release_window"]
+            w = o["release_window"]  # the impact is the start of the first step with an impulse
             duration = bar_outputs(np.array([o["first_contact_time"]] + w["t"]),
-                                   np.array([True, True, False]), np.zeros(3),
-                                   np.array([0.0] + w["gap"]),
-                                   np.array([-1.0] + w["velocity"]))[0]
+                                   np.array([True] + w["closed"]), np.zeros(4),
+                                   force=np.array([0.0] + w["force"]), lag=0.5 * dt)[0]
         values = {"bar_duration": duration, "bar_rebound": o["rebound_velocity"]}
     else:
         raise ValueError(f"the Siconos peer has no case for {scene!r}")
