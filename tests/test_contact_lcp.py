@@ -364,3 +364,24 @@ def test_ukp_gamma_60_at_velocity_scale_0_06_runs_without_a_solver_failure():
                   max_time=5 * 2 * math.pi + verdicts.GAMMA_COAST)
     assert run.parameters["retries"] == 0 and not run.parameters["overflowed"]
     assert np.isfinite(run.displacement).all()
+
+
+@pytest.mark.parametrize("s", [1e-8, 1e-6, 3e-3, 1e-2, 1e2, 3e2, 1e6, 1e8])
+def test_rows_far_from_the_units_give_the_same_contact_solution(s):
+    """Rows times s (W times s^2, y0 times s, known forces over s) is the same problem: the
+    solution is g / s with the same states. Unscaled, the cone rows (entries k and 1) fell
+    below Lemke's tolerance, relative to the W entries of their columns, and with s = 1e7 the
+    solve ended on a ray."""
+    rng = np.random.default_rng(77)
+    for trial in range(100):
+        c = int(rng.integers(1, 5))
+        W, y0, coef = random_contact(rng, c)
+        nmode = rng.choice([L.N_UNILATERAL, L.N_UNILATERAL, L.N_KNOWN], c)
+        tmode = rng.choice([L.T_NONE, L.T_CONE, L.T_CONE], c)
+        gn = rng.uniform(0.1, 2.0, c)
+        status, _, g, st, sg = contact(W, y0, nmode, tmode, coef, gn=gn)
+        status_s, _, g_s, st_s, sg_s = contact(W * s * s, y0 * s, nmode, tmode, coef,
+                                               gn=gn / s)
+        assert status == status_s == L.SOLVED
+        assert np.array_equal(st, st_s)
+        assert np.allclose(g_s * s, g, rtol=1e-8, atol=1e-8 * np.abs(g).max())

@@ -356,10 +356,7 @@ def test_rows_far_from_the_models_scale_are_refused_by_integrate(scale):
 
 
 @pytest.mark.parametrize("method, s", [
-    ("constraint", 1e-7), ("constraint", 1e7), ("moreau-jean", 1e-7),
-    pytest.param("moreau-jean", 1e7, marks=pytest.mark.xfail(
-        strict=True, reason="known defect: moreau-jean's Lemke is not scale invariant: with "
-                            "rows times 1e7 it ends on a ray"))])
+    ("constraint", 1e-7), ("constraint", 1e7), ("moreau-jean", 1e-7), ("moreau-jean", 1e7)])
 def test_rows_inside_the_accepted_scale_give_the_same_motion(method, s):
     """Rows times s with the gap times s, the belt speed times s and the prescribed F_N over s
     is the same mechanical problem: inside the accepted 1e-8..1e8 the motion is the same to

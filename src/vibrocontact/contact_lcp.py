@@ -425,6 +425,39 @@ def _lemke(Mm, q, m, warm, z, T, rhs, basis, cand, max_pivots, typed, vtype, vpa
     return status, pivots
 
 
+#: Pairs whose Delassus diagonal lies within ``4 ** +-SCALE_LIMIT`` of 1 are solved as they are
+SCALE_LIMIT = 8
+
+
+@njit(cache=True, error_model="numpy", _nrt=False, inline="always")
+def _scale_unknowns(W, Mm, q, m, vpair, vtype, scale):
+    """Scale the LCP ``(Mm, q)`` to the equivalent ``(S Mm S, S q)`` (``z = S z_scaled``) where a
+    pair's rows are far from the model's units. Lemke's tolerances are relative to a column's
+    largest entry, and the cone rows (entries ``k`` and 1) do not scale with the rows: with rows
+    times 1e7 (Delassus entries 1e14) they fell below the tolerance and Lemke ended on a ray.
+    Per pair, ``e = round(log2(W_jj) / 2)``; where ``|e| > SCALE_LIMIT`` its impulses are scaled by
+    ``2^-e`` and its sliding-speed slack by ``2^e``, so its entries are of size 1 (the cone rows
+    unchanged). Powers of two scale exactly, and pairs within the limit are left as they are.
+    Writes ``S`` into ``scale``; returns True when some pair was scaled."""
+    scaled = False
+    for a in range(m):
+        ja = vpair[a]
+        w = max(W[2 * ja, 2 * ja], W[2 * ja + 1, 2 * ja + 1])
+        e = 0
+        if w > 0.0:
+            e = int(np.round(0.5 * np.log2(w)))
+        if abs(e) <= SCALE_LIMIT:
+            e = 0
+        scale[a] = 2.0 ** e if vtype[a] == 3 else 2.0 ** (-e)
+        scaled = scaled or e != 0
+    if scaled:
+        for a in range(m):
+            q[a] *= scale[a]
+            for b in range(m):
+                Mm[a, b] *= scale[a] * scale[b]
+    return scaled
+
+
 @njit(cache=True, error_model="numpy", _nrt=False)
 def solve_contact(W, y0, nmode, tmode, coef, gn_known, sgn, st_guess, sg_guess, g, st_out,
                   sg_out, Mm, T, fv, iv, max_pivots):
@@ -525,6 +558,7 @@ def solve_contact(W, y0, nmode, tmode, coef, gn_known, sgn, st_guess, sg_guess, 
             warm[a] = 1 if st != OPEN and not pos else 0
         else:
             warm[a] = 1 if st == SLIP else 0
+    scaled = _scale_unknowns(W, Mm, q, m, vpair, vtype, fv[5])
     status, pivots = _lemke(Mm, q, m, warm, z, T, rhs, basis, cand, max_pivots, True, vtype,
                             vpair)
     if status != SOLVED:
@@ -543,6 +577,9 @@ def solve_contact(W, y0, nmode, tmode, coef, gn_known, sgn, st_guess, sg_guess, 
         status, more = _lemke(Mm, q, m, warm, z, T, rhs, basis, cand, max_pivots, True, vtype,
                               vpair)
         pivots += more
+    if scaled:
+        for a in range(m):
+            z[a] *= fv[5, a]
     for r in range(2 * c):
         g[r] = gfix[r]
     for a in range(m):
