@@ -105,7 +105,8 @@ def vanishing_at(t, y, k: int, fits: bool, lag: float = 0.0) -> float:
 
 
 def contact_events(result, contacts) -> list[ContactEvent]:
-    """The located impacts, releases, sticks, breakaways and reversals of a run's pairs.
+    """The located impacts, releases, stops, breakaways and turns of a run's pairs (the kinds
+    of :data:`KINDS`).
 
     ``result``: what :func:`vibrocontact.integrate` returned for ``contacts`` (the same list).
     Returns the events in time order. A pair that closes and releases within one step gives an
@@ -144,15 +145,14 @@ def _normal_events(result, j, pair, lag) -> list[ContactEvent]:
     closed = result.state[:, j] != OPEN
     touched = closed | (result.normal_impulse[:, j] > 0.0)  # closed, or pushed in the step
     out = []
-    for k in range(1, t.size):
-        if touched[k] and not closed[k - 1]:
-            out.append(ContactEvent("impact", j, impact_instant(
-                t[k - 1], t[k] - t[k - 1], float(pair.gap - n @ u[k - 1]),
-                float(-(n @ v[k - 1])), float(-(n @ a[k - 1]))), k))
-        if touched[k] and not closed[k] or closed[k - 1] and not closed[k]:
-            out.append(ContactEvent("release", j, vanishing_at(
-                t, result.normal_force[:, j], k, k >= 2 and closed[k - 2] and closed[k - 1],
-                lag), k))
+    for k in np.nonzero(touched[1:] & ~closed[:-1])[0] + 1:
+        out.append(ContactEvent("impact", j, impact_instant(
+            t[k - 1], t[k] - t[k - 1], float(pair.gap - n @ u[k - 1]),
+            float(-(n @ v[k - 1])), float(-(n @ a[k - 1]))), int(k)))
+    for k in np.nonzero((touched[1:] | closed[:-1]) & ~closed[1:])[0] + 1:
+        out.append(ContactEvent("release", j, vanishing_at(
+            t, result.normal_force[:, j], k, k >= 2 and closed[k - 2] and closed[k - 1],
+            lag), int(k)))
     return out
 
 
@@ -161,7 +161,8 @@ def _friction_events(result, j, pair, lag) -> list[ContactEvent]:
     slip = result.v @ np.asarray(pair.tangent, float) - pair.surface_velocity
     margin = pair.static_friction * result.normal_force[:, j] - np.abs(result.tangent_force[:, j])
     out = []
-    for k in range(1, t.size):
+    changes = (state[1:] != state[:-1]) | (sign[1:] != sign[:-1])
+    for k in np.nonzero(changes)[0] + 1:
         before, now = state[k - 1], state[k]
         fits = k >= 2 and state[k - 2] == before
         if before == SLIP and now != OPEN and (now == STICK or sign[k] != sign[k - 1]):
@@ -170,8 +171,8 @@ def _friction_events(result, j, pair, lag) -> list[ContactEvent]:
             # samples before it draw the line
             kind = "stick" if now == STICK else "reversal"
             out.append(ContactEvent(kind, j, vanishing_at(
-                t, np.abs(slip), k, fits and sign[k - 2] == sign[k - 1]), k))
+                t, np.abs(slip), k, fits and sign[k - 2] == sign[k - 1]), int(k)))
         elif before == STICK and now == SLIP:
             out.append(ContactEvent("breakaway", j, vanishing_at(
-                t, np.maximum(margin, 0.0), k, fits, lag), k))
+                t, np.maximum(margin, 0.0), k, fits, lag), int(k)))
     return out
