@@ -35,15 +35,17 @@ def coulomb_oscillator_case(dt: float, x0: float = 1.0, f_over_k: float = 0.1, p
                             **options):
     """``x'' + x = -F sign(x')``, ``m = k = 1``: free decay from rest at ``x0``.
 
-    ``error``: max over the run of ``|x - x_exact| / x0``. Also the stop position and time.
+    ``error``: max over the run of ``|x - x_exact| / x0``. Also the stop position and time (the
+    stop located inside its step, :func:`vibrocontact.events.contact_events`).
     """
     params = dict(x0=x0, f_over_k=f_over_k, periods=periods)
-    res = integrate(*test_problems.coulomb_oscillator(**params), dt, **options)
+    setup = test_problems.coulomb_oscillator(**params)
+    res = integrate(*setup, dt, **options)
     x = res.u[:, 0]
     x_ex = test_problems.coulomb_oscillator_exact(res.t, **params)
     _, t_stop, x_stop = exact.coulomb_oscillator(x0, 1.0, f_over_k)
-    moving = np.nonzero(res.state[:, 0] == SLIP)[0]
-    t_stop_num = res.t[moving[-1] + 1] if moving.size else 0.0
+    stops = [e.t for e in events.contact_events(res, setup.contacts) if e.kind == "stick"]
+    t_stop_num = stops[-1] if stops else 0.0  # the stop located inside its step
     return dict(result=res, error=float(np.abs(x - x_ex).max() / abs(x0)),
                 stop_position=float(x[-1]), exact_stop_position=x_stop,
                 stop_time=float(t_stop_num), exact_stop_time=t_stop)
