@@ -144,9 +144,8 @@ def belt_case(dt: float, kf_fn: float = 0.3, ks_fn: float = 0.5, belt_speed: flo
     ref = test_problems.belt_exact(**params)
     period = ref["t_stick"] + ref["t_slip"]
     setup = test_problems.belt(**params)
-    belt_pair = setup.contacts[0]
     res = integrate(*setup, dt, **options)
-    found = events.contact_events(res, [belt_pair])
+    found = events.contact_events(res, setup.contacts)
     starts = np.array([e.t for e in found if e.kind == "stick"])  # slip -> stick
     ends = np.array([e.t for e in found if e.kind == "breakaway"])  # stick -> slip
     t_stick = float(ends[-1] - starts[starts < ends[-1]][-1])
