@@ -80,10 +80,10 @@ def event_instants(steps=EVENT_STEPS, bar_steps=BAR_RELEASE_STEPS) -> dict:
         "impact after free flight": (
             [0.5 * math.pi / (n + 0.3) for n in steps], 0.5 * math.pi,
             lambda dt: located(unit, [wall], [0.5], [0.0], 2.0, dt, "impact")),
-        "turn, k_s = 3 k_f": (
+        "turn, $k_s = 3k_f$": (
             [math.pi / (n + 0.3) for n in steps], math.pi,
             lambda dt: located(unit, [rub], [1.0], [0.0], 1.5 * math.pi, dt, "reversal")),
-        "stop held by k_s": (
+        "stop held by $k_s$": (
             [math.pi / (n + 0.3) for n in steps], 4 * math.pi,
             lambda dt: located(unit, [rub], [1.0], [0.0], 4.5 * math.pi, dt, "stick")),
         "bar's release": (
