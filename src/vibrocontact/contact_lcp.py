@@ -185,8 +185,12 @@ def _lemke_from(T, rhs, basis, m, cand, max_pivots, pivots):
     return PIVOT_CAP, pivots
 
 
-#: passes of :func:`_solve_guess` (complementary swaps of the guessed basis) before Lemke
-GUESS_PASSES = 8
+#: passes of :func:`_solve_guess` (complementary swaps of the guessed basis) before Lemke, and
+#: the passes in a row without fewer swaps than the best so far after which it gives up. On a
+#: frame landing flat with 64 pairs, where a few pairs change state at once, 8 passes sent most
+#: steps to Lemke (130 pivots and 12.4 ms a step); these values: 2.6 pivots and 8.0 ms a step
+GUESS_PASSES = 24
+GUESS_STALL = 6
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)
@@ -255,7 +259,8 @@ def _solve_guess(Mm, q, m, warm, z, A, b, idx, inb, typed, vtype, vpair):
     of the k x k principal block in the scratch ``A``) and checks ``z_B >= 0`` and ``w_N =
     q_N + Mm_NB z_B >= 0`` to round-off of the terms of each row; every violating index is
     swapped (z_i < 0 leaves the basis, w_i < 0 enters it: the block principal pivoting of
-    Judice and Pires) and the next pass solves again, at most :data:`GUESS_PASSES` passes.
+    Judice and Pires) and the next pass solves again, at most :data:`GUESS_PASSES` passes, and
+    no more once :data:`GUESS_STALL` passes in a row have not swapped fewer than the best.
     With the contact LCP's unknowns (``typed``; ``vtype[i]`` 0 a pair's ``lambda``, 1 and 2
     its facets ``beta+-``, 3 its slack ``sigma``, contiguous per pair ``vpair[i]``) the swaps of
     each pair follow Coulomb's stick/slip logic (:func:`_pair_swaps`): a loaded slip whose
@@ -277,6 +282,8 @@ def _solve_guess(Mm, q, m, warm, z, A, b, idx, inb, typed, vtype, vpair):
     for i in range(m):
         qmax = max(qmax, abs(q[i]))
         inb[i] = 1 if warm[i] != 0 else 0
+    fewest = m + 1
+    stalled = 0
     for sweep in range(GUESS_PASSES):
         k = 0
         for i in range(m):
@@ -336,7 +343,6 @@ def _solve_guess(Mm, q, m, warm, z, A, b, idx, inb, typed, vtype, vpair):
         # round-off of z_B and of w: relative to their own size and to the data's (degenerate
         # problems, e.g. the velocity jump of resting pairs, have z and q at round-off of zero)
         ztol = 1e-11 * max(zmax, qmax / amax) if amax > 0.0 else 0.0
-        swaps = 0
         # inb: 1 basic, 0 not; during the pass -1 (basic, leaves) and 2 (not, enters)
         for i in range(m):
             if inb[i] == 1:
@@ -363,6 +369,15 @@ def _solve_guess(Mm, q, m, warm, z, A, b, idx, inb, typed, vtype, vpair):
             for i in range(m):
                 z[i] = max(z[i], 0.0)
             return True
+        # block pivoting may cycle (no guarantee for these matrices): give up when the
+        # swaps stop falling, before the passes cost more than Lemke's path
+        if swaps < fewest:
+            fewest = swaps
+            stalled = 0
+        else:
+            stalled += 1
+            if stalled >= GUESS_STALL:
+                return False
     return False
 
 
