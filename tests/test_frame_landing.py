@@ -47,9 +47,12 @@ def test_the_landing_creates_no_energy_at_16_pairs():
 
 def test_the_landing_creates_no_energy_at_64_pairs():
     """Regression: at 64 pairs (dt = 1e-3) a step once raised the energy from 0.22 J to about
-    10 J after the landing, with no error and no warning."""
+    10 J after the landing, with no error and no warning. And the guessed basis reaches the
+    position level's solution at most steps: with 8 block-pivoting passes most steps went to
+    Lemke, 130 pivots a step (2.6 now)."""
     sc = fl.frame_landing(64)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         out = fl.run(sc, 1e-3)
     assert out["energy_rise"] <= 1e-6
+    assert out["stats"]["lemke_pivots"] / out["stats"]["steps"] < 10
