@@ -104,6 +104,15 @@ def vanishing_at(t, y, k: int, fits: bool, lag: float = 0.0) -> float:
                      float(t[k] - t[k - 1]) + lag)
 
 
+def force_lag(result) -> float:
+    """How far before its row a run's force sample stands (time units): half a step for the
+    families whose forces are step means (:data:`STEP_MEAN_FORCES`), else 0."""
+    if result.stats.get("method") not in STEP_MEAN_FORCES:
+        return 0.0
+    steps = np.asarray(result.steps)
+    return 0.5 * float(result.t[-1] / steps[-1]) if steps[-1] > 0 else 0.0
+
+
 def contact_events(result, contacts) -> list[ContactEvent]:
     """The located impacts, releases, stops, breakaways and turns of a run's pairs (the kinds
     of :data:`KINDS`).
@@ -127,9 +136,7 @@ def contact_events(result, contacts) -> list[ContactEvent]:
     if result.state.shape[1] != len(contacts):
         raise ValueError(f"the result has {result.state.shape[1]} pairs, "
                          f"contacts {len(contacts)}")
-    t, steps = result.t, np.asarray(result.steps)
-    dt = float(t[-1] / steps[-1]) if steps[-1] > 0 else 0.0
-    lag = 0.5 * dt if result.stats.get("method") in STEP_MEAN_FORCES else 0.0
+    lag = force_lag(result)
     found = []
     for j, pair in enumerate(contacts):
         if pair.normal is not None:

@@ -262,9 +262,7 @@ def _stiffness_options(method: str, options: dict, normal=None, tangent=None) ->
 def _bar_values(model, res, closed) -> dict:
     M = model.M
     d, r = bar_outputs(res.t, closed, (res.v @ M).sum(axis=1) / M.sum(), res.u[:, 0],
-                       res.v[:, 0], res.normal_force[:, 0],
-                       0.5 * (res.t[1] - res.t[0]) if res.stats["method"] in
-                       events.STEP_MEAN_FORCES else 0.0)
+                       res.v[:, 0], res.normal_force[:, 0], events.force_lag(res))
     return {"bar_duration": d, "bar_rebound": r}
 
 
