@@ -52,6 +52,8 @@ CI = settings(deadline=None, suppress_health_check=HEALTH)
 CI_XFAIL = settings(CI, phases=[Phase.explicit, Phase.reuse, Phase.generate])
 
 RTOL = 1e-9  # round-off tolerance, relative to the natural scale of each quantity
+# contact_lcp.solve_contact's fall-back where Lemke ends on a ray: W + 1e-10 max(W_jj) I
+LCP_COMPLIANCE = 1e-10
 
 
 def energy(M, K, res):
@@ -90,8 +92,30 @@ def check_invariants(system, res, max_iterations=DEFAULT_CAP) -> list[str]:
     rows = [np.abs(r).sum() for p in contacts for r in (p.normal, p.tangent) if r is not None]
     scale_v = (1.0 + np.abs(v).max()
                + np.abs(np.linalg.inv(system.M)).max() * impulses * max(rows, default=0.0))
-    fscale = 1e-300 + np.abs(res.normal_force).max(initial=0) + np.abs(res.tangent_force).max(
-        initial=0)
+    # a position is the free step's minus dt^2-sized responses to the forces that place the
+    # pairs (lambda0): where those forces are far above the loads (a jammed frictional wedge
+    # squeezes its walls by 2e10), its round-off is relative to those terms, step by step;
+    # and where Lemke's method falls back on the compliant W + 1e-10 max(W_jj) I (nearly
+    # dependent rows), the rows move by 1e-10 of those terms
+    lam0 = getattr(res, "lambda0", None)
+    placing = (np.zeros(u.shape[0]) if lam0 is None or lam0.size == 0
+               else system.dt ** 2 * np.abs(np.linalg.inv(system.M)).max()
+               * np.abs(lam0).sum(axis=(1, 2)) * max(rows, default=0.0))
+    # the steps that leave pairs beyond their surfaces by design, each counted in stats (the
+    # impulse level alone, where the position-level LCP had no answer or one that raised the
+    # energy; the position level placed at mid-step, a self-locking wedge hit at speed) leave a
+    # penetration of at most the step's motion, as in Moreau-Jean; the projection after them
+    # removes it as far as the energy allows, so from there it may only shrink
+    overshoots = set()
+    budget = (res.stats.get("impulse_only_steps", 0)
+              + res.stats.get("lcp_mid_step_placements", 0))
+    speed = np.abs(v).max(axis=1)
+    motion = system.dt * (speed + np.concatenate(([0.0], speed[:-1])))
+    # forces relative to their own size, and to a millionth of the momentum over a step (the
+    # LCPs leave forces of 1e-43 on pairs of a structure that coasts at 0.8: zero)
+    fscale = (1e-300 + np.abs(res.normal_force).max(initial=0)
+              + np.abs(res.tangent_force).max(initial=0)
+              + 1e-6 * np.abs(system.M).max() * np.abs(v).max() / system.dt)
     tolf = RTOL * fscale
     unresolved = set()  # steps whose sliding friction is off the law but inside the cone
     for j, p in enumerate(contacts):
@@ -100,11 +124,32 @@ def check_invariants(system, res, max_iterations=DEFAULT_CAP) -> list[str]:
         closed, stick, slip = state != 0, state == 1, state == 2
         if p.normal is not None:
             pen = u @ p.normal - p.gap
-            tol = RTOL * (abs(p.gap) + np.abs(p.normal).sum() * scale_u)
-            if pen.max() > tol:
-                out.append(f"pair {j}: penetration {pen.max():.3g} at step {np.argmax(pen)}")
-            if np.any(np.abs(pen[closed]) > tol):
-                out.append(f"pair {j}: closed but off the surface by {np.abs(pen[closed]).max():.3g}")
+            size = abs(p.gap) + np.abs(p.normal).sum() * scale_u
+            tol = RTOL * size + LCP_COMPLIANCE * np.abs(p.normal).sum() * placing
+            # a step keeps a penetration it starts with (placing the pair back would add
+            # energy): one within the round-off, or the bound of a counted step above, of an
+            # earlier step may stay, not grow
+            allowed = tol.copy()
+            for k in range(1, pen.size):
+                carried = min(pen[k - 1], allowed[k - 1])
+                allowed[k] = max(tol[k], carried + 1e-12 * size)
+                if budget and allowed[k] < pen[k] <= (allowed[k] + np.abs(p.normal).sum()
+                                                       * motion[k]):
+                    allowed[k] = pen[k]
+                    overshoots.add(k)
+            if np.any(pen > allowed):
+                k = int(np.argmax(pen - allowed))
+                out.append(f"pair {j}: penetration {pen[k]:.3g} at step {k}")
+            clear = closed & (-pen > tol)
+            if budget:
+                # ... and a pair such a step closes may end clear of its surface by as much
+                within = clear & (-pen <= tol + np.abs(p.normal).sum() * motion)
+                overshoots.update(np.nonzero(within)[0].tolist())
+                clear &= ~within
+            off = (closed & (pen > allowed)) | clear
+            if np.any(off):
+                k = int(np.argmax(np.where(off, np.abs(pen), -np.inf)))
+                out.append(f"pair {j}: closed but off the surface by {abs(pen[k]):.3g} (step {k})")
             # closed pairs do not move normally (row 0 is the given initial state: see
             # test_fault_cases.test_touching_and_separating_start_is_open)
             vn = v @ p.normal
@@ -149,6 +194,9 @@ def check_invariants(system, res, max_iterations=DEFAULT_CAP) -> list[str]:
         opp = moving & (kfe > 0) & (fn > tolf)
         if np.any(ft[opp] * vs[opp] > 0):
             out.append(f"pair {j}: friction does not oppose the slip")
+    if len(overshoots) > budget:
+        out.append(f"pairs placed inside their surfaces at {len(overshoots)} steps, {budget} "
+                   "steps on the impulse level alone or placed at mid-step")
     if len(unresolved) > res.stats.get("impulse_level_resolutions", 0):
         out.append(f"sliding off the friction law (inside the cone) at {len(unresolved)} steps, "
                    f"{res.stats.get('impulse_level_resolutions', 0)} impulse-level resolutions")
@@ -384,6 +432,14 @@ def test_passive_energy_never_increases_frictionless(system):
 @example(regression_system("thin_wedge_apex_held_by_large_forces"))
 @example(regression_system("thin_wedge_apex_hit_head_on"))
 @example(regression_system("thin_wedge_apex_hit_head_on_redundant_walls"))
+@example(regression_system("two_thin_wedges_impulse_step_left_inside"))
+@example(regression_system("self_locking_channel_squeezed_2e10"))
+@example(regression_system("compliant_fallback_left_walls_inside"))
+@example(regression_system("fan_through_a_zero_width_channel"))
+@example(regression_system("impulse_step_penetration_projected_in_steps"))
+@example(regression_system("fan_of_walls_left_1e-5_inside_for_a_step"))
+@example(regression_system("open_pair_keeps_a_force_of_2e6"))
+@example(regression_system("open_pair_keeps_a_force_of_0.67"))
 @given(awkward_systems())
 def test_contact_laws_awkward_configurations(system):
     """Wedges, channels, fans, grazing, k_s > k_f, prescribed-force pairs, up to 16 pairs: every
@@ -401,7 +457,13 @@ ENERGY_REGRESSIONS = ("thin_channel_projected_to_apex", "redundant_slab_lemke_ra
 LAW_REGRESSIONS = ("jammed_wedge_forces_1e11", "static_cone_slip_at_acceleration_level",
                    "painleve_steps_inside_the_cone", "projection_leaves_a_closed_pair",
                    "redundant_slab_lemke_ray", "wedge_squeeze_round_off",
-                   "thin_channel_projected_to_apex", "prescribed_pair_stop_ks_3kf") + APEXES
+                   "thin_channel_projected_to_apex", "prescribed_pair_stop_ks_3kf",
+                   "two_thin_wedges_impulse_step_left_inside",
+                   "self_locking_channel_squeezed_2e10", "compliant_fallback_left_walls_inside",
+                   "fan_through_a_zero_width_channel",
+                   "impulse_step_penetration_projected_in_steps",
+                   "fan_of_walls_left_1e-5_inside_for_a_step", "open_pair_keeps_a_force_of_2e6",
+                   "open_pair_keeps_a_force_of_0.67") + APEXES
 
 
 @pytest.mark.parametrize("name", ENERGY_REGRESSIONS)
@@ -427,6 +489,47 @@ def test_a_projection_does_not_carry_the_structure_to_a_wedges_apex():
 def test_regressions_obey_the_contact_laws(name):
     system = regression_system(name)
     assert check_invariants(system, run_passive(system)) == []
+
+
+# counterexamples of the awkward contact-law property that the solver does not yet meet: strict
+# xfails, so that a fix shows (their "found" texts; CHANGELOG, "Known defects")
+KNOWN_LAW_DEFECTS = ("channel_squeeze_sticks_while_slipping", "penetration_of_1e-3_late_in_a_run",
+                     "transient_squeeze_of_1e7_leaves_walls_inside",
+                     "channel_squeeze_of_5e4_leaves_walls_1e-5_inside",
+                     "channel_1e-9_wide_wall_left_7e-9_inside",
+                     "channel_squeezed_3e4_a_step_lets_the_structure_through",
+                     "stuck_pair_slips_at_4e-6_after_a_painleve_step",
+                     "sixteen_pairs_walls_left_3e-5_inside",
+                     "sixteen_pairs_stuck_pair_slips_at_0.056")
+
+
+@pytest.mark.xfail(strict=True, reason="known defects of many interacting pairs")
+@pytest.mark.parametrize("name", KNOWN_LAW_DEFECTS)
+def test_known_defects_of_the_contact_laws(name):
+    system = regression_system(name)
+    assert check_invariants(system, run_passive(system)) == []
+
+
+def test_the_check_counts_the_steps_that_may_leave_a_pair_inside():
+    """The check's allowance for steps that leave pairs inside by design is a count: with the
+    run's own stats (none such steps) a pair pushed 1e-6 inside fails; counted once it passes
+    within the step's motion, not beyond it; and a second step inside fails again."""
+    system = wedge_reproducer(0.01)
+    res = run_passive(system)
+    assert check_invariants(system, res) == []
+    closed = np.nonzero(res.state[:, 0] != 0)[0]
+    k = int(closed[len(closed) // 2])
+    inward = system.pairs[0].normal / (system.pairs[0].normal @ system.pairs[0].normal)
+    motion = system.dt * 2 * np.abs(res.v[k - 1:k + 1]).max()
+    res.u[k] += 1e-6 * inward
+    assert any("penetration" in m for m in check_invariants(system, res))
+    res.stats["impulse_only_steps"] = 1
+    assert check_invariants(system, res) == []
+    res.u[k + 2] += 1e-6 * inward
+    assert any("at 2 steps" in m for m in check_invariants(system, res))
+    res.u[k + 2] -= 1e-6 * inward
+    res.u[k] += 2 * motion * np.abs(system.pairs[0].normal).sum() * inward
+    assert any("penetration" in m for m in check_invariants(system, res))
 
 
 def test_a_thin_wedges_apex_holds_the_structure_without_penetration():

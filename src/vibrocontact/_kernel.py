@@ -439,11 +439,13 @@ def place_on_surfaces(c, n, dt, pairs, rows, rnorm, Z, DM, bands, R, R_prev, u_n
 
     Beyond the apex of a thin wedge the closest admissible point lies far along it: a
     projection longer than :data:`PROJECTION_REACH` times what the penetrations need one by one
-    is not made (4) unless the step's motion reaches as far (the bound of
-    :func:`step_is_physical`). For a passive system ``s`` in [0, 1] is the largest for which
-    the energy balance of the step ``E(u, v) - (R_n + R_{n+1})/2 (u - u_n)`` stays at most that
-    of t_n (or where it already is): the projection adds no energy. ``passive`` as in :func:`step_is_physical`. Returns
-    0 where no pair penetrates, 1 when the projection was made in full, 2 when only in part (the
+    is not made unless the step's motion reaches as far (the bound of
+    :func:`step_is_physical`). It is then tried once more with each pair's surface where the
+    pair was at t_n if it penetrated then, and else not made (4). For a passive system ``s`` in
+    [0, 1] is the largest for which the energy balance of the step
+    ``E(u, v) - (R_n + R_{n+1})/2 (u - u_n)`` stays at most that of t_n (or where it already
+    is): the projection adds no energy. ``passive`` as in :func:`step_is_physical`. Returns 0
+    where no pair penetrates, 1 when the projection was made in full, 2 when only in part (the
     energy allowed no more) and 3 when not at all, 4 when no admissible position exists near
     (nothing moved). After 2 and 3 the step loop projects again in the next steps, as far as
     their energy balance allows.
@@ -456,61 +458,77 @@ def place_on_surfaces(c, n, dt, pairs, rows, rnorm, Z, DM, bands, R, R_prev, u_n
     umax = 0.0
     for i in range(n):
         umax = max(umax, abs(u[i]))
-    penetrates = False
-    for j in range(c):
-        nmode[j] = 0
-        tmode[j] = 0
-        st_guess[j] = OPEN
-        coef[j] = 0.0
-        gn_known[j] = 0.0
-        sgn[j] = 1.0
-        sg_guess[j] = 1.0
-        y0[2 * j] = 0.0
-        y0[2 * j + 1] = 0.0
-        if kind[j] != NORMAL:
-            continue
-        s = 0.0
-        for i in range(n):
-            s += rows[2 * j, i] * u[i]
-        pen = s - gap[j]
-        nmode[j] = 1
-        if pen > 1e-10 * (abs(gap[j]) + umax * rnorm[2 * j]) + 1e-300:
-            penetrates = True
-            st_guess[j] = SLIP  # closed: the warm start guesses the penetrating pairs placed
-            y0[2 * j] = pen
-        elif pen < 0.0:
-            y0[2 * j] = pen  # clear of its surface: it may not be pushed into it
-    if not penetrates:
-        return 0
-    status, piv = solve_contact(DM, y0, nmode, tmode, coef, gn_known, sgn, st_guess, sg_guess,
-                                g, st_out, sg_out, Mm, T, fv, iv, 50 * (4 * c + 1))
-    counts[0] += 1
-    counts[1] += piv
-    if status != 0:
-        return 4
-    for i in range(n):
-        s = 0.0
+    near = False
+    status = 0
+    for kept in range(2):
+        # kept = 1: the surfaces moved to where the pairs were at t_n if they penetrated
+        # then (a step keeps a penetration it starts with); tried when the projection onto
+        # the gaps reaches too far: a round-off penetration at the apex of a thin wedge,
+        # carried from step to step, would otherwise stop every other pair's projection
+        penetrates = False
         for j in range(c):
-            s -= Z[i, 2 * j] * g[2 * j]
-        du[i] = s
-        Kdu[i] = 0.0
-    band_matvec_add(Ks, du, 1.0, Kdu)
-    # the projection's length in the kinetic metric, sqrt(x W x), against what the penetrations
-    # need one by one, sum pen_j / sqrt(W_jj): far more means the nearest admissible point lies
-    # far along a thin wedge (beyond its apex), and the structure is not moved there
-    need = 0.0
-    length = 0.0
-    for j in range(c):
-        if y0[2 * j] > 0.0:
-            need += y0[2 * j] / np.sqrt(DM[2 * j, 2 * j])
-        for jj in range(c):
-            length += g[2 * j] * DM[2 * j, 2 * jj] * g[2 * jj]
-    if np.sqrt(max(length, 0.0)) > PROJECTION_REACH * need:
-        # ... unless the motion over the step reaches that far (the bound of step_is_physical)
+            nmode[j] = 0
+            tmode[j] = 0
+            st_guess[j] = OPEN
+            coef[j] = 0.0
+            gn_known[j] = 0.0
+            sgn[j] = 1.0
+            sg_guess[j] = 1.0
+            y0[2 * j] = 0.0
+            y0[2 * j + 1] = 0.0
+            if kind[j] != NORMAL:
+                continue
+            s = 0.0
+            s_n = 0.0
+            for i in range(n):
+                s += rows[2 * j, i] * u[i]
+                s_n += rows[2 * j, i] * u_n[i]
+            pen = s - (gap[j] if kept == 0 else max(gap[j], s_n))
+            nmode[j] = 1
+            if pen > 1e-10 * (abs(gap[j]) + umax * rnorm[2 * j]) + 1e-300:
+                penetrates = True
+                st_guess[j] = SLIP  # closed: the warm start guesses the penetrating pairs placed
+                y0[2 * j] = pen
+            elif pen < 0.0:
+                y0[2 * j] = pen  # clear of its surface: it may not be pushed into it
+        if not penetrates:
+            return 0 if kept == 0 else 4
+        status, piv = solve_contact(DM, y0, nmode, tmode, coef, gn_known, sgn, st_guess,
+                                    sg_guess, g, st_out, sg_out, Mm, T, fv, iv, 50 * (4 * c + 1))
+        counts[0] += 1
+        counts[1] += piv
+        if status != 0:
+            continue
         for i in range(n):
-            reach = dt * (abs(v_n[i]) + abs(v[i])) + dt * dt * (abs(a_n[i]) + abs(a[i]))
-            if abs(u[i] + du[i] - u_n[i]) > 1.5 * reach:
-                return 4
+            s = 0.0
+            for j in range(c):
+                s -= Z[i, 2 * j] * g[2 * j]
+            du[i] = s
+            Kdu[i] = 0.0
+        # the projection's length in the kinetic metric, sqrt(x W x), against what the
+        # penetrations need one by one, sum pen_j / sqrt(W_jj): far more means the nearest
+        # admissible point lies far along a thin wedge (beyond its apex), and the structure is
+        # not moved there ...
+        need = 0.0
+        length = 0.0
+        for j in range(c):
+            if y0[2 * j] > 0.0:
+                need += y0[2 * j] / np.sqrt(DM[2 * j, 2 * j])
+            for jj in range(c):
+                length += g[2 * j] * DM[2 * j, 2 * jj] * g[2 * jj]
+        near = np.sqrt(max(length, 0.0)) <= PROJECTION_REACH * need
+        if not near:
+            # ... unless the motion over the step reaches that far (step_is_physical's bound)
+            near = True
+            for i in range(n):
+                reach = dt * (abs(v_n[i]) + abs(v[i])) + dt * dt * (abs(a_n[i]) + abs(a[i]))
+                if abs(u[i] + du[i] - u_n[i]) > 1.5 * reach:
+                    near = False
+        if near:
+            break
+    if not near or status != 0:
+        return 4
+    band_matvec_add(Ks, du, 1.0, Kdu)
     frac = 1.0
     if passive != 0:
         rise = energy_change(Ms, Ks, u_n, v_n, u, v)  # of the balance E - W over the step
@@ -1262,6 +1280,12 @@ def end_forces(counts, lcp_used, end_known, c, dt, gam, max_iter, paper_step, ev
             for j in range(c):
                 st_acc[j] = st[j]
                 sg_acc[j] = sg[j]
+                if kind[j] == NORMAL and st[j] == OPEN and lam0[2 * j] > 0.0:
+                    # placed with no impulse over the step (its velocity jump cancels its
+                    # force's) but with a force at t+dt: the force it carries holds it closed
+                    sg_acc[j] = 1.0 if lam0[2 * j + 1] >= 0.0 else -1.0
+                    st_acc[j] = (STICK if frictional[j]
+                                 and abs(lam0[2 * j + 1]) < ks[j] * lam0[2 * j] else SLIP)
         if sweep == 1 or lcp_used or not events:
             break
         # breakaway inside the step: the holding force left the static cone at theta*dt
