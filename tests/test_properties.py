@@ -90,8 +90,8 @@ def check_invariants(system, res, max_iterations=DEFAULT_CAP) -> list[str]:
     impulses = (np.abs(res.normal_impulse).max(initial=0)
                 + np.abs(res.tangent_impulse).max(initial=0))
     rows = [np.abs(r).sum() for p in contacts for r in (p.normal, p.tangent) if r is not None]
-    scale_v = (1.0 + np.abs(v).max()
-               + np.abs(np.linalg.inv(system.M)).max() * impulses * max(rows, default=0.0))
+    minv = np.abs(np.linalg.inv(system.M)).max()
+    scale_v = 1.0 + np.abs(v).max() + minv * impulses * max(rows, default=0.0)
     # a position is the free step's minus dt^2-sized responses to the forces that place the
     # pairs (lambda0): where those forces are far above the loads (a jammed frictional wedge
     # squeezes its walls by 2e10), its round-off is relative to those terms, step by step;
@@ -99,8 +99,8 @@ def check_invariants(system, res, max_iterations=DEFAULT_CAP) -> list[str]:
     # dependent rows), the rows move by 1e-10 of those terms
     lam0 = getattr(res, "lambda0", None)
     placing = (np.zeros(u.shape[0]) if lam0 is None or lam0.size == 0
-               else system.dt ** 2 * np.abs(np.linalg.inv(system.M)).max()
-               * np.abs(lam0).sum(axis=(1, 2)) * max(rows, default=0.0))
+               else system.dt ** 2 * minv * np.abs(lam0).sum(axis=(1, 2))
+               * max(rows, default=0.0))
     # the steps that leave pairs beyond their surfaces by design, each counted in stats (the
     # impulse level alone, where the position-level LCP had no answer or one that raised the
     # energy; the position level placed at mid-step, a self-locking wedge hit at speed) leave a
@@ -124,8 +124,9 @@ def check_invariants(system, res, max_iterations=DEFAULT_CAP) -> list[str]:
         closed, stick, slip = state != 0, state == 1, state == 2
         if p.normal is not None:
             pen = u @ p.normal - p.gap
-            size = abs(p.gap) + np.abs(p.normal).sum() * scale_u
-            tol = RTOL * size + LCP_COMPLIANCE * np.abs(p.normal).sum() * placing
+            nsum = np.abs(p.normal).sum()
+            size = abs(p.gap) + nsum * scale_u
+            tol = RTOL * size + LCP_COMPLIANCE * nsum * placing
             # a step keeps a penetration it starts with (placing the pair back would add
             # energy): one within the round-off, or the bound of a counted step above, of an
             # earlier step may stay, not grow
@@ -133,8 +134,7 @@ def check_invariants(system, res, max_iterations=DEFAULT_CAP) -> list[str]:
             for k in range(1, pen.size):
                 carried = min(pen[k - 1], allowed[k - 1])
                 allowed[k] = max(tol[k], carried + 1e-12 * size)
-                if budget and allowed[k] < pen[k] <= (allowed[k] + np.abs(p.normal).sum()
-                                                       * motion[k]):
+                if budget and allowed[k] < pen[k] <= allowed[k] + nsum * motion[k]:
                     allowed[k] = pen[k]
                     overshoots.add(k)
             if np.any(pen > allowed):
@@ -143,7 +143,7 @@ def check_invariants(system, res, max_iterations=DEFAULT_CAP) -> list[str]:
             clear = closed & (-pen > tol)
             if budget:
                 # ... and a pair such a step closes may end clear of its surface by as much
-                within = clear & (-pen <= tol + np.abs(p.normal).sum() * motion)
+                within = clear & (-pen <= tol + nsum * motion)
                 overshoots.update(np.nonzero(within)[0].tolist())
                 clear &= ~within
             off = (closed & (pen > allowed)) | clear
@@ -153,7 +153,7 @@ def check_invariants(system, res, max_iterations=DEFAULT_CAP) -> list[str]:
             # closed pairs do not move normally (row 0 is the given initial state: see
             # test_fault_cases.test_touching_and_separating_start_is_open)
             vn = v @ p.normal
-            bad = closed[1:] & (np.abs(vn[1:]) > RTOL * np.abs(p.normal).sum() * scale_v)
+            bad = closed[1:] & (np.abs(vn[1:]) > RTOL * nsum * scale_v)
             if np.any(bad):
                 out.append(f"pair {j}: closed with normal velocity {np.abs(vn[1:][bad]).max():.3g}")
             if np.any(np.abs(fn[~closed]) > tolf):
@@ -485,12 +485,6 @@ def test_a_projection_does_not_carry_the_structure_to_a_wedges_apex():
     assert np.all(np.abs(np.diff(res.u, axis=0)) <= 1.5 * reach + 1e-12)
 
 
-@pytest.mark.parametrize("name", LAW_REGRESSIONS)
-def test_regressions_obey_the_contact_laws(name):
-    system = regression_system(name)
-    assert check_invariants(system, run_passive(system)) == []
-
-
 # counterexamples of the awkward contact-law property that the solver does not yet meet: strict
 # xfails, so that a fix shows (their "found" texts; CHANGELOG, "Known defects")
 KNOWN_LAW_DEFECTS = ("channel_squeeze_sticks_while_slipping", "penetration_of_1e-3_late_in_a_run",
@@ -501,11 +495,13 @@ KNOWN_LAW_DEFECTS = ("channel_squeeze_sticks_while_slipping", "penetration_of_1e
                      "stuck_pair_slips_at_4e-6_after_a_painleve_step",
                      "sixteen_pairs_walls_left_3e-5_inside",
                      "sixteen_pairs_stuck_pair_slips_at_0.056")
+KNOWN_DEFECT_MARK = pytest.mark.xfail(strict=True,
+                                      reason="known defects of many interacting pairs")
 
 
-@pytest.mark.xfail(strict=True, reason="known defects of many interacting pairs")
-@pytest.mark.parametrize("name", KNOWN_LAW_DEFECTS)
-def test_known_defects_of_the_contact_laws(name):
+@pytest.mark.parametrize("name", LAW_REGRESSIONS + tuple(
+    pytest.param(name, marks=KNOWN_DEFECT_MARK) for name in KNOWN_LAW_DEFECTS))
+def test_regressions_obey_the_contact_laws(name):
     system = regression_system(name)
     assert check_invariants(system, run_passive(system)) == []
 

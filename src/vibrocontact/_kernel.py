@@ -458,8 +458,7 @@ def place_on_surfaces(c, n, dt, pairs, rows, rnorm, Z, DM, bands, R, R_prev, u_n
     umax = 0.0
     for i in range(n):
         umax = max(umax, abs(u[i]))
-    near = False
-    status = 0
+    near = False  # True only where a pass found an answer near enough (its loop breaks)
     for kept in range(2):
         # kept = 1: the surfaces moved to where the pairs were at t_n if they penetrated
         # then (a step keeps a penetration it starts with); tried when the projection onto
@@ -479,11 +478,15 @@ def place_on_surfaces(c, n, dt, pairs, rows, rnorm, Z, DM, bands, R, R_prev, u_n
             if kind[j] != NORMAL:
                 continue
             s = 0.0
-            s_n = 0.0
             for i in range(n):
                 s += rows[2 * j, i] * u[i]
-                s_n += rows[2 * j, i] * u_n[i]
-            pen = s - (gap[j] if kept == 0 else max(gap[j], s_n))
+            surface = gap[j]
+            if kept == 1:
+                s_n = 0.0
+                for i in range(n):
+                    s_n += rows[2 * j, i] * u_n[i]
+                surface = max(gap[j], s_n)
+            pen = s - surface
             nmode[j] = 1
             if pen > 1e-10 * (abs(gap[j]) + umax * rnorm[2 * j]) + 1e-300:
                 penetrates = True
@@ -526,7 +529,7 @@ def place_on_surfaces(c, n, dt, pairs, rows, rnorm, Z, DM, bands, R, R_prev, u_n
                     near = False
         if near:
             break
-    if not near or status != 0:
+    if not near:
         return 4
     band_matvec_add(Ks, du, 1.0, Kdu)
     frac = 1.0
