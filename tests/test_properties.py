@@ -452,6 +452,11 @@ def test_contact_laws_awkward_configurations(system):
 # "found" text in regression_systems.json)
 APEXES = ("thin_wedge_apex_held_by_large_forces", "thin_wedge_apex_hit_head_on",
           "thin_wedge_apex_hit_head_on_redundant_walls")
+# counterexamples the solver does not yet meet are strict xfails, so that a fix shows (their
+# "found" texts; CHANGELOG, "Known defects")
+KNOWN_DEFECT_MARK = pytest.mark.xfail(strict=True,
+                                      reason="known defects of many interacting pairs")
+KNOWN_ENERGY_DEFECTS = ("frictionless_energy_rise_3e-12_at_an_impact",)
 ENERGY_REGRESSIONS = ("thin_channel_projected_to_apex", "redundant_slab_lemke_ray",
                       "wedge_squeeze_round_off") + APEXES
 LAW_REGRESSIONS = ("jammed_wedge_forces_1e11", "static_cone_slip_at_acceleration_level",
@@ -466,7 +471,8 @@ LAW_REGRESSIONS = ("jammed_wedge_forces_1e11", "static_cone_slip_at_acceleration
                    "open_pair_keeps_a_force_of_0.67") + APEXES
 
 
-@pytest.mark.parametrize("name", ENERGY_REGRESSIONS)
+@pytest.mark.parametrize("name", ENERGY_REGRESSIONS + tuple(
+    pytest.param(name, marks=KNOWN_DEFECT_MARK) for name in KNOWN_ENERGY_DEFECTS))
 def test_frictionless_regressions_create_no_energy(name):
     system = regression_system(name)
     rise, _ = energy_rises(system, run_passive(system))
@@ -485,8 +491,7 @@ def test_a_projection_does_not_carry_the_structure_to_a_wedges_apex():
     assert np.all(np.abs(np.diff(res.u, axis=0)) <= 1.5 * reach + 1e-12)
 
 
-# counterexamples of the awkward contact-law property that the solver does not yet meet: strict
-# xfails, so that a fix shows (their "found" texts; CHANGELOG, "Known defects")
+# counterexamples of the awkward contact-law property that the solver does not yet meet
 KNOWN_LAW_DEFECTS = ("channel_squeeze_sticks_while_slipping", "penetration_of_1e-3_late_in_a_run",
                      "transient_squeeze_of_1e7_leaves_walls_inside",
                      "channel_squeeze_of_5e4_leaves_walls_1e-5_inside",
@@ -495,8 +500,6 @@ KNOWN_LAW_DEFECTS = ("channel_squeeze_sticks_while_slipping", "penetration_of_1e
                      "stuck_pair_slips_at_4e-6_after_a_painleve_step",
                      "sixteen_pairs_walls_left_3e-5_inside",
                      "sixteen_pairs_stuck_pair_slips_at_0.056")
-KNOWN_DEFECT_MARK = pytest.mark.xfail(strict=True,
-                                      reason="known defects of many interacting pairs")
 
 
 @pytest.mark.parametrize("name", LAW_REGRESSIONS + tuple(
