@@ -12,8 +12,9 @@ landing) and of the final position of the centre of mass, each solver against it
 reference (dt_min / 4), so neither is judged by the other's bias; the two references' distance is
 printed too (both schemes converge to the same motion). Equal accuracy: for the target error
 (``--target``, default 1e-2) each solver's cost is the CPU time (us per step x steps, the time
-loop only, one BLAS thread) of its cheapest measured point from which every finer point stays
-within the target (``vibrocontact.work_precision.cost_at_error``: nothing interpolated). The
+loop only, one BLAS thread) of its cheapest measured point among the runs from whose dt on every
+finer one stays within the target (``vibrocontact.work_precision.cost_at_error``: nothing
+interpolated). The
 scene is passive: a sweep in which any run's mechanical energy rises over its running minimum by
 more than ``ENERGY_RISE_LIMIT`` of the energy dissipated is shown as UNPHYSICAL and not costed.
 
@@ -89,7 +90,8 @@ def sweep_siconos(pairs: int, dts, repeat: int):
 
 
 def cost(rows, target):
-    return wp.cost_at_error([r["error"] for r in rows], [r["cpu"] for r in rows], target)
+    return wp.cost_at_error([r["error"] for r in rows], [r["cpu"] for r in rows], target,
+                            [r["dt"] for r in rows])
 
 
 def ms(seconds: float) -> str:

@@ -168,7 +168,7 @@ def work_precision_ratios(full: bool, repeat: int) -> list[str]:
                   or (sic_ok and x.startswith("siconos"))]
         m = wp.measure(q, variants=labels, knobs=knobs, repeat=repeat, progress=False)
         for r in wp.peer_ratios(m):
-            lsoda = [wp.cost_at_error(c.error, c.cpu, r["target"]) for c in m["curves"]
+            lsoda = [wp.cost_at_error(c.error, c.cpu, r["target"], c.knob) for c in m["curves"]
                      if c.label.startswith("solve_ivp LSODA")]
             lsoda = min((x for x in lsoda if np.isfinite(x)), default=np.nan)
             mine = r["default_cpu"]

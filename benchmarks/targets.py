@@ -17,7 +17,7 @@ Targets:
    message if Siconos is absent).
 
 Matched error: for a target error, each solver's cost is the CPU time of its cheapest *measured*
-point from which every dearer point stays within the target
+point among the runs from whose knob (dt, rtol) on every tighter run stays within the target
 (:func:`vibrocontact.work_precision.cost_at_error`; nothing interpolated, nothing read from a
 cache); the ratio is of those times. Every time is the integration's own (set-up and JIT
 excluded), best of ``--repeat`` runs, one thread. The peers' configuration is printed with the

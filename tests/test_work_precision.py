@@ -11,27 +11,61 @@ import pytest  # noqa: E402
 from vibrocontact import work_precision as wp  # noqa: E402
 
 
-def test_cost_at_error_ignores_a_lucky_cheap_point():
-    """A coarse run that hits the target by luck, with a dearer one above it, does not count."""
+def test_cost_at_error_ignores_a_lucky_loose_point():
+    """A loose run that hits the target by luck, with a tighter one above it, does not count."""
+    knob = np.array([0.1, 0.05, 0.01])
     err = np.array([5e-3, 5e-2, 1e-3])
     cpu = np.array([1e-4, 1e-3, 1e-2])
-    assert wp.cost_at_error(err, cpu, 1e-2) == 1e-2
-    assert wp.point_at_error(err, cpu, 1e-2) == 2
+    assert wp.cost_at_error(err, cpu, 1e-2, knob) == 1e-2
+    assert wp.point_at_error(err, cpu, 1e-2, knob) == 2
 
 
 def test_cost_at_error_takes_measured_points_only():
+    knob = np.array([0.1, 0.01, 0.001])
     cpu = np.array([1e-4, 1e-3, 1e-2])
     err = np.array([1e-1, 1e-2, 1e-3])  # error ~ 1e-5 / cpu
-    assert wp.cost_at_error(err, cpu, 1e-2) == 1e-3
+    assert wp.cost_at_error(err, cpu, 1e-2, knob) == 1e-3
     # between two points: the dearer measured one, not an interpolated time
-    assert wp.cost_at_error(err, cpu, math.sqrt(1e-2 * 1e-3)) == 1e-2
-    assert math.isnan(wp.cost_at_error(err, cpu, 1e-4))  # never reached
-    assert wp.point_at_error(err, cpu, 1e-4) is None
-    assert wp.cost_at_error(err, cpu, 1.0) == 1e-4  # the cheapest run already reaches it
-    # order of the points does not matter; inf / nan points are ignored
-    assert wp.cost_at_error(err[::-1], cpu[::-1], 1e-2) == 1e-3
-    assert wp.cost_at_error(np.r_[err, np.inf], np.r_[cpu, 1e-5], 1e-2) == 1e-3
-    assert math.isnan(wp.cost_at_error([], [], 1e-2))
+    assert wp.cost_at_error(err, cpu, math.sqrt(1e-2 * 1e-3), knob) == 1e-2
+    assert math.isnan(wp.cost_at_error(err, cpu, 1e-4, knob))  # never reached
+    assert wp.point_at_error(err, cpu, 1e-4, knob) is None
+    assert wp.cost_at_error(err, cpu, 1.0, knob) == 1e-4  # the loosest run already reaches it
+    # the order of the points does not matter
+    assert wp.cost_at_error(err[::-1], cpu[::-1], 1e-2, knob[::-1]) == 1e-3
+    # a tighter run whose error is not finite: the target is not reached reliably
+    assert math.isnan(wp.cost_at_error(np.r_[err, np.inf], np.r_[cpu, 1e-1], 1e-2,
+                                       np.r_[knob, 1e-4]))
+    assert math.isnan(wp.cost_at_error([], [], 1e-2, []))
+
+
+def test_cost_at_error_reads_the_runs_in_the_order_of_the_knob_not_of_the_cost():
+    """A stiff solver can cost more at a loose tolerance than at a tight one (measured: LSODA on
+    the bar, 42 ms at rtol 3e-2 with an error of 1.6e-3, 32 ms at 3e-3 with 3e-5). The loose,
+    dear run that misses must not veto the tight, cheap ones; and among the runs that reach the
+    target from their knob on, the cheapest counts, even if it is not the loosest of them."""
+    rtol = np.array([1e-1, 3e-2, 1e-2, 3e-3, 1e-3])
+    err = np.array([1.1e-3, 1.6e-3, 3.7e-4, 3.1e-5, 4.0e-5])
+    cpu = np.array([25.7, 41.8, 33.7, 31.7, 37.4])
+    assert wp.cost_at_error(err, cpu, 1e-3, rtol) == 31.7
+    assert wp.point_at_error(err, cpu, 1e-3, rtol) == 3
+    assert wp.cost_at_error(err, cpu, 1e-2, rtol) == 25.7
+    assert wp.knob_at_error(err, rtol, 1e-3) == 1e-2
+    assert wp.cost_at_error(err, cpu, 1e-4, rtol) == 31.7
+    assert math.isnan(wp.cost_at_error(err, cpu, 3.5e-5, rtol))  # the tightest run misses it
+
+
+def test_the_build_subset_suggested_from_a_sweep_gives_the_sweeps_answer():
+    rtol = np.array([1e-1, 3e-2, 1e-2, 3e-3, 1e-3])
+    err = np.array([1.1e-3, 1.6e-3, 3.7e-4, 3.1e-5, 4.0e-5])
+    cpu = np.array([25.7, 41.8, 33.7, 31.7, 37.4])
+    m = dict(quantity="q", curves=[wp.Curve("q", "peer", "solve_ivp", {}, "rtol", rtol,
+                                            np.zeros(5), err, cpu)])
+    knobs = wp.suggest_build_knobs(m, targets=(1e-2, 1e-3))["peer"]
+    assert knobs == [1e-1, 3e-2, 1e-2, 3e-3]  # 1e-3 is neither picked nor needed
+    keep = np.isin(rtol, knobs)
+    for target in (1e-2, 1e-3):
+        assert wp.cost_at_error(err[keep], cpu[keep], target, rtol[keep]) == \
+            wp.cost_at_error(err, cpu, target, rtol)
 
 
 def test_knob_at_error_needs_every_finer_step_to_reach_the_target():

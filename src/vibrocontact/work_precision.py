@@ -33,9 +33,10 @@ steps``). Two sets of knob values:
 
 Points are measured, never read from a cache: only the reference values (no timings) are cached
 through :mod:`vibrocontact.sweep`, and a reference that fails raises (nothing is stored).
-:func:`cost_at_error` takes, for a target error, the cheapest *measured* point from which every
-dearer point of the curve stays within the target (no interpolation); :func:`recommend` picks the
-cheapest variant per target and :func:`speedup` gives cost ratios at matched error.
+:func:`cost_at_error` takes, for a target error, the cheapest *measured* point among the runs
+from whose knob on every tighter run stays within the target (no interpolation);
+:func:`recommend` picks the cheapest variant per target and :func:`speedup` gives cost ratios
+at matched error.
 
 Families: ``"constraint"`` (1, the paper's method), ``"arctan"`` (2), ``"penalty"`` (3),
 ``"coulomb-plus"`` (4, on ``coulomb_plus_stop``), ``"moreau-jean"`` (5), ``"solve_ivp"`` (6: the
@@ -96,8 +97,8 @@ SOLVE_IVP_CONFIGURATION = (
     "right-hand side (one product with the constant matrix [[0, I], [-M^-1 K, -M^-1 C]] "
     "plus the contact terms, no loop over pairs) and the analytic Jacobian for LSODA, Radau "
     "and BDF (dense: the inverse of a consistent mass matrix is full); atol = rtol x 1e-3 "
-    "of the state scale; each solver at the tolerance and alpha that reach a target "
-    "cheapest")
+    "of the state scale; rtol from 0.1 down, a decade apart; each solver at the tolerance "
+    "and alpha that reach a target cheapest with every tighter tolerance")
 SICONOS_CONFIGURATION = (
     "Siconos 4.4 (Debian python3-siconos) under the system Python, one BLAS thread: "
     "LagrangianLinearTIDS with dense M and K, MoreauJeanOSI(theta), TimeStepping; the bar's "
@@ -450,9 +451,10 @@ def knob_values(quantity: str, family: str) -> np.ndarray:
     if family == "event-driven":
         return _RTOL.copy()
     if family == "solve_ivp":
-        # the scenes' stiff penalty/regularised ODEs get very slow below 1e-7
-        return np.geomspace(1e-3, 1e-8, 6) if scene in ("coulomb", "coulomb_plus", "bar") \
-            else np.geomspace(1e-3, 1e-7, 5)
+        # from rtol = 0.1: on the bar LSODA already reaches 1e-3 there, and its cheapest run
+        # can be at a loose tolerance; the scenes' stiff ODEs get very slow below 1e-7
+        return np.geomspace(1e-1, 1e-8, 8) if scene in ("coulomb", "coulomb_plus", "bar") \
+            else np.geomspace(1e-1, 1e-7, 7)
     if scene == "vibromotor":
         return _vibromotor_dts()
     if family == "siconos" and scene == "bar":
@@ -501,17 +503,19 @@ BUILD_KNOBS: dict = {
     "coulomb_stop": {
         "constraint": list(_DT["coulomb"][:8]), "moreau-jean": list(_DT["coulomb"][:8]),
         "penalty": list(_DT["coulomb"][2::3]), "arctan alpha=100000": list(_DT["coulomb"][4::2]),
-        "solve_ivp LSODA alpha=10000": [1e-3, 1e-4], "solve_ivp LSODA alpha=100000": [1e-5],
-        "solve_ivp Radau alpha=100000": [1e-3], "solve_ivp BDF alpha=100000": [1e-4, 1e-5],
-        "event-driven": [1e-4, 1e-8], "siconos": list(_DT["coulomb"][:7:2])},
+        "solve_ivp LSODA alpha=1000": [1e-3], "solve_ivp LSODA alpha=10000": [1e-3, 1e-4],
+        "solve_ivp LSODA alpha=100000": [1e-3, 1e-5], "solve_ivp Radau alpha=100000": [1e-3],
+        "solve_ivp BDF alpha=100000": [1e-4, 1e-5], "event-driven": [1e-4, 1e-8],
+        "siconos": list(_DT["coulomb"][:7:2])},
     "coulomb_plus_stop": {
         "coulomb-plus": list(_DT["coulomb_plus"][:8]), "moreau-jean": [0.01], "penalty": [0.01],
-        "solve_ivp LSODA alpha=10000": [1e-3, 1e-4], "solve_ivp LSODA alpha=100000": [1e-5],
-        "solve_ivp Radau alpha=10000": [1e-3], "event-driven": [1e-4, 1e-8]},
+        "solve_ivp LSODA alpha=1000": [0.1], "solve_ivp LSODA alpha=10000": [1e-3, 1e-4],
+        "solve_ivp LSODA alpha=100000": [1e-4, 1e-5], "solve_ivp Radau alpha=10000": [1e-3],
+        "event-driven": [1e-4, 1e-8]},
     "bar_duration": {
         "constraint": list(_DT["bar"][:8]), "moreau-jean": list(_DT["bar"][:9]),
         "penalty": list(_DT["bar"][3:8:2]),
-        "solve_ivp LSODA alpha=1000": [1e-3, 1e-4, 1e-5], "solve_ivp Radau alpha=1000": [1e-3],
+        "solve_ivp LSODA alpha=1000": [0.1, 1e-2, 1e-3], "solve_ivp Radau alpha=1000": [1e-3],
         "solve_ivp BDF alpha=1000": [1e-3, 1e-4], "event-driven": [1e-4, 1e-7],
         "siconos": [0.02 * (1e-4 / 0.02) ** (k / 6) for k in (1, 3, 5, 6)]},
     "ukp_psi_max": {
@@ -519,13 +523,14 @@ BUILD_KNOBS: dict = {
         "moreau-jean": [_P / s for s in (25, 50, 100, 200, 400, 800, 1600, 3200)],
         "penalty": [_P / s for s in (100, 400, 1600)],
         "arctan alpha=1000": [_P / s for s in (100, 400)],
-        "solve_ivp LSODA alpha=1000": [1e-3], "solve_ivp LSODA alpha=100000": [1e-3]},
+        "solve_ivp LSODA alpha=1000": [1e-2], "solve_ivp LSODA alpha=10000": [1e-4],
+        "solve_ivp LSODA alpha=100000": [1e-4]},
     # the vibromotor's time steppers: numbers of steps over the run (dt set from the period)
     "vibromotor_link_step": {
         "constraint": ("steps", _VM_STEPS[:-1]), "moreau-jean": ("steps", _VM_STEPS),
         "penalty": ("steps", (500, 2000, 4000)), "arctan alpha=1000": ("steps", (1000, 4000)),
-        "solve_ivp LSODA alpha=1000": [1e-3], "solve_ivp LSODA alpha=10000": [1e-3, 1e-4],
-        "solve_ivp LSODA alpha=100000": [1e-4, 1e-5], "solve_ivp Radau alpha=1000": [1e-3],
+        "solve_ivp LSODA alpha=1000": [1e-2], "solve_ivp LSODA alpha=10000": [0.1],
+        "solve_ivp LSODA alpha=100000": [1e-4], "solve_ivp Radau alpha=1000": [1e-3],
         "event-driven": [1e-4, 1e-6]},
 }
 BUILD_KNOBS["bar_rebound"] = BUILD_KNOBS["bar_duration"]
@@ -661,40 +666,43 @@ def measure(quantity: str, variants=None, reference: dict | None = None, repeat:
 # ------------------------------------------------------------------ reading the curves
 
 
-def point_at_error(error, cpu, target: float) -> int | None:
-    """Index of the cheapest *measured* point from which the curve stays at ``error <= target``.
-
-    The points are taken in order of increasing CPU time; the answer is the first one after the
-    last point above the target, so a cheap point that is below the target by luck (an error
-    that changes sign on the way) does not count while a dearer one is above it. None if the
-    dearest point misses the target (or there is no finite point).
-    """
-    error, cpu = np.asarray(error, float), np.asarray(cpu, float)
-    keep = np.nonzero(np.isfinite(error) & np.isfinite(cpu) & (cpu > 0))[0]
-    if keep.size == 0:
-        return None
-    order = keep[np.argsort(cpu[keep], kind="stable")]
-    above = np.nonzero(error[order] > target)[0]
-    k = above[-1] + 1 if above.size else 0
-    return None if k == order.size else int(order[k])
+def _reliable_tail(error, knob, target: float) -> np.ndarray:
+    """Indices of the runs at or below the loosest knob (dt or rtol) from which every tighter
+    run of the curve reaches ``error <= target``; empty if the tightest run misses it. A run
+    whose error is not finite counts as missing the target (runs that raised are not points of
+    the curve: ``Curve.failed``)."""
+    error, knob = np.asarray(error, float), np.asarray(knob, float)
+    order = np.argsort(-knob, kind="stable")  # loosest first
+    miss = np.nonzero(~(error[order] <= target))[0]
+    return order[miss[-1] + 1:] if miss.size else order
 
 
-def cost_at_error(error, cpu, target: float) -> float:
+def point_at_error(error, cpu, target: float, knob) -> int | None:
+    """Index of the cheapest *measured* run among those that reach ``error <= target`` with
+    every tighter knob (:func:`_reliable_tail`), so a loose run that reaches the target by luck
+    (an error that changes sign on the way) does not count while a tighter one misses it.
+
+    The runs are read in the order of the knob, not of their cost: a stiff ODE solver can cost
+    *more* at a loose tolerance than at a tight one, and ordering by noisy CPU times would let a
+    point near in cost but loose in tolerance veto the tighter ones. None if the tightest run
+    misses the target."""
+    cpu = np.asarray(cpu, float)
+    tail = _reliable_tail(error, knob, target)
+    tail = tail[np.isfinite(cpu[tail]) & (cpu[tail] > 0)]
+    return int(tail[np.argmin(cpu[tail])]) if tail.size else None
+
+
+def cost_at_error(error, cpu, target: float, knob) -> float:
     """CPU time of :func:`point_at_error` (a measured point, no interpolation); NaN if none."""
-    i = point_at_error(error, cpu, target)
+    i = point_at_error(error, cpu, target, knob)
     return math.nan if i is None else float(np.asarray(cpu, float)[i])
 
 
 def knob_at_error(error, knob, target: float) -> float:
     """Largest knob (dt or rtol) of the curve whose error is at or below ``target`` from there
     on (every smaller knob also reaches it); NaN if none."""
-    error, knob = np.asarray(error, float), np.asarray(knob, float)
-    order = np.argsort(knob)[::-1]
-    error, knob = error[order], knob[order]
-    for i in range(knob.size):
-        if np.all(error[i:] <= target):
-            return float(knob[i])
-    return math.nan
+    tail = _reliable_tail(error, knob, target)
+    return float(np.asarray(knob, float)[tail[0]]) if tail.size else math.nan
 
 
 def recommend(measurement: dict, targets=TARGETS) -> list[dict]:
@@ -705,11 +713,12 @@ def recommend(measurement: dict, targets=TARGETS) -> list[dict]:
     ``error`` are those of the winning measured point."""
     out = []
     for target in targets:
-        costs = {c.label: cost_at_error(c.error, c.cpu, target) for c in measurement["curves"]}
+        costs = {c.label: cost_at_error(c.error, c.cpu, target, c.knob)
+                 for c in measurement["curves"]}
         finite = {k: v for k, v in costs.items() if np.isfinite(v)}
         best = min(finite, key=finite.get) if finite else None
         curve = next((c for c in measurement["curves"] if c.label == best), None)
-        i = point_at_error(curve.error, curve.cpu, target) if curve else None
+        i = point_at_error(curve.error, curve.cpu, target, curve.knob) if curve else None
         out.append(dict(target=target, label=best, family=curve.family if curve else None,
                         cpu=finite.get(best, math.nan),
                         knob_name=curve.knob_name if curve else None,
@@ -724,8 +733,10 @@ def speedup(measurement: dict, fast: str, slow: str, target: float) -> float:
     curves = {c.label: c for c in measurement["curves"]}
     if fast not in curves or slow not in curves:
         return math.nan
-    a = cost_at_error(curves[fast].error, curves[fast].cpu, target)
-    b = cost_at_error(curves[slow].error, curves[slow].cpu, target)
+    a = cost_at_error(curves[fast].error, curves[fast].cpu, target,
+                      curves[fast].knob)
+    b = cost_at_error(curves[slow].error, curves[slow].cpu, target,
+                      curves[slow].knob)
     return b / a if np.isfinite(a) and np.isfinite(b) and a > 0 else math.nan
 
 
@@ -736,7 +747,7 @@ def cheapest_of_family(measurement: dict, family: str, target: float) -> tuple[s
     for c in measurement["curves"]:
         if c.family != family:
             continue
-        cost = cost_at_error(c.error, c.cpu, target)
+        cost = cost_at_error(c.error, c.cpu, target, c.knob)
         if np.isfinite(cost) and not (np.isfinite(best[1]) and best[1] <= cost):
             best = (c.label, cost)
     return best
@@ -758,7 +769,7 @@ def peer_ratios(measurement: dict, targets=RATIO_TARGETS) -> list[dict]:
     curve = next((c for c in measurement["curves"] if c.label == ours), None)
     rows = []
     for target in targets:
-        mine = cost_at_error(curve.error, curve.cpu, target) if curve else math.nan
+        mine = cost_at_error(curve.error, curve.cpu, target, curve.knob) if curve else math.nan
         row = dict(target=target, default_cpu=mine)
         for family in ("solve_ivp", "siconos"):
             label, cost = cheapest_of_family(measurement, family, target)
@@ -821,7 +832,7 @@ def family_comparison(measurements: dict, family: str = "moreau-jean", targets=T
                                    else f"about as cheap (within {tie - 1:.0%})"))
             elif mine is None or not mine.error.size:
                 out.append(head + "cannot run it (see the failed runs)")
-            elif np.isfinite(cost_at_error(mine.error, mine.cpu, target)):
+            elif np.isfinite(cost_at_error(mine.error, mine.cpu, target, mine.knob)):
                 out.append(head + "the paper's method does not reach it")
             else:
                 out.append(head + "does not reach it")
@@ -876,7 +887,7 @@ def summary_table(measurement: dict, targets=TARGETS) -> list[dict]:
                "best error": float(np.nanmin(c.error)) if c.error.size else math.nan,
                "failed runs": len(c.failed)}
         for t in targets:
-            row[f"cpu at {t:g} [s]"] = cost_at_error(c.error, c.cpu, t)
+            row[f"cpu at {t:g} [s]"] = cost_at_error(c.error, c.cpu, t, c.knob)
         rows.append(row)
     return rows
 
@@ -1038,20 +1049,22 @@ def _fmt(x, spec=".3g"):
 
 
 def suggest_build_knobs(measurement: dict, targets=RATIO_TARGETS, per_target: int = 2) -> dict:
-    """From a full sweep: per variant, the measured knobs around each target (the point that
-    reaches it and the next coarser one), the material of :data:`BUILD_KNOBS`."""
+    """From a full sweep: per variant, the measured knobs around each target, the material of
+    :data:`BUILD_KNOBS`: in the order of the knob, from the ``per_target - 1`` looser runs
+    before the reliable tail (:func:`_reliable_tail`) to the run that :func:`point_at_error`
+    picks, so that the subset gives the same answer as the sweep."""
     out = {}
     for c in measurement["curves"]:
         if not c.knob.size:
             continue
-        order = np.argsort(c.cpu)
+        order = list(np.argsort(-c.knob, kind="stable"))  # loosest first
         chosen = set()
         for t in targets:
-            i = point_at_error(c.error, c.cpu, t)
+            i = point_at_error(c.error, c.cpu, t, c.knob)
             if i is None:
                 continue
-            pos = int(np.nonzero(order == i)[0][0])
-            chosen.update(int(order[j]) for j in range(max(pos - per_target + 1, 0), pos + 1))
+            start = order.index(int(_reliable_tail(c.error, c.knob, t)[0]))
+            chosen.update(order[max(start - per_target + 1, 0):order.index(i) + 1])
         if chosen:
             out[c.label] = sorted({float(c.knob[j]) for j in chosen}, reverse=True)
     return out

@@ -106,7 +106,7 @@ def vibromotor_target_text(measurements: dict, target: float = 1e-3,
             f"{ratio:.0f}x in this build.")
     if ratio < wanted:
         own = next(c for c in vm["curves"] if c.label == "constraint")
-        i = wp.point_at_error(own.error, own.cpu, target)
+        i = wp.point_at_error(own.error, own.cpu, target, own.knob)
         per_period = wp.vibromotor_setup().period / own.knob[i]
         text += (" It is missed: the vibromotor run is short and has few events, and "
                  "between them LSODA with the analytic Jacobian takes long steps; the "
