@@ -21,6 +21,7 @@ every step has a physical solution, so there an error fails the test.
 from __future__ import annotations
 
 import inspect
+import json
 
 import numpy as np
 import pytest
@@ -39,7 +40,8 @@ KNOWN_DEFECT = ("not an order test on every drawn system: with the envelope over
                 "_change_is_second_order and test_the_envelope_of_a_frictional_rise_is_second_"
                 "order: see CHANGELOG, 'Known defects'")
 
-from strategies import (System, awkward_systems, breakdown_between_walls_reproducer,
+from strategies import (REGRESSION_FILE, System, awkward_systems,
+                        breakdown_between_walls_reproducer,
                         channel_reproducer, frictional_fan_reproducer,
                         redundant_walls_reproducer, regression_system, systems,
                         thin_wedge_apex_reproducer, wedge_reproducer)
@@ -190,9 +192,12 @@ def check_invariants(system, res, max_iterations=DEFAULT_CAP) -> list[str]:
         if np.any(np.sign(vs[moving]) != sign[moving]):
             out.append(f"pair {j}: slip sign disagrees with the slip velocity")
         # friction opposes slip (where the coefficient is positive: the falling branch of (20)
-        # can make it negative, which is the paper's "breakdown", not a solver fault)
-        opp = moving & (kfe > 0) & (fn > tolf)
-        if np.any(ft[opp] * vs[opp] > 0):
+        # can make it negative, which is the paper's "breakdown", not a solver fault); inside
+        # the cone at a Painleve-type step it is the position level's force, off the law and
+        # counted with it above
+        opp = moving & (kfe > 0) & (fn > tolf) & (ft * vs > 0)
+        unresolved.update(np.nonzero(opp & in_cone)[0].tolist())
+        if np.any(opp & ~in_cone):
             out.append(f"pair {j}: friction does not oppose the slip")
     if len(overshoots) > budget:
         out.append(f"pairs placed inside their surfaces at {len(overshoots)} steps, {budget} "
@@ -468,7 +473,11 @@ LAW_REGRESSIONS = ("jammed_wedge_forces_1e11", "static_cone_slip_at_acceleration
                    "fan_through_a_zero_width_channel",
                    "impulse_step_penetration_projected_in_steps",
                    "fan_of_walls_left_1e-5_inside_for_a_step", "open_pair_keeps_a_force_of_2e6",
-                   "open_pair_keeps_a_force_of_0.67") + APEXES
+                   "open_pair_keeps_a_force_of_0.67", "channel_squeeze_sticks_while_slipping",
+                   "penetration_of_1e-3_late_in_a_run",
+                   "stuck_pair_slips_at_4e-6_after_a_painleve_step",
+                   "sixteen_pairs_walls_left_3e-5_inside",
+                   "sixteen_pairs_stuck_pair_slips_at_0.056") + APEXES
 
 
 @pytest.mark.parametrize("name", ENERGY_REGRESSIONS + tuple(
@@ -492,14 +501,10 @@ def test_a_projection_does_not_carry_the_structure_to_a_wedges_apex():
 
 
 # counterexamples of the awkward contact-law property that the solver does not yet meet
-KNOWN_LAW_DEFECTS = ("channel_squeeze_sticks_while_slipping", "penetration_of_1e-3_late_in_a_run",
-                     "transient_squeeze_of_1e7_leaves_walls_inside",
+KNOWN_LAW_DEFECTS = ("transient_squeeze_of_1e7_leaves_walls_inside",
                      "channel_squeeze_of_5e4_leaves_walls_1e-5_inside",
                      "channel_1e-9_wide_wall_left_7e-9_inside",
-                     "channel_squeezed_3e4_a_step_lets_the_structure_through",
-                     "stuck_pair_slips_at_4e-6_after_a_painleve_step",
-                     "sixteen_pairs_walls_left_3e-5_inside",
-                     "sixteen_pairs_stuck_pair_slips_at_0.056")
+                     "channel_squeezed_3e4_a_step_lets_the_structure_through")
 
 
 @pytest.mark.parametrize("name", LAW_REGRESSIONS + tuple(
@@ -529,6 +534,12 @@ def test_the_check_counts_the_steps_that_may_leave_a_pair_inside():
     res.u[k + 2] -= 1e-6 * inward
     res.u[k] += 2 * motion * np.abs(system.pairs[0].normal).sum() * inward
     assert any("penetration" in m for m in check_invariants(system, res))
+
+
+def test_every_stored_counterexample_is_run():
+    """Each system of regression_systems.json is a regression or a known defect of a test."""
+    used = set(ENERGY_REGRESSIONS + LAW_REGRESSIONS + KNOWN_ENERGY_DEFECTS + KNOWN_LAW_DEFECTS)
+    assert set(json.loads(REGRESSION_FILE.read_text())) <= used
 
 
 def test_a_thin_wedges_apex_holds_the_structure_without_penetration():

@@ -609,8 +609,8 @@ def places_pairs(c, lnm, DA, lam0, rq0, rfree, b0, gap_eff, umax, rnorm):
 
 @njit(cache=True, error_model="numpy", _nrt=False)
 def lcp_step(c, kind, frictional, st_prev, sg_prev, st, sg, gap, wsurf, ru, rq0, rq1, rfree, b0,
-             b1, dt, gam, umax, rnorm, ks, kf, kfe_n, fn1, f_prev, DA, DM, lam0, lam1, vrow, S,
-             graze, li, lf, Mm, T, fv, iv, counts):
+             b1, dt, gam, umax, rnorm, ks, kf, kfe_n, fn_prev, fn1, f_prev, DA, DM, lam0, lam1,
+             vrow, S, graze, li, lf, Mm, T, fv, iv, counts):
     """The step's contact problem as two LCPs (Lemke, :func:`contact_lcp.solve_contact`), the
     paper's two levels with guarantees:
 
@@ -723,13 +723,19 @@ def lcp_step(c, kind, frictional, st_prev, sg_prev, st, sg, gap, wsurf, ru, rq0,
             tol_x = 1e-10 * (abs(gap[j]) + umax * rnorm[2 * j]) + 1e-300
             if lam0[2 * j] > 0.0 or rq0[2 * j] + b0 * (rfree[2 * j] - s) - gap_eff[j] > -tol_x:
                 placed = 1
+        elif lnm[j] == 2 and frictional[j]:
+            # a prescribed force: the other pairs' jumps move its slip too, so its friction
+            # is solved on the whole impulse as well, in the cone of its known normal impulse
+            placed = 2
         lnm[j] = placed
-        ltm[j] = (ltm[j] if ltm[j] == 2 else 1) if (placed == 1 and frictional[j]) else 0
-        lgk[j] = 0.0
+        ltm[j] = (ltm[j] if ltm[j] == 2 else 1) if (placed != 0 and frictional[j]) else 0
         # the unknown of a placed pair is its whole impulse over the step: lam1 + s0
         s0[2 * j] = dt * ((1.0 - gam) * f_prev[2 * j] + gam * lam0[2 * j]) if placed else 0.0
         s0[2 * j + 1] = (dt * ((1.0 - gam) * f_prev[2 * j + 1] + gam * lam0[2 * j + 1])
                          if ltm[j] != 0 else 0.0)
+        lgk[j] = 0.0
+        if placed == 2:  # the known normal impulse over the step: its cone, and no jump
+            lgk[j] = s0[2 * j] = dt * ((1.0 - gam) * fn_prev[j] + gam * fn1[j])
     for j in range(c):
         for r in (2 * j, 2 * j + 1):
             s = vrow[r] - (wsurf[j] if r == 2 * j + 1 else 0.0)
@@ -761,6 +767,9 @@ def lcp_step(c, kind, frictional, st_prev, sg_prev, st, sg, gap, wsurf, ru, rq0,
             # placed with no impulse over the step (its jump cancels the force's): it leaves
             st[j] = OPEN
             sg[j] = 1.0
+        elif lnm[j] == 2:
+            st[j] = lst2[j]
+            sg[j] = lsg2[j]
         else:
             st[j] = lst[j]
             sg[j] = lsgo[j]
@@ -1179,7 +1188,7 @@ def resolve_step(counts, umax, use_lcp, attempt, n, c, dt, b0, b1, gam, paper_st
     if use_lcp:
         end_known = False
         ok = lcp_step(c, kind, frictional, st_prev, sg_prev, st, sg, gap, wsurf, ru, rq0,
-                      rq1, rfree, b0, b1, dt, gam, umax, rnorm, ks, kf, kfe_n, fn1,
+                      rq1, rfree, b0, b1, dt, gam, umax, rnorm, ks, kf, kfe_n, fn_prev, fn1,
                       f_prev, DA, DM, lam0, lam1, vrow, S, graze, li, lf, Mm, T, fv, iv,
                       counts)
         releasing = False

@@ -473,6 +473,18 @@ def _scale_unknowns(W, Mm, q, m, vpair, vtype, scale):
     return scaled
 
 
+@njit(cache=True, error_model="numpy", _nrt=False, inline="always")
+def _slips(W, y0, g, r, gt):
+    """Whether row ``r``'s value ``y0 - W g`` is beyond the round-off of its terms, with the
+    sign of the multiplier ``gt`` (the force on it opposes it)."""
+    y = y0[r]
+    size = abs(y0[r])
+    for rr in range(g.shape[0]):
+        y -= W[r, rr] * g[rr]
+        size += abs(W[r, rr] * g[rr])
+    return abs(y) > 1e-9 * size and (y > 0.0) == (gt > 0.0)
+
+
 @njit(cache=True, error_model="numpy", _nrt=False)
 def solve_contact(W, y0, nmode, tmode, coef, gn_known, sgn, st_guess, sg_guess, g, st_out,
                   sg_out, Mm, T, fv, iv, max_pivots):
@@ -620,7 +632,11 @@ def solve_contact(W, y0, nmode, tmode, coef, gn_known, sgn, st_guess, sg_guess, 
         else:
             sigma = z[first[j] + (3 if nmode[j] == N_UNILATERAL else 2)]
             gt = g[2 * j + 1]
-            if sigma > 0.0 and abs(gt) >= coef[j] * gn * (1.0 - 1e-12):
+            # sliding: a slack (slip speed) and the force on the cone's edge; where nearly
+            # dependent rows (a channel squeezed by 1e6) leave the force 1e-7 inside the edge
+            # by round-off, a slip beyond the round-off of its row decides
+            if sigma > 0.0 and (abs(gt) >= coef[j] * gn * (1.0 - 1e-12)
+                                or _slips(W, y0, g, 2 * j + 1, gt)):
                 st_out[j] = SLIP
                 sg_out[j] = 1.0 if gt > 0.0 else -1.0
             else:
