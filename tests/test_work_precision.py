@@ -55,17 +55,47 @@ def test_cost_at_error_reads_the_runs_in_the_order_of_the_knob_not_of_the_cost()
 
 
 def test_the_build_subset_suggested_from_a_sweep_gives_the_sweeps_answer():
+    """Also where the sweep never reaches a target: LSODA on the UKP reaches 1.9e-4 at rtol 1e-2
+    by luck, while every tighter tolerance stays at its regularisation's 4.3e-3; a subset of
+    that one run would count it at 1e-3 (the built book once said 19x at 1e-3 so)."""
     rtol = np.array([1e-1, 3e-2, 1e-2, 3e-3, 1e-3])
     err = np.array([1.1e-3, 1.6e-3, 3.7e-4, 3.1e-5, 4.0e-5])
     cpu = np.array([25.7, 41.8, 33.7, 31.7, 37.4])
-    m = dict(quantity="q", curves=[wp.Curve("q", "peer", "solve_ivp", {}, "rtol", rtol,
-                                            np.zeros(5), err, cpu)])
-    knobs = wp.suggest_build_knobs(m, targets=(1e-2, 1e-3))["peer"]
-    assert knobs == [1e-1, 3e-2, 1e-2, 3e-3]  # 1e-3 is neither picked nor needed
+    ukp_err = np.array([3e-2, 1.7e-2, 1.9e-4, 4.8e-3, 4.3e-3])
+    ukp_cpu = np.array([453.0, 469.0, 326.0, 300.0, 293.0])
+    m = dict(quantity="q", curves=[
+        wp.Curve("q", "bar", "solve_ivp", {}, "rtol", rtol, np.zeros(5), err, cpu),
+        wp.Curve("q", "ukp", "solve_ivp", {}, "rtol", rtol, np.zeros(5), ukp_err, ukp_cpu)])
+    # 1e-1 is picked at 1e-2 and misses 1e-3 itself: no other run is needed
+    assert wp.suggest_build_knobs(m, targets=(1e-2, 1e-3), slack=1.0)["bar"] == [1e-1, 3e-3]
+    targets = (1e-2, 1e-3, 1e-4, 3.5e-5)
+    knobs = wp.suggest_build_knobs(m, targets=targets, slack=1.0)
+    assert knobs["ukp"] == [1e-3]  # picked at 1e-2; it misses 1e-3 itself
+    # with the default slack, runs near the picked one's cost join (the build's timings differ)
+    wide = wp.suggest_build_knobs(m, targets=targets)
+    assert wide["ukp"] == [1e-2, 3e-3, 1e-3]  # 1e-2 reaches 1e-3 by luck; 3e-3 shows it
+    for c in m["curves"]:
+        for subset in (knobs, wide):
+            keep = np.isin(rtol, subset[c.label])
+            for target in targets:
+                full = wp.cost_at_error(c.error, c.cpu, target, rtol)
+                sub = wp.cost_at_error(c.error[keep], c.cpu[keep], target, rtol[keep])
+                assert full == sub or (math.isnan(full) and math.isnan(sub)), (c.label, target)
+    assert math.isnan(wp.cost_at_error(ukp_err, ukp_cpu, 1e-3, rtol))
+    # the full sweep of LSODA alpha=1000 on the UKP: reached at 1e-2 only; the lucky 1.9e-4 of
+    # rtol 1e-2 needs the miss just tighter than it in the subset, not the sweep's tightest run
+    rtol = np.geomspace(1e-1, 1e-7, 7)
+    err = np.array([3.0e-2, 1.9e-4, 4.8e-3, 4.4e-3, 4.3e-3, 4.3e-3, 4.3e-3])
+    cpu = np.array([465.0, 311.0, 315.0, 395.0, 510.0, 640.0, 924.0])
+    m = dict(quantity="q", curves=[wp.Curve("q", "lsoda", "solve_ivp", {}, "rtol", rtol,
+                                            np.zeros(7), err, cpu)])
+    knobs = wp.suggest_build_knobs(m, targets=(1e-2, 1e-3, 1e-4), slack=1.0)["lsoda"]
+    assert np.allclose(knobs, [1e-2, 1e-3])
     keep = np.isin(rtol, knobs)
-    for target in (1e-2, 1e-3):
-        assert wp.cost_at_error(err[keep], cpu[keep], target, rtol[keep]) == \
-            wp.cost_at_error(err, cpu, target, rtol)
+    for target in (1e-2, 1e-3, 1e-4):
+        full = wp.cost_at_error(err, cpu, target, rtol)
+        sub = wp.cost_at_error(err[keep], cpu[keep], target, rtol[keep])
+        assert full == sub or (math.isnan(full) and math.isnan(sub)), target
 
 
 def test_knob_at_error_needs_every_finer_step_to_reach_the_target():

@@ -626,7 +626,9 @@ def lcp_step(c, kind, frictional, st_prev, sg_prev, st, sg, gap, wsurf, ru, rq0,
        against the slip at t+dt). The jump may be negative: placing a pair by the position
        level alone reflects its normal velocity (the trapezoidal rule places it with
        ``v_N = -v_N^-``), and the jump takes that back, as the paper's loop does with its
-       equality rows.
+       equality rows. A frictional pair with a prescribed normal force is in it too (the
+       others' jumps move its slip): ``S_T`` in the cone of its known normal impulse
+       ``dt ((1 - gam) F_n + gam F_{n+1})``.
 
     Returns False if Lemke fails (not expected: both matrices are positive semi-definite).
     """

@@ -497,41 +497,45 @@ def family_variants(quantity: str) -> list[tuple[str, str, dict]]:
 
 #: The build subset: ``{quantity: {label: knob values}}``, a few points per family where the
 #: full sweep (``python -m vibrocontact.work_precision``) shows it crossing the target errors.
-#: Only variants listed here are measured at build time.
+#: Only variants listed here are measured at build time. The solve_ivp points are those of
+#: :func:`suggest_build_knobs` on a full sweep (``--suggest``), for the variants within 1.3x of
+#: the cheapest peer at a target (and a few more for the chart).
 _P = 2 * math.pi  # the UKP's drive period
 BUILD_KNOBS: dict = {
     "coulomb_stop": {
         "constraint": list(_DT["coulomb"][:8]), "moreau-jean": list(_DT["coulomb"][:8]),
         "penalty": list(_DT["coulomb"][2::3]), "arctan alpha=100000": list(_DT["coulomb"][4::2]),
-        "solve_ivp LSODA alpha=1000": [1e-3], "solve_ivp LSODA alpha=10000": [1e-3, 1e-4],
-        "solve_ivp LSODA alpha=100000": [1e-3, 1e-5], "solve_ivp Radau alpha=100000": [1e-3],
-        "solve_ivp BDF alpha=100000": [1e-4, 1e-5], "event-driven": [1e-4, 1e-8],
+        "solve_ivp LSODA alpha=1000": [1e-4, 1e-5],
+        "solve_ivp LSODA alpha=10000": [1e-3, 1e-4, 1e-5, 1e-6],
+        "solve_ivp LSODA alpha=100000": [1e-3, 1e-5], "solve_ivp Radau alpha=100000": [1e-2, 1e-4],
+        "solve_ivp BDF alpha=100000": [1e-3, 1e-4, 1e-5], "event-driven": [1e-4, 1e-8],
         "siconos": list(_DT["coulomb"][:7:2])},
     "coulomb_plus_stop": {
         "coulomb-plus": list(_DT["coulomb_plus"][:8]), "moreau-jean": [0.01], "penalty": [0.01],
-        "solve_ivp LSODA alpha=1000": [0.1], "solve_ivp LSODA alpha=10000": [1e-3, 1e-4],
-        "solve_ivp LSODA alpha=100000": [1e-4, 1e-5], "solve_ivp Radau alpha=10000": [1e-3],
-        "event-driven": [1e-4, 1e-8]},
+        "solve_ivp LSODA alpha=1000": [0.1], "solve_ivp LSODA alpha=10000": [1e-3, 1e-4, 1e-5],
+        "solve_ivp LSODA alpha=100000": [1e-3, 1e-4, 1e-5, 1e-6],
+        "solve_ivp Radau alpha=10000": [0.1, 1e-3], "event-driven": [1e-4, 1e-8]},
     "bar_duration": {
         "constraint": list(_DT["bar"][:8]), "moreau-jean": list(_DT["bar"][:9]),
         "penalty": list(_DT["bar"][3:8:2]),
-        "solve_ivp LSODA alpha=1000": [0.1, 1e-2, 1e-3], "solve_ivp Radau alpha=1000": [1e-3],
-        "solve_ivp BDF alpha=1000": [1e-3, 1e-4], "event-driven": [1e-4, 1e-7],
+        "solve_ivp LSODA alpha=1000": [0.1, 1e-2, 1e-3, 1e-4],
+        "solve_ivp Radau alpha=1000": [1e-2, 1e-3], "solve_ivp BDF alpha=1000": [0.1, 1e-2, 1e-3, 1e-4],
+        "event-driven": [1e-4, 1e-7],
         "siconos": [0.02 * (1e-4 / 0.02) ** (k / 6) for k in (1, 3, 5, 6)]},
     "ukp_psi_max": {
         "constraint": [_P / s for s in (25, 50, 100, 200, 400, 800, 1600, 3200)],
         "moreau-jean": [_P / s for s in (25, 50, 100, 200, 400, 800, 1600, 3200)],
         "penalty": [_P / s for s in (100, 400, 1600)],
         "arctan alpha=1000": [_P / s for s in (100, 400)],
-        "solve_ivp LSODA alpha=1000": [1e-2], "solve_ivp LSODA alpha=10000": [1e-4],
-        "solve_ivp LSODA alpha=100000": [1e-4]},
+        "solve_ivp LSODA alpha=1000": [1e-2, 1e-3], "solve_ivp LSODA alpha=10000": [1e-2, 1e-3, 1e-4],
+        "solve_ivp LSODA alpha=100000": [1e-3, 1e-4]},
     # the vibromotor's time steppers: numbers of steps over the run (dt set from the period)
     "vibromotor_link_step": {
         "constraint": ("steps", _VM_STEPS[:-1]), "moreau-jean": ("steps", _VM_STEPS),
         "penalty": ("steps", (500, 2000, 4000)), "arctan alpha=1000": ("steps", (1000, 4000)),
-        "solve_ivp LSODA alpha=1000": [1e-2], "solve_ivp LSODA alpha=10000": [0.1],
-        "solve_ivp LSODA alpha=100000": [1e-4], "solve_ivp Radau alpha=1000": [1e-3],
-        "event-driven": [1e-4, 1e-6]},
+        "solve_ivp LSODA alpha=1000": [1e-2, 1e-3], "solve_ivp LSODA alpha=10000": [0.1, 1e-2, 1e-4],
+        "solve_ivp LSODA alpha=100000": [1e-3, 1e-4, 1e-5, 1e-6],
+        "solve_ivp Radau alpha=1000": [1e-2], "event-driven": [1e-4, 1e-6]},
 }
 BUILD_KNOBS["bar_rebound"] = BUILD_KNOBS["bar_duration"]
 
@@ -1048,23 +1052,42 @@ def _fmt(x, spec=".3g"):
     return "—" if x is None or (isinstance(x, float) and not np.isfinite(x)) else format(x, spec)
 
 
-def suggest_build_knobs(measurement: dict, targets=RATIO_TARGETS, per_target: int = 2) -> dict:
-    """From a full sweep: per variant, the measured knobs around each target, the material of
-    :data:`BUILD_KNOBS`: in the order of the knob, from the ``per_target - 1`` looser runs
-    before the reliable tail (:func:`_reliable_tail`) to the run that :func:`point_at_error`
-    picks, so that the subset gives the same answer as the sweep."""
+def suggest_build_knobs(measurement: dict, targets=RATIO_TARGETS, slack: float = 1.5) -> dict:
+    """From a full sweep: per variant, a few measured knobs that make a build subset give the
+    sweep's answer at every target, the material of :data:`BUILD_KNOBS`.
+
+    The subset starts from the runs that :func:`point_at_error` picks and, as the build's
+    timings are not the sweep's, every run of the reliable tail within ``slack`` times the
+    picked one's cost. Where a looser run of the
+    subset then reaches a target by luck (an error that changes sign on the way), a miss is
+    added that shows it: the run just before the sweep's reliable tail
+    (:func:`_reliable_tail`), or, for a target the sweep never reaches, the first run tighter
+    than the lucky one that misses it; until the subset answers as the sweep at every target."""
     out = {}
     for c in measurement["curves"]:
         if not c.knob.size:
             continue
-        order = list(np.argsort(-c.knob, kind="stable"))  # loosest first
+        order = [int(i) for i in np.argsort(-c.knob, kind="stable")]  # loosest first
+        picks = {t: point_at_error(c.error, c.cpu, t, c.knob) for t in targets}
         chosen = set()
-        for t in targets:
-            i = point_at_error(c.error, c.cpu, t, c.knob)
-            if i is None:
-                continue
-            start = order.index(int(_reliable_tail(c.error, c.knob, t)[0]))
-            chosen.update(order[max(start - per_target + 1, 0):order.index(i) + 1])
+        for t, i in picks.items():
+            if i is not None:
+                chosen.update(int(j) for j in _reliable_tail(c.error, c.knob, t)
+                              if c.cpu[j] <= slack * c.cpu[i])
+        for _ in range(len(order)):
+            sub = np.array(sorted(chosen), int)
+            wrong = [t for t in targets if sub.size and picks[t] != (
+                None if (k := point_at_error(c.error[sub], c.cpu[sub], t, c.knob[sub])) is None
+                else int(sub[k]))]
+            if not wrong:
+                break
+            t = wrong[0]
+            if picks[t] is not None:
+                chosen.add(order[order.index(int(_reliable_tail(c.error, c.knob, t)[0])) - 1])
+            else:
+                tightest = max(order.index(j) for j in chosen)
+                chosen.add(next(order[k] for k in range(tightest + 1, len(order))
+                                if not c.error[order[k]] <= t))
         if chosen:
             out[c.label] = sorted({float(c.knob[j]) for j in chosen}, reverse=True)
     return out
