@@ -197,6 +197,48 @@ def test_constraint_bar_impact_trapezoidal_keeps_energy_dissipative_loses_it():
     assert ratios[0.5] > ratios[0.6] > ratios[1.0]
 
 
+def _landing_on_one_pair(beta0, beta1):
+    """A free frame (7 elements) landing tilted on one frictionless pair at its left end, dt =
+    2e-3: the largest rise of its mechanical energy over the energy it lost."""
+    from vibrocontact.scenes import frame_landing as fl
+    scene = fl.frame_landing(8, friction=0.0)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", EnergyGrowthWarning)
+        res = integrate(scene.model, scene.contacts[:1], scene.u0, scene.v0, 0.6, 2e-3,
+                        beta0=beta0, beta1=beta1)
+    return fl.energy_rise(scene, res.u, res.v)
+
+
+@pytest.mark.parametrize("beta0, beta1", [(0.5, 0.5), (0.55, 0.55)])
+def test_gn22_keeps_a_landing_frame_passive(beta0, beta1):
+    """Measured 2.5e-13 for both."""
+    assert _landing_on_one_pair(beta0, beta1) < 1e-9
+
+
+@pytest.mark.parametrize("beta0, beta1", [(0.605, 0.6), (1.0, 1.0)])
+def test_gn22_energy_rise_at_a_landing_stays_bounded(beta0, beta1):
+    """Away from the trapezoidal rule a closed pair's force does work (its DOF alternates by
+    dt^2 a / 2 at the surface), and the step has no exact energy bound to check: measured rises
+    of 0.084 and 0.031 of the energy lost, not growing."""
+    assert _landing_on_one_pair(beta0, beta1) < 0.2
+
+
+@pytest.mark.xfail(strict=True, reason="KNOWN DEFECT: GN22 with beta0 > beta1 (by 0.01 to 0.02 "
+                   "and more) creates energy at a landing, then grows without bound")
+@pytest.mark.parametrize("beta0, beta1", [(0.62, 0.6), (0.52, 0.5), (0.51, 0.5)])
+def test_dissipative_gn22_keeps_a_landing_frame_passive(beta0, beta1):
+    """GN22 with beta0 > beta1 >= 1/2, unconditionally stable without contact, on the landing
+    above. Measured (0.62, 0.6): the closed pair's second step raises the energy x2.6 (0.122 to
+    0.321 J), the pair opens and then grazes (placed on its surface, its impulse cancelled by
+    the velocity jump) while its position multiplier grows x3 a step: 1e164 times the energy
+    lost at the end (with 16 pairs the run stops as non-finite); (0.52, 0.5) 1e270, (0.51, 0.5)
+    1e42. The scheme's energy decay holds for E plus a term in (beta0 - beta1) dt^2 a M a, and
+    the plastic impact's acceleration jump (2.7e4 m/s^2 here) fills it. It needs the frame's
+    damping (stiffness-proportional, 5 % on the first mode): undamped, (0.62, 0.6) stays passive
+    (4e-13) and (0.52, 0.5) rises by 0.03 without growing. (0.605, 0.6) stays bounded (above)."""
+    assert _landing_on_one_pair(beta0, beta1) < 1.0
+
+
 # ---- the energy check itself -------------------------------------------------------------------
 
 def test_energy_check_is_silent_for_a_passive_working_run():

@@ -36,7 +36,7 @@ the theory guarantees termination. Nothing allocates: the scratch comes from :fu
 so the function can be called from kernels compiled without numba's reference counting.
 """
 import numpy as np
-from numba import njit
+from numba import njit, uint64
 
 from .contact_states import OPEN, SLIP, STICK
 
@@ -291,10 +291,11 @@ def _solve_guess(Mm, q, m, warm, z, A, b, idx, inb, typed, vtype, vpair):
             if inb[i] != 0:
                 idx[k] = i
                 k += 1
+        uk = uint64(k)  # unsigned column indices: no wraparound, the row updates vectorise
         amax = 0.0
         for r in range(k):
             b[r] = -q[idx[r]]
-            for c in range(k):
+            for c in range(uk):
                 A[r, c] = Mm[idx[r], idx[c]]
                 amax = max(amax, abs(A[r, c]))
         # a pivot below the round-off of elimination (a few eps of the block's entries per
@@ -317,14 +318,14 @@ def _solve_guess(Mm, q, m, warm, z, A, b, idx, inb, typed, vtype, vpair):
                 # zero if the system is consistent (checked below), the others carry the force
                 continue
             if p != prow:
-                for c in range(k):
+                for c in range(uk):
                     A[prow, c], A[p, c] = A[p, c], A[prow, c]
                 b[prow], b[p] = b[p], b[prow]
             piv = A[prow, col]
             for r in range(prow + 1, k):
                 f = A[r, col] / piv
                 if f != 0.0:
-                    for c in range(col + 1, k):
+                    for c in range(uint64(col + 1), uk):
                         A[r, c] -= f * A[prow, c]
                     b[r] -= f * b[prow]
             A[prow, m] = col

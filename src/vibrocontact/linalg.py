@@ -6,7 +6,7 @@ Band storage: a symmetric matrix ``A`` with half-bandwidth ``p`` is ``S[d, j] = 
 """
 from __future__ import annotations
 
-from numba import njit
+from numba import njit, uint64
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)
@@ -40,6 +40,26 @@ def band_cho_solve(L, b, out):
         out[i] = s / L[0, i]
 
 
+@njit(cache=True, error_model="numpy", _nrt=False, fastmath={"nnan", "ninf"})
+def _abs_max(A, i, lo, hi):
+    """max |A[i, lo:hi]| (no NaN or inf expected: fastmath only lets the reduction vectorise)."""
+    r = 0.0
+    for j in range(lo, hi):
+        r = max(r, abs(A[i, j]))
+    return r
+
+
+@njit(cache=True, error_model="numpy", _nrt=False, fastmath={"nnan", "ninf"})
+def _eliminate(A, i, k, f, lo, hi):
+    """A[i, lo:hi] -= f A[k, lo:hi]; returns the new max |A[i, lo:hi]|."""
+    r = 0.0
+    for j in range(lo, hi):
+        a = A[i, j] - f * A[k, j]
+        A[i, j] = a
+        r = max(r, abs(a))
+    return r
+
+
 @njit(cache=True, error_model="numpy", _nrt=False)
 def small_solve(A, b, m, x, perm, y):
     """Solve the m x m system A x = b in place by Gaussian elimination with complete pivoting.
@@ -48,51 +68,65 @@ def small_solve(A, b, m, x, perm, y):
     Dependent rows (redundant constraints, e.g. two pairs on one DOF) get a zero multiplier when
     their equation is consistent; returns False when the system is singular and inconsistent.
     """
-    for i in range(m):
+    # Unsigned indices: numba then drops its negative-index wraparound and the row updates
+    # vectorise; the pivot search reads each row's maximum, kept as the row is eliminated, instead
+    # of every entry. The same pivots and arithmetic as the plain loops, bit for bit, 2-3x faster
+    # at m = 128 (the active-set loop of a landing on 64 pairs).
+    mu = uint64(m)
+    one = uint64(1)
+    rmax = y  # the row maxima of |A| over the columns left; y is free until the substitution
+    for i in range(mu):
         perm[i] = i
     bscale = 0.0
-    for i in range(m):
+    for i in range(mu):
         bscale = max(bscale, abs(b[i]))
     scale = 0.0
-    for i in range(m):
-        for j in range(m):
-            scale = max(scale, abs(A[i, j]))
+    for i in range(mu):
+        rmax[i] = _abs_max(A, i, uint64(0), mu)
+        scale = max(scale, rmax[i])
     tol = 1e-12 * scale
-    rank = m
-    for k in range(m):
-        # complete pivoting
-        best, bi, bj = -1.0, k, k
-        for i in range(k, m):
-            for j in range(k, m):
-                if abs(A[i, j]) > best:
-                    best, bi, bj = abs(A[i, j]), i, j
+    rank = mu
+    for k in range(mu):
+        best, bi = -1.0, k
+        for i in range(k, mu):
+            if rmax[i] > best:
+                best, bi = rmax[i], i
         if best <= tol:
             rank = k
             break
+        bj = k
+        for j in range(k, mu):
+            if abs(A[bi, j]) == best:
+                bj = j
+                break
         if bi != k:
-            for j in range(m):
+            for j in range(mu):
                 A[k, j], A[bi, j] = A[bi, j], A[k, j]
             b[k], b[bi] = b[bi], b[k]
+            rmax[k], rmax[bi] = rmax[bi], rmax[k]
         if bj != k:
-            for i in range(m):
+            for i in range(mu):
                 A[i, k], A[i, bj] = A[i, bj], A[i, k]
             perm[k], perm[bj] = perm[bj], perm[k]
-        for i in range(k + 1, m):
+        for i in range(k + one, mu):
             f = A[i, k] / A[k, k]
             if f != 0.0:
-                for j in range(k, m):
-                    A[i, j] -= f * A[k, j]
+                A[i, k] -= f * A[k, k]
+                rmax[i] = _eliminate(A, i, k, f, k + one, mu)
                 b[i] -= f * b[k]
-    for i in range(rank, m):
+            else:
+                rmax[i] = _abs_max(A, i, k + one, mu)
+    for i in range(rank, mu):
         if abs(b[i]) > 1e-9 * max(bscale, 1e-300) + 1e-300:
             return False
-    for k in range(m):
+    for k in range(mu):
         y[k] = 0.0
-    for k in range(rank - 1, -1, -1):
+    for kr in range(rank):
+        k = rank - one - kr
         s = b[k]
-        for j in range(k + 1, rank):
+        for j in range(k + one, rank):
             s -= A[k, j] * y[j]
         y[k] = s / A[k, k]
-    for k in range(m):
+    for k in range(mu):
         x[perm[k]] = y[k]
     return True
