@@ -150,6 +150,18 @@ def test_frame_markdown_without_siconos_says_so():
     assert "not installed" in text and "| 2.10 |" in text
 
 
+def test_frame_markdown_states_the_same_scheme_comparison():
+    ref = dict(rebound=1e-3, final_position=0.2)
+    study = dict(reference=ref, siconos_reference=dict(rebound=1.1e-3, final_position=0.21),
+                 errors=[0.1, 0.02], dts=[1e-3, 5e-4], siconos_errors=[0.2, 0.1],
+                 siconos_dts=[1e-3, 5e-4],
+                 siconos=[dict(us_per_step=500.0), dict(us_per_step=450.0)],
+                 moreau_jean=[dict(dt=1e-3, us_per_step=5.0, apart=7e-9),
+                              dict(dt=5e-4, us_per_step=9.0, apart=3e-9)])
+    text = D.frame_markdown(study, {"constraint": 2.1, "Siconos Moreau-Jean": 1.0})
+    assert "7.0e-09 (relative)" in text and "50 to 100 times less CPU" in text
+
+
 def test_frame_markdown_says_when_the_error_is_not_monotone():
     study = dict(reference=dict(rebound=1e-3, final_position=0.2), siconos_reference=None,
                  dts=[1e-3, 5e-4, 2.5e-4])

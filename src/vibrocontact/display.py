@@ -1029,6 +1029,16 @@ def frame_markdown(study: Mapping, orders: Mapping) -> str:
                 f"{study['errors'][-1]:.1e} (ours, {1e3 * study['dts'][-1]:g} ms) and "
                 f"{study['siconos_errors'][-1]:.1e} (Siconos, "
                 f"{1e3 * study['siconos_dts'][-1]:g} ms).")
+        same = study.get("moreau_jean")
+        if same:
+            apart = max(m["apart"] for m in same)
+            ratios = [s["us_per_step"] / m["us_per_step"]
+                      for m, s in zip(same, study["siconos"])]
+            note += (f" The package's own `method=\"moreau-jean\"` is Siconos' scheme: at "
+                     f"each of Siconos' steps its outputs are {apart:.1e} (relative) from "
+                     f"Siconos', so both reach any accuracy at the same step, and it costs "
+                     f"{min(ratios):.0f} to {max(ratios):.0f} times less CPU per step "
+                     f"(`benchmarks/frame_landing.py` measures the same up to 128 pairs).")
     errors = np.asarray(study["errors"], float)
     if errors.size > 2 and np.any(np.diff(errors) >= 0):
         listed = ", ".join(f"{e:.1e} at {1e3 * dt:g} ms" for e, dt in zip(errors, study["dts"]))

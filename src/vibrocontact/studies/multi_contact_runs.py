@@ -31,16 +31,26 @@ def frame_convergence(pairs: int = 8, dts=FRAME_DTS, reference_dt: float = FRAME
     """The frame landing with ``pairs`` pairs, ours at ``dts`` against our reference at
     ``reference_dt`` and Siconos' Moreau-Jean at ``siconos_dts`` against its own reference
     at ``siconos_reference_dt``: ``{"dts", "reference", "runs", "errors", "siconos_dts",
-    "siconos_reference", "siconos", "siconos_errors"}`` (the Siconos entries ``None`` when
-    it is not installed)."""
+    "siconos_reference", "siconos", "siconos_errors", "moreau_jean"}`` (the Siconos entries
+    ``None`` when it is not installed). ``moreau_jean``: our ``method="moreau-jean"``, Siconos'
+    scheme, at ``siconos_dts`` (the best of three timed runs each), with ``apart``, the
+    relative distance of its outputs from Siconos' at the same step."""
     ref = mc.frame_case(pairs, reference_dt)
     runs = [mc.frame_case(pairs, dt, reference=ref) for dt in dts]
     sic_ref = mc.siconos_frame(pairs, siconos_reference_dt)
     sic = [mc.siconos_frame(pairs, dt) for dt in siconos_dts] if sic_ref is not None else None
+    same = None
+    if sic is not None:
+        same = []
+        for dt, s in zip(siconos_dts, sic):
+            mj = min((mc.frame_case(pairs, dt, method="moreau-jean") for _ in range(3)),
+                     key=lambda o: o["us_per_step"])
+            same.append(dict(dt=dt, us_per_step=mj["us_per_step"],
+                             apart=mc.frame_error(mj, s)))
     return dict(dts=list(dts), reference=ref, runs=runs, errors=[r["error"] for r in runs],
                 siconos_dts=list(siconos_dts), siconos_reference=sic_ref, siconos=sic,
                 siconos_errors=None if sic is None else
-                [mc.frame_error(s, sic_ref) for s in sic])
+                [mc.frame_error(s, sic_ref) for s in sic], moreau_jean=same)
 
 
 #: Time steps [s] of the slope study.
