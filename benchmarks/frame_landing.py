@@ -108,13 +108,14 @@ def sweep_siconos(pairs: int, dts, repeat: int):
 
 def same_scheme(ours_mj, sic):
     """Per dt both ran: the largest relative distance of the two Moreau-Jean runs' outputs and
-    Siconos' CPU over ours; ``(distance, smallest ratio)`` over those dts (NaN if none)."""
+    Siconos' CPU over ours; ``(distance, smallest ratio, dts compared)`` over those dts (NaN,
+    NaN, 0 if none)."""
     by_dt = {r["dt"]: r for r in ours_mj}
     pairs = [(by_dt[r["dt"]], r) for r in (sic or []) if r["dt"] in by_dt]
     if not pairs:
-        return math.nan, math.nan
+        return math.nan, math.nan, 0
     apart = max(mc.frame_error(o["out"], s["out"]) for o, s in pairs)
-    return apart, min(s["cpu"] / o["cpu"] for o, s in pairs)
+    return apart, min(s["cpu"] / o["cpu"] for o, s in pairs), len(pairs)
 
 
 def cost(rows, target):
@@ -167,7 +168,7 @@ def main(argv=None) -> int:
     print(head)
     print("|---" * 12 + "|")
     for pairs, ours, ref_ours, sic, ref_sic, failure, ours_mj in results:
-        apart_mj, ratio_mj = same_scheme(ours_mj or [], sic)
+        apart_mj, ratio_mj, _ = same_scheme(ours_mj or [], sic)
         mj_at = next((r for r in ours_mj or [] if math.isclose(r["dt"], 1e-3)), None)
         mj_cols = (f"{mj_at['us']:.0f}" if mj_at else "-",
                    f"{apart_mj:.1e}" if np.isfinite(apart_mj) else "-",
@@ -211,12 +212,12 @@ def main(argv=None) -> int:
         print(f"goal at 64 pairs, method='constraint' (>= 3x less CPU than Siconos at equal "
               f"accuracy, each against its own reference): {ratio:.3g}x -> {verdict}")
     if goal and goal[6] and goal[3]:
-        apart, ratio = same_scheme(goal[6], goal[3])
+        apart, ratio, compared = same_scheme(goal[6], goal[3])
         verdict = ("undecided: the two Moreau-Jean runs do not agree to 1e-6 at every dt"
                    if not apart <= SAME_SCHEME_AGREEMENT else "met" if ratio >= 3 else "NOT met")
         print(f"goal at 64 pairs, method='moreau-jean' (the same scheme: outputs {apart:.1e} "
-              f"apart at every dt, so equal accuracy at equal dt): {ratio:.3g}x less CPU "
-              f"-> {verdict}")
+              f"apart at each of the {compared} dts both ran, so equal accuracy at equal dt): "
+              f"{ratio:.3g}x less CPU (the smallest ratio) -> {verdict}")
     return 0
 
 

@@ -519,7 +519,8 @@ BUILD_KNOBS: dict = {
         "constraint": list(_DT["bar"][:8]), "moreau-jean": list(_DT["bar"][:9]),
         "penalty": list(_DT["bar"][3:8:2]),
         "solve_ivp LSODA alpha=1000": [0.1, 1e-2, 1e-3, 1e-4],
-        "solve_ivp Radau alpha=1000": [1e-2, 1e-3], "solve_ivp BDF alpha=1000": [0.1, 1e-2, 1e-3, 1e-4],
+        "solve_ivp Radau alpha=1000": [1e-2, 1e-3],
+        "solve_ivp BDF alpha=1000": [0.1, 1e-2, 1e-3, 1e-4],
         "event-driven": [1e-4, 1e-7],
         "siconos": [0.02 * (1e-4 / 0.02) ** (k / 6) for k in (1, 3, 5, 6)]},
     "ukp_psi_max": {
@@ -527,13 +528,15 @@ BUILD_KNOBS: dict = {
         "moreau-jean": [_P / s for s in (25, 50, 100, 200, 400, 800, 1600, 3200)],
         "penalty": [_P / s for s in (100, 400, 1600)],
         "arctan alpha=1000": [_P / s for s in (100, 400)],
-        "solve_ivp LSODA alpha=1000": [1e-2, 1e-3], "solve_ivp LSODA alpha=10000": [1e-2, 1e-3, 1e-4],
+        "solve_ivp LSODA alpha=1000": [1e-2, 1e-3],
+        "solve_ivp LSODA alpha=10000": [1e-2, 1e-3, 1e-4],
         "solve_ivp LSODA alpha=100000": [1e-3, 1e-4]},
     # the vibromotor's time steppers: numbers of steps over the run (dt set from the period)
     "vibromotor_link_step": {
         "constraint": ("steps", _VM_STEPS[:-1]), "moreau-jean": ("steps", _VM_STEPS),
         "penalty": ("steps", (500, 2000, 4000)), "arctan alpha=1000": ("steps", (1000, 4000)),
-        "solve_ivp LSODA alpha=1000": [1e-2, 1e-3], "solve_ivp LSODA alpha=10000": [0.1, 1e-2, 1e-4],
+        "solve_ivp LSODA alpha=1000": [1e-2, 1e-3],
+        "solve_ivp LSODA alpha=10000": [0.1, 1e-2, 1e-4],
         "solve_ivp LSODA alpha=100000": [1e-3, 1e-4, 1e-5, 1e-6],
         "solve_ivp Radau alpha=1000": [1e-2], "event-driven": [1e-4, 1e-6]},
 }
@@ -1058,11 +1061,11 @@ def suggest_build_knobs(measurement: dict, targets=RATIO_TARGETS, slack: float =
 
     The subset starts from the runs that :func:`point_at_error` picks and, as the build's
     timings are not the sweep's, every run of the reliable tail within ``slack`` times the
-    picked one's cost. Where a looser run of the
-    subset then reaches a target by luck (an error that changes sign on the way), a miss is
-    added that shows it: the run just before the sweep's reliable tail
-    (:func:`_reliable_tail`), or, for a target the sweep never reaches, the first run tighter
-    than the lucky one that misses it; until the subset answers as the sweep at every target."""
+    picked one's cost. Where a looser run of the subset then reaches a target by luck (an
+    error that changes sign on the way), a miss is added that shows it: the run just before
+    the sweep's reliable tail (:func:`_reliable_tail`), or, for a target the sweep never
+    reaches, the first run tighter than the subset's tightest that misses it; until the subset
+    answers as the sweep at every target."""
     out = {}
     for c in measurement["curves"]:
         if not c.knob.size:
@@ -1074,20 +1077,26 @@ def suggest_build_knobs(measurement: dict, targets=RATIO_TARGETS, slack: float =
             if i is not None:
                 chosen.update(int(j) for j in _reliable_tail(c.error, c.knob, t)
                               if c.cpu[j] <= slack * c.cpu[i])
-        for _ in range(len(order)):
+
+        def subset_pick(t):
             sub = np.array(sorted(chosen), int)
-            wrong = [t for t in targets if sub.size and picks[t] != (
-                None if (k := point_at_error(c.error[sub], c.cpu[sub], t, c.knob[sub])) is None
-                else int(sub[k]))]
-            if not wrong:
+            k = point_at_error(c.error[sub], c.cpu[sub], t, c.knob[sub]) if sub.size else None
+            return None if k is None else int(sub[k])
+
+        while chosen:
+            wrong = next((t for t in targets if subset_pick(t) != picks[t]), None)
+            if wrong is None:
                 break
-            t = wrong[0]
-            if picks[t] is not None:
-                chosen.add(order[order.index(int(_reliable_tail(c.error, c.knob, t)[0])) - 1])
+            if picks[wrong] is not None:
+                start = order.index(int(_reliable_tail(c.error, c.knob, wrong)[0]))
+                miss = order[start - 1]
             else:
                 tightest = max(order.index(j) for j in chosen)
-                chosen.add(next(order[k] for k in range(tightest + 1, len(order))
-                                if not c.error[order[k]] <= t))
+                miss = next((order[k] for k in range(tightest + 1, len(order))
+                             if not c.error[order[k]] <= wrong), None)
+            if miss is None or miss in chosen:
+                break  # not expected: no run shows the miss (a run without a finite cost)
+            chosen.add(miss)
         if chosen:
             out[c.label] = sorted({float(c.knob[j]) for j in chosen}, reverse=True)
     return out
