@@ -118,6 +118,11 @@ def same_scheme(ours_mj, sic):
     return apart, min(s["cpu"] / o["cpu"] for o, s in pairs), len(pairs)
 
 
+def at_1ms(rows, default=None):
+    """The row of a sweep at dt = 1e-3 (the table's per-step column), else ``default``."""
+    return next((r for r in rows if math.isclose(r["dt"], 1e-3)), default)
+
+
 def cost(rows, target):
     return wp.cost_at_error([r["error"] for r in rows], [r["cpu"] for r in rows], target,
                             [r["dt"] for r in rows])
@@ -169,14 +174,14 @@ def main(argv=None) -> int:
     print("|---" * 12 + "|")
     for pairs, ours, ref_ours, sic, ref_sic, failure, ours_mj in results:
         apart_mj, ratio_mj, _ = same_scheme(ours_mj or [], sic)
-        mj_at = next((r for r in ours_mj or [] if math.isclose(r["dt"], 1e-3)), None)
+        mj_at = at_1ms(ours_mj or [])
         mj_cols = (f"{mj_at['us']:.0f}" if mj_at else "-",
                    f"{apart_mj:.1e}" if np.isfinite(apart_mj) else "-",
                    f"{ratio_mj:.3g}" if np.isfinite(ratio_mj) else "-")
         if ours is None:
             print(f"| {pairs} | failed: {failure} | | | | | | | | " + " | ".join(mj_cols) + " |")
             continue
-        at = next((r for r in ours if math.isclose(r["dt"], 1e-3)), ours[-1])
+        at = at_1ms(ours, ours[-1])
         work = ", ".join(f"{k} {v:.2f}" for k, v in at["counters"].items()) or "-"
         # a passive scene: a run whose energy rose beyond round-off is not a result
         rise = max(r["rise"] for r in ours)
@@ -184,7 +189,7 @@ def main(argv=None) -> int:
         work += f" | {rise:.1e}" + (" UNPHYSICAL" if unphysical else "")
         c_ours = math.nan if unphysical else cost(ours, a.target)
         if sic:
-            s_at = next((r for r in sic if math.isclose(r["dt"], 1e-3)), sic[-1])
+            s_at = at_1ms(sic, sic[-1])
             c_sic = cost(sic, a.target)
             ratio = c_sic / c_ours if np.isfinite(c_sic) and np.isfinite(c_ours) else math.nan
             apart = mc.frame_error(ref_sic, ref_ours) if ref_sic is not None else math.nan
