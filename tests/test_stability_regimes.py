@@ -9,7 +9,7 @@ import warnings
 import numpy as np
 import pytest
 
-from vibrocontact import Contact, ContactSolverError, Model, exact, integrate
+from vibrocontact import Contact, ContactSolverError, Model, StabilityWarning, exact, integrate
 from vibrocontact.methods import EnergyGrowthWarning
 from vibrocontact.studies import stability_maps as S
 
@@ -204,6 +204,7 @@ def _landing_on_one_pair(beta0, beta1):
     scene = fl.frame_landing(8, friction=0.0)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", EnergyGrowthWarning)
+        warnings.simplefilter("ignore", StabilityWarning)  # the known defect's, tested below
         res = integrate(scene.model, scene.contacts[:1], scene.u0, scene.v0, 0.6, 2e-3,
                         beta0=beta0, beta1=beta1)
     return fl.energy_rise(scene, res.u, res.v)
@@ -237,6 +238,54 @@ def test_dissipative_gn22_keeps_a_landing_frame_passive(beta0, beta1):
     damping (stiffness-proportional, 5 % on the first mode): undamped, (0.62, 0.6) stays passive
     (4e-13) and (0.52, 0.5) rises by 0.03 without growing. (0.605, 0.6) stays bounded (above)."""
     assert _landing_on_one_pair(beta0, beta1) < 1.0
+
+
+def _landing_on_sixteen_pairs(beta0, beta1, damping, friction=0.3):
+    """The default frame landing (16 pairs, k_f = 0.3), dt = 1e-3: as :func:`_landing_on_one_pair`."""
+    from vibrocontact.scenes import frame_landing as fl
+    scene = fl.frame_landing(16, friction=friction, damping=damping)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", EnergyGrowthWarning)
+        warnings.simplefilter("ignore", StabilityWarning)
+        res = integrate(scene.model, scene.contacts, scene.u0, scene.v0, 0.6, 1e-3,
+                        beta0=beta0, beta1=beta1)
+    return fl.energy_rise(scene, res.u, res.v)
+
+
+@pytest.mark.parametrize("beta0, beta1", [(0.605, 0.6), (0.62, 0.6)])
+@pytest.mark.parametrize("friction", [0.0, 0.3])
+def test_dissipative_gn22_lands_an_undamped_frame_on_sixteen_pairs(beta0, beta1, friction):
+    """Without the frame's damping beta0 > beta1 lands on every node: measured rises of 4.8e-12
+    and 8.3e-6 (frictionless), 1.6e-5 and 3.1e-5 (k_f = 0.3) of the energy lost."""
+    assert _landing_on_sixteen_pairs(beta0, beta1, 0.0, friction) < 1e-3
+
+
+@pytest.mark.xfail(strict=True, raises=FloatingPointError,
+                   reason="KNOWN DEFECT: GN22 with beta0 > beta1 on a damped frame landing")
+@pytest.mark.parametrize("friction", [0.0, 0.3])
+def test_dissipative_gn22_lands_a_damped_frame_on_sixteen_pairs(friction):
+    """(0.605, 0.6), the setting of largest high-frequency damping for beta1 = 0.6, with the
+    frame's damping (5 % on its first mode): the state becomes non-finite at step 407 (with
+    and without friction); (0.62, 0.6) at step 289. (1, 1) lands with rises of 0.52 and 0.43."""
+    assert _landing_on_sixteen_pairs(0.605, 0.6, 0.05, friction) < 1.0
+
+
+def test_dissipative_gn22_with_contact_pairs_on_a_damped_model_warns():
+    """The known defect above is announced where it can occur: beta0 > beta1, a damped model,
+    normal pairs; not with beta0 = beta1 nor without damping."""
+    from vibrocontact.scenes import frame_landing as fl
+
+    def run(damping, beta0, beta1):
+        scene = fl.frame_landing(8, friction=0.0, damping=damping)
+        integrate(scene.model, scene.contacts[:1], scene.u0, scene.v0, 0.01, 2e-3,
+                  beta0=beta0, beta1=beta1)
+
+    with pytest.warns(StabilityWarning, match="no energy bound at impacts"):
+        run(0.05, 0.62, 0.6)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", StabilityWarning)
+        run(0.05, 0.6, 0.6)
+        run(0.0, 0.62, 0.6)
 
 
 # ---- the energy check itself -------------------------------------------------------------------

@@ -100,9 +100,19 @@ def setup(problem: Problem, rest, *, beta0: float = 0.5, beta1: float = 0.5,
         raise ValueError(f"contact_solve must be one of {sorted(modes)}, got {contact_solve!r}")
     if not isinstance(event_corrections, (bool, np.bool_)):
         raise TypeError(f"event_corrections must be True or False, got {event_corrections!r}")
-    if beta0 == 0 and np.any(problem.per_pair.kind == _kernel.NORMAL):
+    normal_pairs = bool(np.any(problem.per_pair.kind == _kernel.NORMAL))
+    if beta0 == 0 and normal_pairs:
         raise ValueError("beta0 = 0 (explicit) cannot place closed normal pairs at t + dt; "
                          "use beta0 > 0")
+    if beta0 > beta1 and normal_pairs and np.any(problem.model._band[1]):
+        # a known defect, measured on a damped frame landing on a floor (tests/
+        # test_stability_regimes.py): unbounded growth from one pair, non-finite with 16
+        warnings.warn(
+            f"GN22 with beta0={beta0:g} > beta1={beta1:g} on a damped model with normal contact "
+            "pairs has no energy bound at impacts and releases: on a damped structure landing "
+            "on its pairs the energy can grow without bound after the landing (a known "
+            "defect). With beta0 = beta1 (e.g. 1/2, 1/2 or 0.6, 0.6) no such growth was found.",
+            StabilityWarning, stacklevel=caller_stacklevel())
     P = problem
     n, c, dt, rows = P.n, P.pairs, P.dt, P.rows
     C = P.model.C
