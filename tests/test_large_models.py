@@ -185,6 +185,17 @@ def test_largest_frequency_of_a_big_model_by_lanczos_matches_eigh():
         vc.integrate(model, contacts, np.zeros(n), np.zeros(n), 0.005, 1e-3, beta0=0.6, beta1=0.7)
 
 
+
+def test_largest_damping_rate_of_a_big_model_by_lanczos_matches_eigh():
+    """Stiffness-proportional damping, the case whose rate grows with the mesh: c omega_max^2."""
+    n = 801
+    bar, _ = wall_bar(n, sparse=True)
+    model = vc.Model(bar.M, bar.K, 0.01 * bar.K)
+    problem = prepare(model, [], np.zeros(n), np.zeros(n), 0.01, 1e-3)
+    rate = sla.eigh(0.01 * model.K.toarray(), model.M.toarray(), eigvals_only=True)[-1]
+    assert np.isclose(problem.largest_damping_rate(), rate, rtol=1e-5, atol=0)
+    assert prepare(bar, [], np.zeros(n), np.zeros(n), 0.01, 1e-3).largest_damping_rate() == 0.0
+
 # ---- one kernel specialisation, arrays of one layout ---------------------------------------------
 
 def test_problem_arrays_have_one_layout():

@@ -407,3 +407,52 @@ def test_a_stuck_prescribed_force_pair_step_is_one_gn22_step():
                     load_functions=(), pairs=[pair], u0=np.eye(n)[1] * 1e-3, v0=np.zeros(n),
                     dt=0.002, nsteps=20)
     test_newmark_half_conserves_its_algorithmic_energy.hypothesis.inner_test(system, 1.0)
+
+
+# ---- a stiffly damped DOF: GN22's travel in a step ----------------------------------------------
+
+@pytest.mark.parametrize("beta0, beta1", [(0.5, 0.5), (0.6, 0.6), (0.605, 0.6), (0.62, 0.6),
+                                          (1.0, 0.5), (0.6, 0.7)])
+@pytest.mark.parametrize("rate_dt", [0.3, 7.0, 400.0])
+def test_damper_travel_is_the_first_step_of_integrate(beta0, beta1, rate_dt):
+    """x'' + r x' = 0 from v = 1: integrate's first displacement over dt v is damper_travel."""
+    import warnings
+
+    import vibrocontact as vc
+    dt = 0.5
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", vc.StabilityWarning)
+        res = vc.integrate(vc.Model([[1.0]], [[0.0]], C=[[rate_dt / dt]]), [], [0.0], [1.0],
+                           dt, dt, beta0=beta0, beta1=beta1)
+    assert res.u[1, 0] / dt == pytest.approx(newmark.damper_travel(rate_dt, beta0, beta1),
+                                             rel=1e-9, abs=1e-15)
+
+
+def test_damper_travel_stays_within_the_velocity_reach_only_for_beta0_equal_beta1():
+    """beta0 = beta1: in [0, 1] for every r dt; the trapezoidal rule's is the exact travel
+    (1 - exp(-r dt))/(r dt) to second order (r dt)^2 / 12; beta0 != beta1: it grows like
+    r dt (beta0 - beta1) / (2 beta1)."""
+    rates = np.geomspace(1e-3, 1e6, 60)
+    for beta in (0.5, 0.55, 0.6, 1.0):
+        travel = np.array([newmark.damper_travel(r, beta, beta) for r in rates])
+        assert np.all((travel >= 0.0) & (travel <= 1.0))
+    small = rates[rates <= 0.1]
+    exact = -np.expm1(-small) / small
+    trapezoidal = np.array([newmark.damper_travel(r, 0.5, 0.5) for r in small])
+    assert np.all(np.abs(trapezoidal - exact) <= small**2 / 10)
+    for beta0, beta1 in ((0.605, 0.6), (0.62, 0.6), (1.0, 0.5), (0.6, 0.7)):
+        big = 1e6
+        slope = (newmark.damper_travel(2 * big, beta0, beta1)
+                 - newmark.damper_travel(big, beta0, beta1)) / big
+        assert slope == pytest.approx((beta0 - beta1) / (2.0 * beta1), rel=1e-4)
+
+
+def test_sympy_damper_travel_is_newmark_damper_travel():
+    import sympy as sp
+    travel, (R, b0, b1) = derived.gn22_damper_travel()
+    f = sp.lambdify((R, b0, b1), travel)
+    for setting in ((0.5, 0.5), (0.605, 0.6), (1.0, 0.5), (0.6, 0.7)):
+        for rate in (0.01, 2.0, 300.0, 1e6):
+            assert f(rate, *setting) == pytest.approx(newmark.damper_travel(rate, *setting),
+                                                      rel=1e-12)
+    assert sp.simplify(sp.limit(travel / R, R, sp.oo) - (b0 - b1) / (2 * b1)) == 0

@@ -9,8 +9,10 @@ import warnings
 import numpy as np
 import pytest
 
-from vibrocontact import Contact, ContactSolverError, Model, StabilityWarning, exact, integrate
+from vibrocontact import (Contact, ContactSolverError, Model, StabilityWarning, exact, integrate,
+                          newmark)
 from vibrocontact.methods import EnergyGrowthWarning
+from vibrocontact.problem import prepare
 from vibrocontact.studies import stability_maps as S
 
 F = 0.13  # k_f F_N of the Coulomb oscillator (m = k = 1)
@@ -230,13 +232,14 @@ def test_gn22_energy_rise_at_a_landing_stays_bounded(beta0, beta1):
 def test_dissipative_gn22_keeps_a_landing_frame_passive(beta0, beta1):
     """GN22 with beta0 > beta1 >= 1/2, unconditionally stable without contact, on the landing
     above. Measured (0.62, 0.6): the closed pair's second step raises the energy x2.6 (0.122 to
-    0.321 J), the pair opens and then grazes (placed on its surface, its impulse cancelled by
-    the velocity jump) while its position multiplier grows x3 a step: 1e164 times the energy
-    lost at the end (with 16 pairs the run stops as non-finite); (0.52, 0.5) 1e270, (0.51, 0.5)
-    1e42. The scheme's energy decay holds for E plus a term in (beta0 - beta1) dt^2 a M a, and
-    the plastic impact's acceleration jump (2.7e4 m/s^2 here) fills it. It needs the frame's
-    damping (stiffness-proportional, 5 % on the first mode): undamped, (0.62, 0.6) stays passive
-    (4e-13) and (0.52, 0.5) rises by 0.03 without growing. (0.605, 0.6) stays bounded (above)."""
+    0.321 J); after the next impact, at every step the pair is pushed at the position level,
+    pulled at the velocity level and released at the acceleration level, and its position
+    multiplier grows x3.1 a step: 1e164 times the energy lost at the end; (0.52, 0.5) 1e270,
+    (0.51, 0.5) 1e42. The cause is the frame's damping (stiffness-proportional, 5 % on the first
+    mode): its stiffest mode decays at c/m dt = 246 per step, and GN22 with beta0 != beta1 moves
+    such a mode 4.25, 4.9 and 2.45 times as far as its velocity in a step
+    (newmark.damper_travel), a motion the placement of the pair then has to undo. Undamped,
+    (0.62, 0.6) stays passive (4e-13) and (0.52, 0.5) rises by 0.03 without growing."""
     assert _landing_on_one_pair(beta0, beta1) < 1.0
 
 
@@ -265,27 +268,67 @@ def test_dissipative_gn22_lands_an_undamped_frame_on_sixteen_pairs(beta0, beta1,
 @pytest.mark.parametrize("friction", [0.0, 0.3])
 def test_dissipative_gn22_lands_a_damped_frame_on_sixteen_pairs(friction):
     """(0.605, 0.6), the setting of largest high-frequency damping for beta1 = 0.6, with the
-    frame's damping (5 % on its first mode): the state becomes non-finite at step 407 (with
-    and without friction); (0.62, 0.6) at step 289. (1, 1) lands with rises of 0.52 and 0.43."""
+    frame's damping (5 % on its first mode; c/m dt = 2566 at dt = 1e-3 on 15 elements, a
+    damped mode moved 10.9 times its velocity's reach): the state becomes non-finite at step
+    407 (with and without friction); (0.62, 0.6) at step 289. (1, 1) lands with rises of 0.52
+    and 0.43."""
     assert _landing_on_sixteen_pairs(0.605, 0.6, 0.05, friction) < 1.0
 
 
-def test_dissipative_gn22_with_contact_pairs_on_a_damped_model_warns():
-    """The known defect above is announced where it can occur: beta0 > beta1, a damped model,
-    normal pairs; not with beta0 = beta1 nor without damping."""
+@pytest.mark.parametrize("beta0, beta1, dt, pairs", [(0.51, 0.5, 1e-3, 1), (0.605, 0.6, 2e-3, 8),
+                                                      (0.605, 0.6, 1e-3, 8)])
+def test_dissipative_gn22_landings_below_the_warning_stay_bounded(beta0, beta1, dt, pairs):
+    """The warning's line (a damped mode moved twice its velocity's reach) separates the
+    landings measured: every one that grew without bound moved it 2.2 to 103 times, every one
+    that stayed bounded 0.68 to 1.23 times (these three: 1.23, 1.19, 0.68; rises of 0.98, 1.6
+    and 0.095 of the energy lost)."""
+    from vibrocontact.scenes import frame_landing as fl
+    scene = fl.frame_landing(8, friction=0.0)
+    rate = prepare(scene.model, scene.contacts, scene.u0, scene.v0, 0.6, dt).largest_damping_rate()
+    assert newmark.damper_travel(rate * dt, beta0, beta1) < 2.0
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", EnergyGrowthWarning)
+        res = integrate(scene.model, scene.contacts[:pairs], scene.u0, scene.v0, 0.6, dt,
+                        beta0=beta0, beta1=beta1)
+    assert fl.energy_rise(scene, res.u, res.v) < 2.0
+
+
+def test_damped_landing_study_rows():
+    """The GN22 chapter's table: the damped mode's rate from M^-1 C, its travel, the rises."""
+    import scipy.linalg as sla
+    from vibrocontact.scenes import frame_landing as fl
+    from vibrocontact.studies import gn22_claims
+    rows = gn22_claims.damped_landing(((0.5, 0.5), (0.62, 0.6)))
+    scene = fl.frame_landing(8, friction=0.0)
+    rate = sla.eigh(scene.model.C, scene.model.M, eigvals_only=True)[-1]
+    for row in rows:
+        assert row["rate_dt"] == pytest.approx(rate * 2e-3, rel=1e-10)
+        assert row["travel"] == newmark.damper_travel(row["rate_dt"], row["beta0"], row["beta1"])
+    assert rows[0]["rise"] < 1e-9 and rows[1]["rise"] > 1e3
+    table_rows, table = gn22_claims.damped_landing_table(((8, 1, 2e-3, ((0.5, 0.5),)),))
+    assert table_rows == [dict(rows[0], elements=7, pairs=1, dt=2e-3)]
+    assert table.splitlines()[2].startswith("| 7 | 1 | 0.002 | 0.5 | 0.5 | 246 | 0.00805 |")
+
+
+def test_gn22_warns_where_a_step_moves_a_damped_mode_beyond_its_velocity_reach():
+    """The known defect above is announced where its cause is: beta0 != beta1 moving the
+    model's most strongly damped mode (c/m dt = 246 for the frame at dt = 2e-3) further than
+    twice its velocity's reach in a step (newmark.damper_travel: 4.25 at (0.62, 0.6)). Not
+    with beta0 = beta1, nor undamped, nor at a dt small enough (1e-4: 0.45)."""
     from vibrocontact.scenes import frame_landing as fl
 
-    def run(damping, beta0, beta1):
+    def run(damping, beta0, beta1, dt=2e-3):
         scene = fl.frame_landing(8, friction=0.0, damping=damping)
-        integrate(scene.model, scene.contacts[:1], scene.u0, scene.v0, 0.01, 2e-3,
+        integrate(scene.model, scene.contacts[:1], scene.u0, scene.v0, 5 * dt, dt,
                   beta0=beta0, beta1=beta1)
 
-    with pytest.warns(StabilityWarning, match="no energy bound at impacts"):
+    with pytest.warns(StabilityWarning, match=r"damped mode \(c/m dt = 246\) 4.25 times"):
         run(0.05, 0.62, 0.6)
     with warnings.catch_warnings():
         warnings.simplefilter("error", StabilityWarning)
         run(0.05, 0.6, 0.6)
         run(0.0, 0.62, 0.6)
+        run(0.05, 0.62, 0.6, dt=1e-4)
 
 
 # ---- the energy check itself -------------------------------------------------------------------

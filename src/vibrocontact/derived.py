@@ -67,6 +67,26 @@ def gn22_amplification():
     return matrix, (Omega, beta0, beta1, zeta)
 
 
+def gn22_damper_travel():
+    """One GN22 step of a DOF held by its damping alone, ``x'' + r x' = 0``, from ``x = 0`` and a
+    consistent start ``a = -r v``: the displacement over ``dt v`` (the reach of the velocity).
+
+    Derived from :func:`gn22_scheme` as :func:`gn22_amplification` is. Returns
+    ``(travel, (R, beta0, beta1))`` with ``R = r dt`` (the decay of the mode in one step).
+    """
+    import sympy as sp
+
+    scheme = gn22_scheme(2)
+    dt, (beta0, beta1, _), (u, v, a) = scheme["dt"], scheme["beta"], scheme["U"]
+    R = sp.Symbol("R", nonnegative=True)
+    r = R / dt
+    delta = sp.Symbol("Delta")
+    new = [(ql + bl * delta).subs({a: -r * v, u: 0}) for ql, bl in zip(scheme["q"], scheme["b"])]
+    (delta_n,) = sp.solve(new[2] + r * new[1], delta)
+    travel = sp.simplify(new[0].subs(delta, delta_n) / (dt * v))
+    return travel, (R, beta0, beta1)
+
+
 def gn22_characteristic_polynomial():
     """Characteristic polynomial ``det(A - lambda I)`` of :func:`gn22_amplification`.
 

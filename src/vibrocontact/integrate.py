@@ -61,9 +61,11 @@ def integrate(model, contacts, u0, v0, t_end, dt, *, method: str = "constraint",
             plastic impacts and the acceleration-level contact forces need none).
             Unconditionally stable iff ``beta0 >= beta1 >= 1/2``; otherwise a
             :class:`StabilityWarning` gives the limit ``omega_max dt <= sqrt(2/(beta1 - beta0))``
-            for the model. ``beta0 >= 0`` and ``beta1 >= 1/2`` are required. ``beta0 > beta1``
-            on a damped model with normal pairs also warns: there the energy can grow without
-            bound after a landing (a known defect; with ``beta0 = beta1`` none was found).
+            for the model. ``beta0 >= 0`` and ``beta1 >= 1/2`` are required. ``beta0 != beta1``
+            also warns where it moves the model's most strongly damped mode more than twice as
+            far in a step as its velocity does (``newmark.damper_travel``): that motion is
+            spurious, and at contact pairs it can make the energy grow without bound (a known
+            defect). ``beta0 = beta1`` keeps it within the velocity's reach.
         stop_at_rest : time (>= 0) after which the run stops once the structure is at rest (all
             velocities below ``rest_velocity`` for three steps, no pair slipping).
         rest_velocity : threshold for ``stop_at_rest`` (> 0; default ``1e-6`` of the peak speed).

@@ -78,3 +78,19 @@ def amplification_matrix(omega_dt: float, beta0: float, beta1: float, zeta: floa
         m[0, col] = q0 + b0 * d
         m[1, col] = q1 + b1 * d
     return m
+
+
+def damper_travel(rate_dt: float, beta0: float, beta1: float) -> float:
+    """One GN22 step of a DOF held by its damping alone (``x'' + r x' = 0``, ``rate_dt = r dt``,
+    from a consistent start ``a = -r v``): the displacement of the step over ``dt v``.
+
+    The exact travel is ``(1 - exp(-r dt)) / (r dt)`` of ``dt v`` (at most 1). With
+    ``beta0 = beta1`` the step's stays within ``[0, 1]`` for every ``r dt``; otherwise it grows
+    like ``r dt (beta0 - beta1) / (2 beta1)``: a stiffly damped DOF (``r dt >> 1``, the high
+    modes of stiffness-proportional damping) moves far beyond its velocity's reach, because
+    the displacement weighs the step's accelerations by ``beta0`` and the velocity by ``beta1``.
+    """
+    R = float(rate_dt)
+    # 1 - R ((1 - beta0) + beta0 v_{n+1}/v_n) / 2 over one denominator: no cancellation for
+    # beta0 >= beta1 >= 1/2 (the travel of the trapezoidal rule at R = 1e6 is 2e-6)
+    return (R * R * (beta0 - beta1) + R * (2.0 * beta1 - 1.0) + 2.0) / (2.0 * (1.0 + R * beta1))

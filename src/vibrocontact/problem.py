@@ -328,24 +328,37 @@ class Problem:
 
     def largest_frequency(self) -> float:
         """Largest undamped natural frequency ``omega_max`` of the model (rad per time unit),
-        for the stability limit of conditionally stable schemes. Dense ``eigh`` up to
-        ``DENSE_EIG_LIMIT`` DOF; above, the largest Ritz value of Lanczos on ``M^-1 K`` in the
-        M inner product (a K product and a banded M solve per iteration, no ``n x n`` matrix),
-        which approaches ``omega_max**2`` from below: iterated until it changes by less than
-        1e-6 relative over ten iterations (at most ``LANCZOS_STEPS``; on a bar of 10^5 DOF
-        that is 6e-6 below the exact value)."""
+        for the stability limit of conditionally stable schemes: ``sqrt`` of the largest
+        eigenvalue of ``M^-1 K`` (:meth:`largest_mass_eigenvalue`)."""
+        return float(np.sqrt(max(self.largest_mass_eigenvalue(self.model.K), 0.0)))
+
+    def largest_damping_rate(self) -> float:
+        """Largest eigenvalue of ``M^-1 C`` (per time unit; 0 undamped): the decay rate
+        ``2 zeta omega`` of the most strongly damped mode."""
+        C = self.model.C
+        if C is None or not np.any(self.model._band[1]):
+            return 0.0
+        return max(self.largest_mass_eigenvalue(C), 0.0)
+
+    def largest_mass_eigenvalue(self, A) -> float:
+        """Largest eigenvalue of ``M^-1 A`` (A symmetric, K or C). Dense ``eigh`` up to
+        ``DENSE_EIG_LIMIT`` DOF; above, the largest Ritz value of Lanczos on ``M^-1 A`` in the
+        M inner product (an A product and a banded M solve per iteration, no ``n x n`` matrix),
+        which approaches it from below: iterated until it changes by less than 1e-6 relative
+        over ten iterations (at most ``LANCZOS_STEPS``; for ``omega_max**2`` of a bar of 10^5
+        DOF that is 6e-6 below the exact value)."""
         model, n = self.model, self.n
         if n <= DENSE_EIG_LIMIT:
-            K, M = (a.toarray() if sp.issparse(a) else a for a in (model.K, model.M))
-            return float(np.sqrt(max(sla.eigh(K, M, eigvals_only=True)[-1], 0.0)))
+            A, M = (a.toarray() if sp.issparse(a) else a for a in (A, model.M))
+            return float(sla.eigh(A, M, eigvals_only=True)[-1])
         q = np.random.default_rng(0).standard_normal(n)
         q /= math.sqrt(q @ (model.M @ q))
         q_prev, beta = np.zeros(n), 0.0
         alphas, betas, top = [], [], -math.inf
         for k in range(1, min(n, LANCZOS_STEPS) + 1):
-            Kq = model.K @ q
-            alpha = float(q @ Kq)
-            w = self.solve_mass(Kq) - alpha * q - beta * q_prev
+            Aq = A @ q
+            alpha = float(q @ Aq)
+            w = self.solve_mass(Aq) - alpha * q - beta * q_prev
             alphas.append(alpha)
             beta = math.sqrt(max(float(w @ (model.M @ w)), 0.0))
             if k % 10 == 0 or beta <= 1e-14 * abs(alpha):
@@ -357,7 +370,7 @@ class Problem:
                 top = new
             betas.append(beta)
             q_prev, q = q, w / beta
-        return float(np.sqrt(max(top, 0.0)))
+        return top
 
     def restore_order(self, result):
         """Give a result of this problem's runner the model's DOF numbering back: the columns

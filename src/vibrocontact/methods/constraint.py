@@ -8,7 +8,7 @@ import numpy as np
 
 from .. import _kernel
 from ..driver import Family, Prepared
-from ..newmark import is_unconditionally_stable, stability_limit
+from ..newmark import damper_travel, is_unconditionally_stable, stability_limit
 from ..problem import Problem, check_scalar, derived, kernel_array, step_response
 from ..records import MassRows, StepMatrices
 from ..result import (ContactSolverError, ContactWarning, StabilityWarning, allocate,
@@ -16,8 +16,11 @@ from ..result import (ContactSolverError, ContactWarning, StabilityWarning, allo
 
 
 def check_newmark(problem: Problem, beta0, beta1) -> tuple[float, float]:
-    """Validate GN22's parameters; warn with the model's step limit when only conditionally stable
-    (the warning names the caller outside the package)."""
+    """Validate GN22's parameters; warn with the model's step limit when only conditionally stable,
+    and when ``beta0 != beta1`` moves the model's most strongly damped mode further than
+    ``DAMPER_TRAVEL_LIMIT`` times its velocity's reach in a step (:func:`newmark.damper_travel`
+    at ``dt`` times the largest eigenvalue of ``M^-1 C``). The warnings name the caller outside
+    the package."""
     beta0, beta1 = check_scalar("beta0", beta0), check_scalar("beta1", beta1)
     if beta1 < 0.5:
         raise ValueError(f"beta1 = {beta1} < 1/2 amplifies every mode (GN22 needs beta1 >= 1/2)")
@@ -33,7 +36,24 @@ def check_newmark(problem: Problem, beta0, beta1) -> tuple[float, float]:
             f"omega_max*dt <= {limit:.4g}, i.e. dt <= {limit / w_max if w_max > 0 else math.inf:.4g} "
             f"for this model (omega_max = {w_max:.4g}); dt = {dt:.4g} is {where} the limit",
             StabilityWarning, stacklevel=caller_stacklevel())
+    if beta0 != beta1:
+        rate_dt = problem.largest_damping_rate() * problem.dt
+        travel = abs(damper_travel(rate_dt, beta0, beta1))
+        if travel > DAMPER_TRAVEL_LIMIT:
+            warnings.warn(
+                f"GN22 with beta0={beta0:g} != beta1={beta1:g} moves this model's most strongly "
+                f"damped mode (c/m dt = {rate_dt:.3g}) {travel:.3g} times as far in a step as "
+                "its velocity does (newmark.damper_travel). That motion is spurious, and at "
+                "contact pairs it can make the energy grow without bound (a known defect, "
+                "measured on a damped frame landing on a floor). beta0 = beta1 keeps it within "
+                "the velocity's reach for every dt.",
+                StabilityWarning, stacklevel=caller_stacklevel())
     return beta0, beta1
+
+
+#: :func:`check_newmark` warns when a step moves the most strongly damped mode further than
+#: this many times its velocity's reach (``dt v``); with ``beta0 = beta1`` it is at most 1
+DAMPER_TRAVEL_LIMIT = 2.0
 
 
 def setup(problem: Problem, rest, *, beta0: float = 0.5, beta1: float = 0.5,
@@ -100,19 +120,9 @@ def setup(problem: Problem, rest, *, beta0: float = 0.5, beta1: float = 0.5,
         raise ValueError(f"contact_solve must be one of {sorted(modes)}, got {contact_solve!r}")
     if not isinstance(event_corrections, (bool, np.bool_)):
         raise TypeError(f"event_corrections must be True or False, got {event_corrections!r}")
-    normal_pairs = bool(np.any(problem.per_pair.kind == _kernel.NORMAL))
-    if beta0 == 0 and normal_pairs:
+    if beta0 == 0 and np.any(problem.per_pair.kind == _kernel.NORMAL):
         raise ValueError("beta0 = 0 (explicit) cannot place closed normal pairs at t + dt; "
                          "use beta0 > 0")
-    if beta0 > beta1 and normal_pairs and np.any(problem.model._band[1]):
-        # a known defect, measured on a damped frame landing on a floor (tests/
-        # test_stability_regimes.py): unbounded growth from one pair, non-finite with 16
-        warnings.warn(
-            f"GN22 with beta0={beta0:g} > beta1={beta1:g} on a damped model with normal contact "
-            "pairs has no energy bound at impacts and releases: on a damped structure landing "
-            "on its pairs the energy can grow without bound after the landing (a known "
-            "defect). With beta0 = beta1 (e.g. 1/2, 1/2 or 0.6, 0.6) no such growth was found.",
-            StabilityWarning, stacklevel=caller_stacklevel())
     P = problem
     n, c, dt, rows = P.n, P.pairs, P.dt, P.rows
     C = P.model.C

@@ -18,6 +18,9 @@ from .. import newmark
 from ..fe import bar_model
 from ..integrate import integrate
 from ..model import Contact, Model
+from ..problem import prepare
+from ..result import EnergyGrowthWarning, StabilityWarning
+from ..scenes import frame_landing
 
 #: Steps per period of the order study (each a halving of the step).
 ORDER_LADDER = (32, 64, 128, 256, 512, 1024)
@@ -127,3 +130,61 @@ def impact_energy(n_elements: int = 10, steps_per_element: int = 4) -> dict:
                     + np.einsum("ti,ij,tj->t", res.u, K, res.u))
     return dict(largest_rise=float(np.diff(energy).max() / energy[0]),
                 lost=float(1 - energy[-1] / energy[0]))
+
+
+#: (beta0, beta1) settings of the damped landing: beta0 = beta1 (trapezoidal, gamma = 0.6) and
+#: three with beta0 > beta1
+LANDING_SETTINGS = ((0.5, 0.5), (0.6, 0.6), (0.605, 0.6), (0.51, 0.5), (0.62, 0.6))
+
+
+def damped_landing(settings=LANDING_SETTINGS, dt: float = 2e-3, pairs: int = 1,
+                   nodes: int = 8) -> list[dict]:
+    """GN22 settings on a damped landing: the free frame of
+    :func:`vibrocontact.scenes.frame_landing.frame_landing` (``nodes`` nodes, stiffness-
+    proportional damping, 5 % on its first mode) landing on its first ``pairs`` frictionless
+    pairs, step ``dt`` (s), to t = 0.6 s.
+
+    Rows ``{"beta0", "beta1", "rate_dt", "travel", "rise", "finite"}``: ``rate_dt`` the decay
+    of the most strongly damped mode in a step (largest eigenvalue of ``M^-1 C`` times dt),
+    ``travel`` how far one step moves that mode over its velocity's reach
+    (:func:`vibrocontact.newmark.damper_travel`), ``rise`` the largest rise of the mechanical
+    energy over the energy lost (:func:`~vibrocontact.scenes.frame_landing.energy_rise`; inf
+    when the run became non-finite, ``finite`` False).
+    """
+    scene = frame_landing.frame_landing(nodes, friction=0.0)
+    contacts = scene.contacts[:pairs]
+    rate = prepare(scene.model, contacts, scene.u0, scene.v0, 0.6, dt).largest_damping_rate()
+    rows = []
+    for beta0, beta1 in settings:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", EnergyGrowthWarning)
+            warnings.simplefilter("ignore", StabilityWarning)
+            try:
+                res = integrate(scene.model, contacts, scene.u0, scene.v0, 0.6, dt,
+                                beta0=beta0, beta1=beta1)
+                rise, finite = frame_landing.energy_rise(scene, res.u, res.v), True
+            except FloatingPointError:
+                rise, finite = math.inf, False
+        rows.append(dict(beta0=beta0, beta1=beta1, rate_dt=rate * dt,
+                         travel=newmark.damper_travel(rate * dt, beta0, beta1), rise=rise,
+                         finite=finite))
+    return rows
+
+
+#: the GN22 chapter's landings: ``(nodes, pairs, dt, settings)``
+LANDING_CASES = ((8, 1, 2e-3, LANDING_SETTINGS), (16, 16, 1e-3, ((0.5, 0.5), (0.605, 0.6))))
+
+
+def damped_landing_table(cases=LANDING_CASES) -> tuple[list[dict], str]:
+    """:func:`damped_landing` of every case: the rows (with ``elements``, ``pairs``, ``dt``
+    added) and a Markdown table of them."""
+    rows = [dict(row, elements=nodes - 1, pairs=pairs, dt=dt)
+            for nodes, pairs, dt, settings in cases
+            for row in damped_landing(settings, dt=dt, pairs=pairs, nodes=nodes)]
+    lines = ["| elements | pairs | $\\Delta t$ (s) | $\\beta_0$ | $\\beta_1$ | $R$ | travel "
+             "| energy rise / energy lost |", "|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        rise = f"{r['rise']:.2g}" if r["finite"] else "non-finite state"
+        lines.append(f"| {r['elements']} | {r['pairs']} | {r['dt']:g} | {r['beta0']:g} "
+                     f"| {r['beta1']:g} | {r['rate_dt']:.3g} | {r['travel']:.3g} | {rise} |")
+    return rows, "\n".join(lines)
