@@ -5,7 +5,7 @@ import warnings
 import numpy as np
 import pytest
 
-from vibrocontact import ContactWarning
+from vibrocontact import ContactWarning, StabilityWarning
 from vibrocontact.geometry import plane_rows
 from vibrocontact.scenes.vibromotor import (
     DEFAULT_ELEMENTS,
@@ -471,3 +471,32 @@ def test_the_transducer_is_assembled_once_for_moves_of_the_load_and_the_link():
     assert _transducer.cache_info().hits == hits + 1
     with pytest.raises(ValueError, match="read-only"):
         _transducer(first.params["elements"], first.params["ks_over_kl"], 0.2)[0][0, 0] = 1.0
+
+
+@pytest.mark.xfail(strict=True, raises=FloatingPointError,
+                   reason="KNOWN DEFECT: GN22 with beta0 != beta1 at impacts, stiff damping")
+def test_vibromotor_with_beta0_above_one_half_runs():
+    """beta0 = 0.6 (beta1 = 1/2) at the default angle: non-finite state (a damped mode of c/m dt
+    = 69 moved 6.8 times its velocity's reach in a step, newmark.damper_travel)."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", StabilityWarning)
+        assert np.isfinite(vibromotor(beta0=0.6).link_step)
+
+
+def test_vibromotor_with_beta0_just_above_one_half_runs_without_the_warning():
+    """beta0 = 0.51: the travel is 0.70 (below the warning's 2); the link's first step is that
+    of the trapezoidal rule to 1e-3."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", StabilityWarning)
+        run = vibromotor(beta0=0.51)
+    assert run.link_step == pytest.approx(vibromotor().link_step, rel=1e-3)
+
+
+def test_vibromotor_gn22_rows():
+    """The GN22 chapter's vibromotor table: the rate and travel of each beta0, and the runs."""
+    from vibrocontact.studies import gn22_claims
+    rows, table = gn22_claims.vibromotor_gn22((0.5, 0.6))
+    assert [r["finite"] for r in rows] == [True, False]
+    assert rows[0]["travel"] < 2.0 < rows[1]["travel"]
+    assert rows[0]["link_step"] == vibromotor().link_step and math.isnan(rows[1]["link_step"])
+    assert len(table.splitlines()) == 4 and table.splitlines()[3].endswith("| non-finite state |")

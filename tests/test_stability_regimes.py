@@ -13,6 +13,7 @@ from vibrocontact import (Contact, ContactSolverError, Model, StabilityWarning, 
                           newmark)
 from vibrocontact.methods import EnergyGrowthWarning
 from vibrocontact.problem import prepare
+from vibrocontact.scenes import frame_landing as fl
 from vibrocontact.studies import stability_maps as S
 
 F = 0.13  # k_f F_N of the Coulomb oscillator (m = k = 1)
@@ -202,7 +203,6 @@ def test_constraint_bar_impact_trapezoidal_keeps_energy_dissipative_loses_it():
 def _landing_on_one_pair(beta0, beta1):
     """A free frame (7 elements) landing tilted on one frictionless pair at its left end, dt =
     2e-3: the largest rise of its mechanical energy over the energy it lost."""
-    from vibrocontact.scenes import frame_landing as fl
     scene = fl.frame_landing(8, friction=0.0)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", EnergyGrowthWarning)
@@ -245,7 +245,6 @@ def test_dissipative_gn22_keeps_a_landing_frame_passive(beta0, beta1):
 
 def _landing_on_sixteen_pairs(beta0, beta1, damping, friction=0.3):
     """The default frame landing (16 pairs, k_f = 0.3), dt = 1e-3: as :func:`_landing_on_one_pair`."""
-    from vibrocontact.scenes import frame_landing as fl
     scene = fl.frame_landing(16, friction=friction, damping=damping)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", EnergyGrowthWarning)
@@ -282,21 +281,20 @@ def test_dissipative_gn22_landings_below_the_warning_stay_bounded(beta0, beta1, 
     landings measured: every one that grew without bound moved it 2.2 to 103 times, every one
     that stayed bounded 0.68 to 1.23 times (these three: 1.23, 1.19, 0.68; rises of 0.98, 1.6
     and 0.095 of the energy lost)."""
-    from vibrocontact.scenes import frame_landing as fl
     scene = fl.frame_landing(8, friction=0.0)
-    rate = prepare(scene.model, scene.contacts, scene.u0, scene.v0, 0.6, dt).largest_damping_rate()
+    contacts = scene.contacts[:pairs]
+    rate = prepare(scene.model, contacts, scene.u0, scene.v0, 0.6, dt).largest_damping_rate()
     assert newmark.damper_travel(rate * dt, beta0, beta1) < 2.0
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", EnergyGrowthWarning)
-        res = integrate(scene.model, scene.contacts[:pairs], scene.u0, scene.v0, 0.6, dt,
-                        beta0=beta0, beta1=beta1)
+        res = integrate(scene.model, contacts, scene.u0, scene.v0, 0.6, dt, beta0=beta0,
+                        beta1=beta1)
     assert fl.energy_rise(scene, res.u, res.v) < 2.0
 
 
 def test_damped_landing_study_rows():
     """The GN22 chapter's table: the damped mode's rate from M^-1 C, its travel, the rises."""
     import scipy.linalg as sla
-    from vibrocontact.scenes import frame_landing as fl
     from vibrocontact.studies import gn22_claims
     rows = gn22_claims.damped_landing(((0.5, 0.5), (0.62, 0.6)))
     scene = fl.frame_landing(8, friction=0.0)
@@ -315,8 +313,6 @@ def test_gn22_warns_where_a_step_moves_a_damped_mode_beyond_its_velocity_reach()
     model's most strongly damped mode (c/m dt = 246 for the frame at dt = 2e-3) further than
     twice its velocity's reach in a step (newmark.damper_travel: 4.25 at (0.62, 0.6)). Not
     with beta0 = beta1, nor undamped, nor at a dt small enough (1e-4: 0.45)."""
-    from vibrocontact.scenes import frame_landing as fl
-
     def run(damping, beta0, beta1, dt=2e-3):
         scene = fl.frame_landing(8, friction=0.0, damping=damping)
         integrate(scene.model, scene.contacts[:1], scene.u0, scene.v0, 5 * dt, dt,

@@ -45,8 +45,8 @@ def check_newmark(problem: Problem, beta0, beta1) -> tuple[float, float]:
                 f"damped mode (c/m dt = {rate_dt:.3g}) {travel:.3g} times as far in a step as "
                 "its velocity does (newmark.damper_travel). That motion is spurious, and at "
                 "contact pairs it can make the energy grow without bound (a known defect, "
-                "measured on a damped frame landing on a floor). beta0 = beta1 keeps it within "
-                "the velocity's reach for every dt.",
+                "measured on a damped frame landing on a floor and on the paper's vibromotor). "
+                "beta0 = beta1 keeps it within the velocity's reach for every dt.",
                 StabilityWarning, stacklevel=caller_stacklevel())
     return beta0, beta1
 

@@ -328,8 +328,12 @@ def vibromotor(elements: int = DEFAULT_ELEMENTS, fy_ratio: float = 0.075, kf: fl
         (Newmark's average acceleration, also ``integrate``'s default), which keeps
         ``E(t) <= E(0)`` in every run of this scene we checked (see :func:`run_checks` and
         :func:`integrator_map`).
-        ``beta0 = 1`` (Newmark ``beta = 1/2``) is also unconditionally stable, but its discrete
-        energy rises above ``E(0)`` in the first step here.
+        Larger values are unconditionally stable too, but at the default angle (where the
+        pair opens and the tip strikes the link again) ``beta0 = 0.55``, ``0.6`` and ``1``
+        end with a non-finite state: the known defect of GN22 with ``beta0 != beta1`` at
+        impacts on a stiffly damped structure, which ``integrate`` warns of
+        (:func:`vibrocontact.newmark.damper_travel`; the GN22 chapter).
+        At ``phi = 0`` the pair never opens and they run.
     rest_tolerance : ``at_rest`` needs all velocities below ``rest_tolerance u_p/T`` at the end.
     """
     t0 = time.perf_counter()

@@ -9,6 +9,7 @@ of ``1/omega``; energies are relative to the initial energy.
 """
 from __future__ import annotations
 
+import importlib
 import math
 import warnings
 
@@ -187,4 +188,37 @@ def damped_landing_table(cases=LANDING_CASES) -> tuple[list[dict], str]:
         rise = f"{r['rise']:.2g}" if r["finite"] else "non-finite state"
         lines.append(f"| {r['elements']} | {r['pairs']} | {r['dt']:g} | {r['beta0']:g} "
                      f"| {r['beta1']:g} | {r['rate_dt']:.3g} | {r['travel']:.3g} | {rise} |")
+    return rows, "\n".join(lines)
+
+
+#: beta0 of the vibromotor runs (its scene fixes beta1 = 1/2)
+VIBROMOTOR_BETA0S = (0.5, 0.51, 0.55, 0.6, 1.0)
+
+
+def vibromotor_gn22(beta0s=VIBROMOTOR_BETA0S) -> tuple[list[dict], str]:
+    """The paper's vibromotor scene (:func:`vibrocontact.scenes.vibromotor.vibromotor`, its
+    defaults: Rayleigh damping 0.2, ``beta1 = 1/2``) at each ``beta0``: rows ``{"beta0",
+    "rate_dt", "travel", "finite", "link_step"}`` (as :func:`damped_landing`; ``link_step`` the
+    link's first step over ``u_p``, NaN when the run became non-finite) and a Markdown table."""
+    VM = importlib.import_module("vibrocontact.scenes.vibromotor")
+    sc = VM.setup()
+    dt = VM.DEFAULT_SPAN * sc.period / VM.DEFAULT_STEPS
+    rate_dt = prepare(sc.model, [sc.contact], sc.u_static, np.zeros(sc.model.n),
+                      VM.DEFAULT_SPAN * sc.period, dt).largest_damping_rate() * dt
+    rows = []
+    for beta0 in beta0s:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", StabilityWarning)
+            try:
+                step, finite = VM.vibromotor(beta0=beta0).link_step, True
+            except FloatingPointError:
+                step, finite = math.nan, False
+        rows.append(dict(beta0=beta0, rate_dt=rate_dt, finite=finite, link_step=step,
+                         travel=newmark.damper_travel(rate_dt, beta0, 0.5)))
+    lines = ["| $\\beta_0$ | $\\beta_1$ | $R$ | travel | link's first step / $u_p$ |",
+             "|---|---|---|---|---|"]
+    for r in rows:
+        outcome = f"{r['link_step']:.4g}" if r["finite"] else "non-finite state"
+        lines.append(f"| {r['beta0']:g} | 0.5 | {r['rate_dt']:.3g} | {r['travel']:.3g} "
+                     f"| {outcome} |")
     return rows, "\n".join(lines)
