@@ -12,9 +12,8 @@ import pytest
 from vibrocontact import (Contact, ContactSolverError, Model, StabilityWarning, exact, integrate,
                           newmark)
 from vibrocontact.methods import EnergyGrowthWarning
-from vibrocontact.problem import prepare
 from vibrocontact.scenes import frame_landing as fl
-from vibrocontact.studies import stability_maps as S
+from vibrocontact.studies import gn22_claims, stability_maps as S
 
 F = 0.13  # k_f F_N of the Coulomb oscillator (m = k = 1)
 
@@ -202,14 +201,10 @@ def test_constraint_bar_impact_trapezoidal_keeps_energy_dissipative_loses_it():
 
 def _landing_on_one_pair(beta0, beta1):
     """A free frame (7 elements) landing tilted on one frictionless pair at its left end, dt =
-    2e-3: the largest rise of its mechanical energy over the energy it lost."""
-    scene = fl.frame_landing(8, friction=0.0)
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", EnergyGrowthWarning)
-        warnings.simplefilter("ignore", StabilityWarning)  # the known defect's, tested below
-        res = integrate(scene.model, scene.contacts[:1], scene.u0, scene.v0, 0.6, 2e-3,
-                        beta0=beta0, beta1=beta1)
-    return fl.energy_rise(scene, res.u, res.v)
+    2e-3: the largest rise of its mechanical energy over the energy it lost (inf when the
+    state became non-finite)."""
+    (row,) = gn22_claims.damped_landing(((beta0, beta1),))
+    return row["rise"]
 
 
 @pytest.mark.parametrize("beta0, beta1", [(0.5, 0.5), (0.55, 0.55)])
@@ -245,13 +240,9 @@ def test_dissipative_gn22_keeps_a_landing_frame_passive(beta0, beta1):
 
 def _landing_on_sixteen_pairs(beta0, beta1, damping, friction=0.3):
     """The default frame landing (16 pairs, k_f = 0.3), dt = 1e-3: as :func:`_landing_on_one_pair`."""
-    scene = fl.frame_landing(16, friction=friction, damping=damping)
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", EnergyGrowthWarning)
-        warnings.simplefilter("ignore", StabilityWarning)
-        res = integrate(scene.model, scene.contacts, scene.u0, scene.v0, 0.6, 1e-3,
-                        beta0=beta0, beta1=beta1)
-    return fl.energy_rise(scene, res.u, res.v)
+    (row,) = gn22_claims.damped_landing(((beta0, beta1),), dt=1e-3, pairs=16, nodes=16,
+                                        friction=friction, damping=damping)
+    return row["rise"]
 
 
 @pytest.mark.parametrize("beta0, beta1", [(0.605, 0.6), (0.62, 0.6)])
@@ -262,7 +253,7 @@ def test_dissipative_gn22_lands_an_undamped_frame_on_sixteen_pairs(beta0, beta1,
     assert _landing_on_sixteen_pairs(beta0, beta1, 0.0, friction) < 1e-3
 
 
-@pytest.mark.xfail(strict=True, raises=FloatingPointError,
+@pytest.mark.xfail(strict=True, raises=AssertionError,
                    reason="KNOWN DEFECT: GN22 with beta0 > beta1 on a damped frame landing")
 @pytest.mark.parametrize("friction", [0.0, 0.3])
 def test_dissipative_gn22_lands_a_damped_frame_on_sixteen_pairs(friction):
@@ -281,21 +272,14 @@ def test_dissipative_gn22_landings_below_the_warning_stay_bounded(beta0, beta1, 
     landings measured: every one that grew without bound moved it 2.2 to 103 times, every one
     that stayed bounded 0.68 to 1.23 times (these three: 1.23, 1.19, 0.68; rises of 0.98, 1.6
     and 0.095 of the energy lost)."""
-    scene = fl.frame_landing(8, friction=0.0)
-    contacts = scene.contacts[:pairs]
-    rate = prepare(scene.model, contacts, scene.u0, scene.v0, 0.6, dt).largest_damping_rate()
-    assert newmark.damper_travel(rate * dt, beta0, beta1) < 2.0
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", EnergyGrowthWarning)
-        res = integrate(scene.model, contacts, scene.u0, scene.v0, 0.6, dt, beta0=beta0,
-                        beta1=beta1)
-    assert fl.energy_rise(scene, res.u, res.v) < 2.0
+    (row,) = gn22_claims.damped_landing(((beta0, beta1),), dt=dt, pairs=pairs)
+    assert row["travel"] < 2.0
+    assert row["rise"] < 2.0
 
 
 def test_damped_landing_study_rows():
     """The GN22 chapter's table: the damped mode's rate from M^-1 C, its travel, the rises."""
     import scipy.linalg as sla
-    from vibrocontact.studies import gn22_claims
     rows = gn22_claims.damped_landing(((0.5, 0.5), (0.62, 0.6)))
     scene = fl.frame_landing(8, friction=0.0)
     rate = sla.eigh(scene.model.C, scene.model.M, eigvals_only=True)[-1]

@@ -22,6 +22,7 @@ from ..model import Contact, Model
 from ..problem import prepare
 from ..result import EnergyGrowthWarning, StabilityWarning
 from ..scenes import frame_landing
+from ..work_precision import markdown_table
 
 #: Steps per period of the order study (each a halving of the step).
 ORDER_LADDER = (32, 64, 128, 256, 512, 1024)
@@ -139,11 +140,11 @@ LANDING_SETTINGS = ((0.5, 0.5), (0.6, 0.6), (0.605, 0.6), (0.51, 0.5), (0.62, 0.
 
 
 def damped_landing(settings=LANDING_SETTINGS, dt: float = 2e-3, pairs: int = 1,
-                   nodes: int = 8) -> list[dict]:
+                   nodes: int = 8, friction: float = 0.0, damping: float = 0.05) -> list[dict]:
     """GN22 settings on a damped landing: the free frame of
     :func:`vibrocontact.scenes.frame_landing.frame_landing` (``nodes`` nodes, stiffness-
-    proportional damping, 5 % on its first mode) landing on its first ``pairs`` frictionless
-    pairs, step ``dt`` (s), to t = 0.6 s.
+    proportional damping, ratio ``damping`` on its first mode) landing on its first ``pairs``
+    pairs (Coulomb ``friction``), step ``dt`` (s), to t = 0.6 s.
 
     Rows ``{"beta0", "beta1", "rate_dt", "travel", "rise", "finite"}``: ``rate_dt`` the decay
     of the most strongly damped mode in a step (largest eigenvalue of ``M^-1 C`` times dt),
@@ -152,7 +153,7 @@ def damped_landing(settings=LANDING_SETTINGS, dt: float = 2e-3, pairs: int = 1,
     energy over the energy lost (:func:`~vibrocontact.scenes.frame_landing.energy_rise`; inf
     when the run became non-finite, ``finite`` False).
     """
-    scene = frame_landing.frame_landing(nodes, friction=0.0)
+    scene = frame_landing.frame_landing(nodes, friction=friction, damping=damping)
     contacts = scene.contacts[:pairs]
     rate = prepare(scene.model, contacts, scene.u0, scene.v0, 0.6, dt).largest_damping_rate()
     rows = []
@@ -182,13 +183,12 @@ def damped_landing_table(cases=LANDING_CASES) -> tuple[list[dict], str]:
     rows = [dict(row, elements=nodes - 1, pairs=pairs, dt=dt)
             for nodes, pairs, dt, settings in cases
             for row in damped_landing(settings, dt=dt, pairs=pairs, nodes=nodes)]
-    lines = ["| elements | pairs | $\\Delta t$ (s) | $\\beta_0$ | $\\beta_1$ | $R$ | travel "
-             "| energy rise / energy lost |", "|---|---|---|---|---|---|---|---|"]
-    for r in rows:
-        rise = f"{r['rise']:.2g}" if r["finite"] else "non-finite state"
-        lines.append(f"| {r['elements']} | {r['pairs']} | {r['dt']:g} | {r['beta0']:g} "
-                     f"| {r['beta1']:g} | {r['rate_dt']:.3g} | {r['travel']:.3g} | {rise} |")
-    return rows, "\n".join(lines)
+    header = ["elements", "pairs", "$\\Delta t$ (s)", "$\\beta_0$", "$\\beta_1$", "$R$", "travel",
+              "energy rise / energy lost"]
+    return rows, markdown_table(header, [
+        [r["elements"], r["pairs"], f"{r['dt']:g}", f"{r['beta0']:g}", f"{r['beta1']:g}",
+         f"{r['rate_dt']:.3g}", f"{r['travel']:.3g}",
+         f"{r['rise']:.2g}" if r["finite"] else "non-finite state"] for r in rows])
 
 
 #: beta0 of the vibromotor runs (its scene fixes beta1 = 1/2)
@@ -215,10 +215,7 @@ def vibromotor_gn22(beta0s=VIBROMOTOR_BETA0S) -> tuple[list[dict], str]:
                 step, finite = math.nan, False
         rows.append(dict(beta0=beta0, rate_dt=rate_dt, finite=finite, link_step=step,
                          travel=newmark.damper_travel(rate_dt, beta0, 0.5)))
-    lines = ["| $\\beta_0$ | $\\beta_1$ | $R$ | travel | link's first step / $u_p$ |",
-             "|---|---|---|---|---|"]
-    for r in rows:
-        outcome = f"{r['link_step']:.4g}" if r["finite"] else "non-finite state"
-        lines.append(f"| {r['beta0']:g} | 0.5 | {r['rate_dt']:.3g} | {r['travel']:.3g} "
-                     f"| {outcome} |")
-    return rows, "\n".join(lines)
+    header = ["$\\beta_0$", "$\\beta_1$", "$R$", "travel", "link's first step / $u_p$"]
+    return rows, markdown_table(header, [
+        [f"{r['beta0']:g}", "0.5", f"{r['rate_dt']:.3g}", f"{r['travel']:.3g}",
+         f"{r['link_step']:.4g}" if r["finite"] else "non-finite state"] for r in rows])
